@@ -1,0 +1,129 @@
+"""Command-line interface: ``cryothermal point``, ``cryothermal engine``.
+
+Errors the user can cause (bad arguments, files, infeasible points) print one
+line on stderr and exit with status 2; no traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from . import __version__
+from .errors import CryothermalError
+from .nomenclature import SYMBOLS
+
+EXIT_USER = 2
+
+
+def _params(path):
+    from .parameters import load_parameters
+    return load_parameters(path)
+
+
+def _finite_float(name):
+    def conv(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got '{text}'") from None
+        if not math.isfinite(v):
+            raise argparse.ArgumentTypeError(f"{name} must be finite, got '{text}'")
+        return v
+    return conv
+
+
+def format_point(values: dict) -> str:
+    """A readable table of a stationary point in engineering units, grouped by block."""
+    groups: dict[str, list] = {}
+    for name, sym in SYMBOLS.items():
+        if sym.group == "internal" or name not in values:
+            continue
+        groups.setdefault(sym.group, []).append(sym)
+    lines = []
+    for g, syms in groups.items():
+        lines.append(f"-- {g} " + "-" * max(0, 66 - len(g)))
+        for s in syms:
+            v = s.to_display(values[s.name])
+            lines.append(f"  {s.name:<15} {v:>12.5g} {s.display:<6} {s.meaning}")
+    return "\n".join(lines)
+
+
+def cmd_point(args) -> int:
+    from . import CryothermalModel, solve_stationary
+    model = CryothermalModel(_params(args.params))
+    n, C = args.speed, args.torque
+    if n is None or C is None:
+        from .studies.design_points import operating_range
+        d = operating_range(model.p)["max_power"]
+        n = d["n"] if n is None else n
+        C = d["C_r"] if C is None else C
+    res = solve_stationary(model, n, C, args.f)
+    if args.json:
+        out = {k: float(v) for k, v in res.values.items() if isinstance(v, (int, float))}
+        print(json.dumps(out, indent=1, allow_nan=True))
+    else:
+        v = res.values
+        print(f"cryothermal {__version__} - stationary point of '{model.p.case.name}': "
+              f"n = {v['n']:g} rpm, C_r = {v['C_r']:.4g} N m, f = {v['f']:.4g}")
+        print(format_point(v))
+        worst = max(abs(b) for b in res.balances.values())
+        print(f"largest scaled balance residual of the 12-state model: {worst:.1e}")
+    return 0
+
+
+def cmd_engine(args) -> int:
+    from .studies.design_points import operating_range
+    r = operating_range(_params(args.params))
+    if args.json:
+        print(json.dumps(r, indent=1))
+        return 0
+    print(f"engine map {r['map']}: V_d = {r['V_d'] * 1e3:.3f} L, closed-cycle derate {r['derate']:g}")
+    print(f"  {'n [rpm]':>8} {'C_min [N m]':>12} {'C_max [N m]':>12} {'P_max [kW]':>11}")
+    for n, cmin, cmax, pm in zip(r["n"], r["C_min"], r["C_max"], r["P_max"]):
+        print(f"  {n:8.0f} {cmin:12.2f} {cmax:12.2f} {pm / 1e3:11.2f}")
+    for key in ("rated", "max_power", "min_power", "average_power"):
+        d = r[key]
+        print(f"  {key:<14} n = {d['n']:6.0f} rpm  C_r = {d['C_r']:6.2f} N m  "
+              f"P_engine = {d['P_engine'] / 1e3:6.2f} kW")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="cryothermal", description=(
+        "Simulation of the Cryo-thermal closed-cycle Diesel plant (Brighenti, Cantore, Osti)."))
+    ap.add_argument("--version", action="version", version=f"cryothermal {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("point", help="stationary state at one operating point")
+    p.add_argument("--speed", type=_finite_float("--speed"), default=None,
+                   help="engine speed [rpm] (default: the maximum-power design point's)")
+    p.add_argument("--torque", type=_finite_float("--torque"), default=None,
+                   help="load torque [N m] (default: the maximum-power design point's)")
+    p.add_argument("--f", type=_finite_float("--f"), default=None,
+                   help="compressor mass flow coefficient (> 1; default: the parameter set's)")
+    p.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
+    p.add_argument("--json", action="store_true", help="one flat JSON object of SI values")
+    p.set_defaults(func=cmd_point)
+    e = sub.add_parser("engine", help="the engine's operating range and design points")
+    e.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
+    e.add_argument("--json", action="store_true", help="JSON output (rpm, N m, W)")
+    e.set_defaults(func=cmd_engine)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except CryothermalError as exc:
+        print(f"cryothermal: error: {exc}", file=sys.stderr)
+        return EXIT_USER
+    except KeyboardInterrupt:
+        print("cryothermal: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,60 @@
+"""Exception types of cryothermal.
+
+Every error a user can cause carries one readable sentence: what was wrong,
+the value, and the allowed range. The command-line interface prints that
+sentence and exits non-zero; it never shows a traceback for such errors.
+"""
+
+from __future__ import annotations
+
+
+class CryothermalError(Exception):
+    """Base class of every error raised on purpose by cryothermal."""
+
+
+class InputError(CryothermalError, ValueError):
+    """A user-supplied value (argument, parameter, file) is invalid."""
+
+
+class OperatingPointError(InputError):
+    """The requested operating point lies outside what the plant can do."""
+
+
+class PropertyDomainError(CryothermalError, ValueError):
+    """A fluid property was asked outside the range of its equation of state.
+
+    Parameters
+    ----------
+    fluid : str
+        Fluid name (``"O2"``, ``"CO2"``, ``"H2O"``).
+    state : str
+        The state asked for, e.g. ``"T=120.0 K, p=3.0e5 Pa"``.
+    block : str
+        The plant block (or property function) that asked.
+    reason : str
+        The message of the property library.
+    """
+
+    def __init__(self, fluid: str, state: str, block: str, reason: str):
+        self.fluid, self.state, self.block, self.reason = fluid, state, block, reason
+        super().__init__(
+            f"property of {fluid} at {state} asked by {block} is outside its "
+            f"equation of state: {reason}"
+        )
+
+
+class ConvergenceError(CryothermalError, RuntimeError):
+    """A solver did not converge.
+
+    Attributes
+    ----------
+    residuals : dict[str, float]
+        Scaled residual of each named equation at the last iterate, largest first.
+    """
+
+    def __init__(self, message: str, residuals: dict[str, float] | None = None):
+        self.residuals = dict(
+            sorted((residuals or {}).items(), key=lambda kv: -abs(kv[1]))
+        )
+        worst = ", ".join(f"{k} = {v:.3g}" for k, v in list(self.residuals.items())[:4])
+        super().__init__(message + (f"; largest scaled residuals: {worst}" if worst else ""))

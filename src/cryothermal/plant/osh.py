@@ -1,0 +1,251 @@
+"""Blocks 12-15 (part) - the OSH: O2 superheater and 1st-stage CO2 condenser.
+
+A counter-flow exchanger (coiled tube-in-tube): the compressed O2/CO2 gas
+(``m_de``, O2 mass fraction ``g_deox``) flows in the inner tube from ``T_1``
+down to ``T_cs``; O2 vapour from the LOX vessel (``m_ox``, saturated at
+``p_so``) flows in the annulus from ``T_so`` up to ``T_3``.  Heat-exchanger
+storage is neglected (quasi-static, as in the paper).
+
+Equations, for the exchanger computed in sections along the hot stream:
+
+* energy:   ``Q = m_de (h_1 - h_cs) = m_ox (h_3 - h_v,so)``           (exact)
+* transfer: ``A = pi D_i L = integral dQ / (U (T_h - T_c))``            (sections)
+* hot side: gas above the CO2 dew point ``T_dew`` (CO2 partial pressure =
+  saturation pressure); below it the gas is in equilibrium with the
+  condensate (:func:`cryothermal.properties.mixtures.condensing_stream`).
+* coefficients: Dittus-Boelter on both sides (Nu = 0.023 Re^0.8 Pr^n, n = 0.3
+  cooled, 0.4 heated; Nu >= 3.66 laminar), real transport properties along
+  the exchanger.  In the condensing sections the Silver-Bell-Ghaly method
+  (Bell & Ghaly, AIChE Symp. Ser. 69, 1973): ``1/h_eff = 1/h_film + Z/h_gas``
+  with ``Z = m_gas cp_gas dT / dH`` the sensible fraction of the heat released.
+* U referred to the inner-tube inner area with the tube-wall conduction.
+
+Pressure drops (Darcy, Blasius friction factor) are computed for each side
+at the inlet state and used by the neighbouring blocks; along the exchanger
+the hot-side pressure is taken constant (its drop is about 1 % of p_sc).
+
+The outlet ``T_cs`` is the root of the transfer equation, found by
+bracketing; the states at the outlets are exact property evaluations, so the
+energy balance closes to rounding whatever the section count.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..errors import OperatingPointError
+from ..properties import Fluids
+from ..properties import mixtures as mx
+
+BLOCK = "OSH"
+
+
+@dataclass(frozen=True)
+class OSHResult:
+    """Solution of the OSH.
+
+    Attributes
+    ----------
+    Q : float
+        Heat duty [W].
+    T_3, h_3 : float
+        O2 outlet temperature [K] and enthalpy [J/kg].
+    T_cs, h_cs : float
+        Hot-side outlet temperature [K] (end of the 1st condensation stage) and
+        enthalpy [J/kg of stream].
+    x_liq : float
+        Liquid CO2 mass fraction of the hot stream at the outlet [-].
+    T_dew : float
+        CO2 dew point of the compressed gas at the OSH inlet [K].
+    T_hot, T_cold : ndarray
+        Section-boundary temperatures of both streams, cold end first [K].
+    dT_min : float
+        Smallest hot-cold temperature difference [K].
+    T_wall_min : float
+        Lowest hot-side wall temperature [K] (where CO2 frost would form first).
+    UA : float
+        Conductance achieved [W/K].
+    """
+
+    Q: float
+    T_3: float
+    h_3: float
+    T_cs: float
+    h_cs: float
+    x_liq: float
+    T_dew: float
+    T_hot: np.ndarray
+    T_cold: np.ndarray
+    dT_min: float
+    T_wall_min: float
+    UA: float
+
+
+def _nu(Re: np.ndarray, Pr: np.ndarray, n: float) -> np.ndarray:
+    return np.maximum(0.023 * Re**0.8 * Pr**n, 3.66)
+
+
+def darcy_dp(m: float, rho: float, mu: float, D_h: float, A_flow: float, L: float) -> float:
+    """Friction pressure drop [Pa]: Darcy with 64/Re laminar, Blasius turbulent."""
+    Re = m * D_h / (A_flow * mu)
+    f = 64.0 / Re if Re < 2300.0 else 0.316 * Re**-0.25
+    v = m / (rho * A_flow)
+    return f * L / D_h * rho * v * v / 2.0
+
+
+def cold_side_dp(fl: Fluids, geo, m_c: float, p_so: float, T_so: float) -> float:
+    """O2-side pressure drop [Pa], at the mean of inlet and a 0 degC outlet (design-level)."""
+    A_c = math.pi / 4.0 * (geo.D_s**2 - geo.D_o**2)
+    Dh = geo.D_s - geo.D_o
+    T_m = 0.5 * (T_so + 273.15)
+    st = fl.gas("O2", T_m, p_so, BLOCK)
+    mu, _ = fl.transport("O2", T_m, p_so, BLOCK)
+    return darcy_dp(m_c, st.rho, mu, Dh, A_c, geo.L)
+
+
+def hot_side_dp(fl: Fluids, geo, m_h: float, p: float, T: float, g_ox: float) -> float:
+    """Compressed-gas-side pressure drop [Pa] at the inlet state."""
+    w = mx.dry(g_ox)
+    st = mx.gas(fl, T, p, w, BLOCK)
+    mu, _ = mx.transport(fl, T, p, w, BLOCK)
+    A = math.pi / 4.0 * geo.D_i**2
+    return darcy_dp(m_h, st.rho, mu, geo.D_i, A, geo.L)
+
+
+def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
+              m_c: float, p_so: float, T_so: float, h_c_in: float,
+              T_floor: float) -> OSHResult:
+    """Solve the OSH for its outlet temperatures.
+
+    Parameters
+    ----------
+    fl : Fluids
+        Property backend.
+    geo : parameters.OSH
+        Geometry and coefficients.
+    m_h : float
+        Compressed gas flow m_de [kg/s].
+    g_ox : float
+        Its O2 mass fraction g_deox [-].
+    T_1, p_1 : float
+        Hot inlet temperature [K] and pressure [Pa].
+    m_c : float
+        O2 flow m_ox [kg/s].
+    p_so, T_so, h_c_in : float
+        O2 inlet pressure [Pa], temperature [K], enthalpy [J/kg] (saturated vapour).
+    T_floor : float
+        Lowest hot outlet temperature allowed (CO2 triple point) [K].
+
+    Raises
+    ------
+    OperatingPointError
+        If the hot stream would have to leave below `T_floor` (CO2 would
+        freeze in the exchanger).
+    """
+    N = geo.n_sections
+    T_dew = mx.dew_point_CO2(fl, p_1, g_ox, BLOCK)
+    if T_dew >= T_1:
+        raise OperatingPointError(
+            f"compressed gas enters the OSH already saturated: dew point {T_dew - 273.15:.1f} degC "
+            f"above T_1 = {T_1 - 273.15:.1f} degC at p = {p_1 / 1e5:.2f} bar")
+    T_lo = max(T_floor, T_so + 0.5)
+    # hot grid: condensing zone below the dew point gets 2/3 of the nodes
+    n_c = max(2, (2 * N) // 3)
+    n_g = max(2, N - n_c)
+    if T_dew > T_lo:
+        Th = np.concatenate([np.linspace(T_lo, T_dew, n_c + 1)[:-1], np.linspace(T_dew, T_1, n_g + 1)])
+    else:
+        Th = np.linspace(T_lo, T_1, N + 1)
+    states = [mx.condensing_stream(fl, T, p_1, g_ox, T_dew, BLOCK) for T in Th]
+    H = np.array([s.h for s in states])
+    cp_g = np.array([s.cp_gas for s in states])
+    m_gas = np.array([s.m_gas for s in states])
+    g_gas = np.array([s.g_ox_gas for s in states])
+    # hot-side gas coefficient along the grid
+    A_i = math.pi / 4.0 * geo.D_i**2
+    mu_h = np.empty_like(Th)
+    k_h = np.empty_like(Th)
+    for j, T in enumerate(Th):
+        mu_h[j], k_h[j] = mx.transport(fl, T, p_1, mx.dry(g_gas[j]), BLOCK)
+    Re_h = m_h * m_gas * geo.D_i / (A_i * mu_h)
+    h_gas = _nu(Re_h, cp_g * mu_h / k_h, 0.3) * k_h / geo.D_i
+    dHdT = np.gradient(H, Th)
+    Z = np.clip(m_gas * cp_g / dHdT, 0.0, 1.0)
+    cond = Th < T_dew
+    h_hot = np.where(cond, 1.0 / (1.0 / geo.h_film + Z / h_gas), h_gas)
+    # cold grid: O2 vapour at p_so from T_so to T_1
+    Tc_grid = np.linspace(T_so, T_1, N + 1)
+    Tc_grid[0] = T_so * (1 + 1e-9) + 1e-6
+    hc = np.empty_like(Tc_grid)
+    mu_c = np.empty_like(Tc_grid)
+    k_c = np.empty_like(Tc_grid)
+    cp_c = np.empty_like(Tc_grid)
+    for j, T in enumerate(Tc_grid):
+        st = fl.gas("O2", T, p_so, BLOCK)
+        hc[j], cp_c[j] = st.h, st.cp
+        mu_c[j], k_c[j] = fl.transport("O2", T, p_so, BLOCK)
+    hc[0] = h_c_in
+    A_c = math.pi / 4.0 * (geo.D_s**2 - geo.D_o**2)
+    Dh_c = geo.D_s - geo.D_o
+    Re_c = m_c * Dh_c / (A_c * mu_c)
+    h_cold = _nu(Re_c, cp_c * mu_c / k_c, 0.4) * k_c / Dh_c
+    R_wall = geo.D_i * math.log(geo.D_o / geo.D_i) / (2.0 * geo.k_wall)
+    area = math.pi * geo.D_i * geo.L
+
+    def profile(T_out: float):
+        """Hot/cold temperature profile and required area for a hot outlet T_out."""
+        H_out = float(np.interp(T_out, Th, H))
+        sel = Th > T_out
+        Th_s = np.concatenate([[T_out], Th[sel]])
+        H_s = np.concatenate([[H_out], H[sel]])
+        hh_s = np.concatenate([[np.interp(T_out, Th, h_hot)], h_hot[sel]])
+        q = m_h * (H_s - H_out)  # heat released between outlet and each node [W]
+        h_cold_node = h_c_in + q / m_c
+        if h_cold_node[-1] > hc[-1]:
+            return Th_s, None, math.inf, q
+        Tc_s = np.interp(h_cold_node, hc, Tc_grid)
+        dT = Th_s - Tc_s
+        if np.any(dT <= 0.0):
+            return Th_s, Tc_s, math.inf, q
+        hcold_s = np.interp(Tc_s, Tc_grid, h_cold)
+        U = 1.0 / (1.0 / hh_s + R_wall + geo.D_i / (geo.D_o * hcold_s))
+        integrand = 1.0 / (U * dT)
+        A_req = float(np.sum(0.5 * (integrand[1:] + integrand[:-1]) * np.diff(q)))
+        return Th_s, Tc_s, A_req, q
+
+    def resid(T_out: float) -> float:
+        A_req = profile(T_out)[2]
+        return (min(A_req, 1e3 * area) - area) / area
+
+    T_hi = T_1 - 1e-6 * T_1
+    if resid(T_lo) <= 0.0:
+        raise OperatingPointError(
+            f"the OSH would cool the compressed gas below {T_lo - 273.15:.1f} degC "
+            f"(CO2 triple point {T_floor - 273.15:.1f} degC): CO2 would freeze in the exchanger")
+    T_cs = brentq(resid, T_lo, T_hi, xtol=1e-10, rtol=1e-12)
+    Th_s, Tc_s, A_req, q = profile(T_cs)
+    # exact outlet states
+    out = mx.condensing_stream(fl, T_cs, p_1, g_ox, T_dew, BLOCK)
+    H_in = mx.condensing_stream(fl, T_1, p_1, g_ox, T_dew, BLOCK).h
+    Q = m_h * (H_in - out.h)
+    h_3 = h_c_in + Q / m_c
+    T_3 = fl.h_gas_from_h("O2", h_3, p_so, BLOCK)
+    Tc_s = Tc_s.copy()
+    Tc_s[-1] = T_3
+    dT = Th_s - Tc_s
+    hh_s = np.interp(Th_s, Th, h_hot)
+    hcold_s = np.interp(Tc_s, Tc_grid, h_cold)
+    U = 1.0 / (1.0 / hh_s + R_wall + geo.D_i / (geo.D_o * hcold_s))
+    T_wall = Th_s - U * dT / hh_s
+    return OSHResult(Q, T_3, h_3, T_cs, out.h, out.x_liq, T_dew, Th_s, Tc_s, float(dT.min()),
+                     float(T_wall.min()), Q / _lmtd_like(dT, q))
+
+
+def _lmtd_like(dT: np.ndarray, q: np.ndarray) -> float:
+    """Duty-weighted mean temperature difference of the sections [K]."""
+    inv = np.sum(0.5 * (1.0 / dT[1:] + 1.0 / dT[:-1]) * np.diff(q))
+    return float(q[-1] / inv) if inv > 0 else float("nan")

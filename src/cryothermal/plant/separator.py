@@ -1,0 +1,78 @@
+"""Block 3 - exhaust gas cooler, water condenser and separator (WC and WS).
+
+The exhaust is spray-cooled by fresh water (itself cooled by sea water) to
+``T_ws = T_e + dT_ws``; the gas leaving is saturated with water vapour, which
+the de-hydrating filter removes, so the gas sent on (``m_e1``) is the dry
+O2/CO2 mixture of O2 mass fraction ``g_deox`` and all combustion water is
+drained (``m_H2O``).  Composition and temperature follow the inlet (the
+paper's simplification, its footnote 2); the only state is the pressure:
+
+* mass (3.1): ``dM_gsc/dt = m_e - m_e1 - m_H2O``, with the dry-gas inventory
+  ``M_gsc = rho(T_ws, p_c - p_w, g_deox) V_ws`` (Dalton, water vapour at its
+  saturation pressure p_w).
+* energy (quasi-static): ``Q_wc = m_e h_ex - m_e1 h_e1 - m_H2O h_w,liq``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..properties import Fluids
+from ..properties import mixtures as mx
+
+BLOCK = "water separator"
+
+
+@dataclass(frozen=True)
+class SeparatorResult:
+    """Separator outlet.
+
+    Attributes
+    ----------
+    T_ws : float
+        Gas temperature leaving the separator [K].
+    g_deox : float
+        O2 mass fraction of the dry gas [-].
+    m_e1 : float
+        Dry gas leaving [kg/s] (m_e - m_H2O at steady state).
+    m_H2O : float
+        Water drained [kg/s].
+    m_H2O_dh : float
+        Part of it removed as vapour by the de-hydrating filter [kg/s].
+    h_e1 : float
+        Enthalpy of the dry gas [J/kg].
+    Q_wc : float
+        Heat removed by the spray cooler [W].
+    p_w : float
+        Water vapour partial pressure [Pa].
+    """
+
+    T_ws: float
+    g_deox: float
+    m_e1: float
+    m_H2O: float
+    m_H2O_dh: float
+    h_e1: float
+    Q_wc: float
+    p_w: float
+
+
+def separate(fl: Fluids, m_e: float, w_e: dict, h_ex: float, p_c: float, T_ws: float) -> SeparatorResult:
+    """Cool the exhaust to `T_ws`, condense and drain all its water (quasi-static)."""
+    m_H2O = w_e["H2O"] * m_e
+    m_dry = m_e - m_H2O
+    g_deox = w_e["O2"] * m_e / m_dry
+    p_w = fl.p_sat("H2O", T_ws, BLOCK)
+    y_w = p_w / p_c
+    # vapour carried by the saturated gas: n_w / n_dry = y_w / (1 - y_w)
+    M_dry = mx.molar_mass(fl, mx.dry(g_deox))
+    m_dh = m_dry * y_w / (1.0 - y_w) * fl.M["H2O"] / M_dry
+    h_e1 = mx.gas(fl, T_ws, p_c - p_w, mx.dry(g_deox), BLOCK).h
+    h_w = fl.liquid("H2O", T_ws, p_c, BLOCK).h
+    Q_wc = m_e * h_ex - m_dry * h_e1 - m_H2O * h_w
+    return SeparatorResult(T_ws, g_deox, m_dry, m_H2O, m_dh, h_e1, Q_wc, p_w)
+
+
+def inventory(fl: Fluids, p_c: float, T_ws: float, g_deox: float, p_w: float, V_ws: float) -> float:
+    """Dry-gas mass in the separator [kg]."""
+    return mx.gas(fl, T_ws, p_c - p_w, mx.dry(g_deox), BLOCK).rho * V_ws

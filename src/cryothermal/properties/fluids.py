@@ -1,0 +1,219 @@
+"""Pure-fluid properties: the one interface between the plant and an equation of state.
+
+Every plant block asks for fluid properties only through a :class:`Fluids`
+object, so a faster backend (a tabulated one, say) can replace the default
+without touching the plant code.  The default wraps CoolProp's Helmholtz
+equations of state: Span & Wagner (1996) for CO2, Schmidt & Wagner (1985) for
+O2 and IAPWS-95 for H2O.
+
+Enthalpy reference
+------------------
+Each species' enthalpy is shifted so that it is zero for the **ideal gas at
+298.15 K**.  With that common reference the lower heating value of the fuel
+(water as vapour, 25 degC) closes the engine energy balance, and every energy
+balance written with these enthalpies is independent of CoolProp's own
+per-fluid reference states.  Entropies are CoolProp's (only differences at
+fixed composition are used).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import CoolProp.CoolProp as CP
+
+from ..errors import PropertyDomainError
+
+#: Species the plant handles.
+SPECIES = ("O2", "CO2", "H2O")
+#: Universal gas constant [J/(kmol K)]: CODATA 2018.
+R_UNIVERSAL = 8314.462618
+#: Temperature of the enthalpy reference (ideal gas) [K].
+T_REF = 298.15
+#: Pressure low enough to stand for the ideal-gas limit [Pa].
+P_IDEAL = 1.0
+
+
+@dataclass(frozen=True)
+class GasState:
+    """Single-phase properties at (T, p) from one equation-of-state update.
+
+    Attributes
+    ----------
+    h : float
+        Specific enthalpy (ideal gas at 298.15 K = 0) [J/kg].
+    s : float
+        Specific entropy [J/(kg K)].
+    rho : float
+        Density [kg/m3].
+    cp : float
+        Isobaric specific heat [J/(kg K)].
+    """
+
+    h: float
+    s: float
+    rho: float
+    cp: float
+
+
+@dataclass(frozen=True)
+class SatState:
+    """Saturated liquid or vapour at a given temperature.
+
+    Attributes
+    ----------
+    T : float
+        Temperature [K].
+    p : float
+        Saturation pressure [Pa].
+    h : float
+        Specific enthalpy (ideal gas at 298.15 K = 0) [J/kg].
+    rho : float
+        Density [kg/m3].
+    cp : float
+        Isobaric specific heat [J/(kg K)].
+    """
+
+    T: float
+    p: float
+    h: float
+    rho: float
+    cp: float
+
+
+class Fluids(Protocol):
+    """What the plant needs from an equation of state (all SI)."""
+
+    M: dict[str, float]
+
+    def gas(self, fluid: str, T: float, p: float, where: str = "") -> GasState: ...
+
+    def transport(self, fluid: str, T: float, p: float, where: str = "") -> tuple[float, float]: ...
+
+    def liquid(self, fluid: str, T: float, p: float, where: str = "") -> GasState: ...
+
+    def saturation_T(self, fluid: str, T: float, phase: str, where: str = "") -> SatState: ...
+
+    def saturation_p(self, fluid: str, p: float, phase: str, where: str = "") -> SatState: ...
+
+    def p_sat(self, fluid: str, T: float, where: str = "") -> float: ...
+
+    def T_sat(self, fluid: str, p: float, where: str = "") -> float: ...
+
+    def h_gas_from_h(self, fluid: str, h: float, p: float, where: str = "") -> float: ...
+
+
+class CoolPropFluids:
+    """:class:`Fluids` on CoolProp's AbstractState.
+
+    Parameters
+    ----------
+    backend : str
+        CoolProp backend, ``"HEOS"`` (default, full equations of state) or a
+        tabulated one such as ``"BICUBIC&HEOS"`` (about 25 times faster, tables
+        built once and cached by CoolProp).
+    """
+
+    def __init__(self, backend: str = "HEOS"):
+        self.backend = backend
+        self._as = {sp: CP.AbstractState(backend, sp) for sp in SPECIES}
+        # the reference is always taken from the full equation of state, so
+        # that switching backend does not move the reference
+        ref = {sp: CP.AbstractState("HEOS", sp) for sp in SPECIES}
+        self._h0 = {}
+        for sp, st in ref.items():
+            st.update(CP.PT_INPUTS, P_IDEAL, T_REF)
+            self._h0[sp] = st.hmass()
+        self.M = {sp: st.molar_mass() for sp, st in ref.items()}
+        self.T_triple = {sp: st.Ttriple() for sp, st in ref.items()}
+        self.T_crit = {sp: st.T_critical() for sp, st in ref.items()}
+        self.p_crit = {sp: st.p_critical() for sp, st in ref.items()}
+
+    # -- helpers ---------------------------------------------------------------
+    def _update(self, fluid: str, inputs: int, a: float, b: float, where: str, state: str,
+                phase: int | None = None):
+        st = self._as[fluid]
+        try:
+            if phase is None:
+                st.unspecify_phase()
+            else:
+                st.specify_phase(phase)
+            st.update(inputs, a, b)
+        except ValueError as exc:
+            st.unspecify_phase()
+            raise PropertyDomainError(fluid, state, where or "property layer", str(exc)) from None
+        return st
+
+    # -- single phase ------------------------------------------------------------
+    def gas(self, fluid: str, T: float, p: float, where: str = "") -> GasState:
+        """Gas (or supercritical) state at temperature `T` [K] and pressure `p` [Pa]."""
+        st = self._update(fluid, CP.PT_INPUTS, p, T, where, f"T={T:.6g} K, p={p:.6g} Pa",
+                          CP.iphase_gas)
+        return GasState(st.hmass() - self._h0[fluid], st.smass(), st.rhomass(), st.cpmass())
+
+    def liquid(self, fluid: str, T: float, p: float, where: str = "") -> GasState:
+        """Compressed-liquid state at `T` [K] and `p` [Pa]."""
+        st = self._update(fluid, CP.PT_INPUTS, p, T, where, f"T={T:.6g} K, p={p:.6g} Pa (liquid)",
+                          CP.iphase_liquid)
+        return GasState(st.hmass() - self._h0[fluid], st.smass(), st.rhomass(), st.cpmass())
+
+    def transport(self, fluid: str, T: float, p: float, where: str = "") -> tuple[float, float]:
+        """Dynamic viscosity [Pa s] and thermal conductivity [W/(m K)] of the gas at (T, p).
+
+        Transport properties always come from the full equation of state
+        (tabulated backends do not carry them).
+        """
+        st = self._tr(fluid)
+        try:
+            st.specify_phase(CP.iphase_gas)
+            st.update(CP.PT_INPUTS, p, T)
+            return st.viscosity(), st.conductivity()
+        except ValueError as exc:
+            raise PropertyDomainError(fluid, f"T={T:.6g} K, p={p:.6g} Pa", where or "transport",
+                                      str(exc)) from None
+
+    def _tr(self, fluid: str):
+        if not hasattr(self, "_tr_as"):
+            self._tr_as = {sp: CP.AbstractState("HEOS", sp) for sp in SPECIES}
+        return self._tr_as[fluid]
+
+    # -- saturation --------------------------------------------------------------
+    def _sat(self, st, fluid: str) -> SatState:
+        return SatState(st.T(), st.p(), st.hmass() - self._h0[fluid], st.rhomass(), st.cpmass())
+
+    def saturation_T(self, fluid: str, T: float, phase: str, where: str = "") -> SatState:
+        """Saturated ``phase`` (``"liquid"`` or ``"vapour"``) at temperature `T` [K]."""
+        q = 0.0 if phase == "liquid" else 1.0
+        st = self._update(fluid, CP.QT_INPUTS, q, T, where, f"saturated {phase} at T={T:.6g} K")
+        return self._sat(st, fluid)
+
+    def saturation_p(self, fluid: str, p: float, phase: str, where: str = "") -> SatState:
+        """Saturated ``phase`` (``"liquid"`` or ``"vapour"``) at pressure `p` [Pa]."""
+        q = 0.0 if phase == "liquid" else 1.0
+        st = self._update(fluid, CP.PQ_INPUTS, p, q, where, f"saturated {phase} at p={p:.6g} Pa")
+        return self._sat(st, fluid)
+
+    def p_sat(self, fluid: str, T: float, where: str = "") -> float:
+        """Saturation pressure [Pa] at `T` [K]."""
+        return self._update(fluid, CP.QT_INPUTS, 1.0, T, where, f"saturation at T={T:.6g} K").p()
+
+    def T_sat(self, fluid: str, p: float, where: str = "") -> float:
+        """Saturation temperature [K] at `p` [Pa]."""
+        return self._update(fluid, CP.PQ_INPUTS, p, 1.0, where, f"saturation at p={p:.6g} Pa").T()
+
+    def h_gas_from_h(self, fluid: str, h: float, p: float, where: str = "") -> float:
+        """Temperature [K] of the gas with enthalpy `h` [J/kg] at pressure `p` [Pa]."""
+        st = self._update(fluid, CP.HmassP_INPUTS, h + self._h0[fluid], p, where,
+                          f"h={h:.6g} J/kg, p={p:.6g} Pa")
+        return st.T()
+
+
+_DEFAULT: dict[str, CoolPropFluids] = {}
+
+
+def default_fluids(backend: str = "HEOS") -> CoolPropFluids:
+    """The shared :class:`CoolPropFluids` of a backend (created once per process)."""
+    if backend not in _DEFAULT:
+        _DEFAULT[backend] = CoolPropFluids(backend)
+    return _DEFAULT[backend]

@@ -1,0 +1,218 @@
+"""Gas mixtures of O2, CO2 and H2O, and the CO2-condensing stream.
+
+Mixing rule
+-----------
+Dalton's rule applied to real gases: each species is evaluated with its own
+equation of state at the mixture temperature and at its partial pressure
+``p_i = y_i p``; extensive properties (enthalpy, entropy, density) add by mass.
+This keeps the strong real-gas behaviour of CO2 near its saturation line (the
+part that matters for condensation and for the compressor), keeps the
+entropy of mixing (partial pressures), and neglects only the O2-CO2 excess
+properties.  The O2 partial pressure in the plant never exceeds about 1.5 MPa
+at 220-300 K, where O2 is nearly ideal; the excess enthalpy of the binary is
+then below 1 % of the enthalpy changes in the exchangers (see the test that
+compares with the GERG-2008 mixture model of CoolProp).  A full mixture
+equation of state would also have to be flashed at every call, which is two
+orders of magnitude slower and fragile near the CO2 dew line.
+
+Compositions are mass-fraction dictionaries ``{"O2": w, "CO2": 1 - w}`` or the
+shorthand ``g_ox`` (O2 mass fraction of a dry O2/CO2 gas), as in the paper.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .fluids import R_UNIVERSAL, Fluids, GasState
+
+
+def dry(g_ox: float) -> dict[str, float]:
+    """Mass fractions of a dry O2/CO2 gas whose O2 mass fraction is `g_ox` [-]."""
+    return {"O2": g_ox, "CO2": 1.0 - g_ox}
+
+
+def mole_fractions(fl: Fluids, w: dict[str, float]) -> dict[str, float]:
+    """Mole fractions from mass fractions `w`."""
+    n = {sp: wi / fl.M[sp] for sp, wi in w.items() if wi > 0.0}
+    tot = sum(n.values())
+    return {sp: ni / tot for sp, ni in n.items()}
+
+
+def molar_mass(fl: Fluids, w: dict[str, float]) -> float:
+    """Mixture molar mass [kg/mol] from mass fractions `w`."""
+    return 1.0 / sum(wi / fl.M[sp] for sp, wi in w.items() if wi > 0.0)
+
+
+def gas_constant(fl: Fluids, w: dict[str, float]) -> float:
+    """Specific gas constant R = R_u / M [J/(kg K)]."""
+    return R_UNIVERSAL / 1000.0 / molar_mass(fl, w)
+
+
+def mass_to_mole_ox(fl: Fluids, g_ox: float) -> float:
+    """O2 mole fraction of a dry O2/CO2 gas of O2 mass fraction `g_ox`."""
+    return mole_fractions(fl, dry(g_ox)).get("O2", 0.0)
+
+
+def mole_to_mass_ox(fl: Fluids, y_ox: float) -> float:
+    """O2 mass fraction of a dry O2/CO2 gas of O2 mole fraction `y_ox`."""
+    a = y_ox * fl.M["O2"]
+    return a / (a + (1.0 - y_ox) * fl.M["CO2"])
+
+
+def gas(fl: Fluids, T: float, p: float, w: dict[str, float], where: str = "") -> GasState:
+    """Properties of the gas mixture at `T` [K], `p` [Pa], mass fractions `w` (Dalton).
+
+    Returns
+    -------
+    GasState
+        Mixture enthalpy and entropy per kg of mixture, density (sum of the
+        partial densities) and cp.
+    """
+    y = mole_fractions(fl, w)
+    h = s = rho = cp = 0.0
+    for sp, yi in y.items():
+        st = fl.gas(sp, T, yi * p, where)
+        wi = w[sp]
+        h += wi * st.h
+        s += wi * st.s
+        cp += wi * st.cp
+        rho += st.rho
+    return GasState(h, s, rho, cp)
+
+
+def T_from_h(fl: Fluids, h: float, p: float, w: dict[str, float], T_guess: float,
+             where: str = "", tol: float = 1e-9) -> float:
+    """Temperature [K] of the mixture with enthalpy `h` [J/kg] at `p` [Pa] (Newton on cp)."""
+    T = T_guess
+    for _ in range(50):
+        st = gas(fl, T, p, w, where)
+        dT = (h - st.h) / st.cp
+        T += dT
+        if abs(dT) < tol * T:
+            return T
+    raise ArithmeticError(f"{where}: temperature from enthalpy did not converge")
+
+
+def T_isentropic(fl: Fluids, s: float, p: float, w: dict[str, float], T_guess: float,
+                 where: str = "", tol: float = 1e-10) -> tuple[float, GasState]:
+    """Temperature [K] and state of the mixture with entropy `s` at pressure `p` (Newton)."""
+    T = T_guess
+    for _ in range(50):
+        st = gas(fl, T, p, w, where)
+        dT = (s - st.s) * T / st.cp
+        T += dT
+        if abs(dT) < tol * T:
+            return T, gas(fl, T, p, w, where)
+    raise ArithmeticError(f"{where}: isentropic temperature did not converge")
+
+
+def gamma_ideal(fl: Fluids, T: float, p: float, w: dict[str, float], where: str = "") -> float:
+    """Ratio of specific heats cp / (cp - R) of the mixture, used by the valve equations."""
+    cp = gas(fl, T, p, w, where).cp
+    R = gas_constant(fl, w)
+    return cp / (cp - R)
+
+
+# -- transport: Wilke (1950) viscosity, Mason & Saxena (1958) conductivity -----------
+def transport(fl: Fluids, T: float, p: float, w: dict[str, float], where: str = "") -> tuple[float, float]:
+    """Viscosity [Pa s] and conductivity [W/(m K)] of the gas mixture.
+
+    Pure-species values at their partial pressures, combined by Wilke's rule
+    (viscosity) and by the Mason-Saxena form of the Wassiljewa equation
+    (conductivity), Poling, Prausnitz & O'Connell, *The Properties of Gases
+    and Liquids*, 5th ed., eqs. 9-5.13 and 10-6.1.
+    """
+    y = mole_fractions(fl, w)
+    sp = list(y)
+    mu = {}
+    k = {}
+    for s in sp:
+        mu[s], k[s] = fl.transport(s, T, y[s] * p, where)
+    if len(sp) == 1:
+        return mu[sp[0]], k[sp[0]]
+    mu_mix = k_mix = 0.0
+    for i in sp:
+        den = 0.0
+        for j in sp:
+            phi = (1.0 + math.sqrt(mu[i] / mu[j]) * (fl.M[j] / fl.M[i]) ** 0.25) ** 2 / math.sqrt(
+                8.0 * (1.0 + fl.M[i] / fl.M[j]))
+            den += y[j] * phi
+        mu_mix += y[i] * mu[i] / den
+        k_mix += y[i] * k[i] / den
+    return mu_mix, k_mix
+
+
+# -- the CO2-condensing O2/CO2 stream ----------------------------------------------
+@dataclass(frozen=True)
+class CondensingState:
+    """An O2/CO2 stream at (T, p) in which CO2 may be partly condensed.
+
+    All quantities per kg of stream.  O2 is treated as not dissolving in the
+    liquid CO2 (the paper's assumption; the solubility of O2 in liquid CO2 at
+    -45 degC is a few mass-% at most at these partial pressures, and the
+    dissolved O2 would be returned when the liquid is stored cold).
+
+    Attributes
+    ----------
+    T : float
+        Temperature [K].
+    h : float
+        Enthalpy of gas plus liquid [J/kg of stream].
+    x_liq : float
+        Mass of liquid CO2 per kg of stream [-].
+    g_ox_gas : float
+        O2 mass fraction of the gas phase [-].
+    p_CO2 : float
+        CO2 partial pressure in the gas [Pa].
+    cp_gas : float
+        cp of the gas phase [J/(kg gas K)].
+    m_gas : float
+        Mass of gas per kg of stream [-].
+    """
+
+    T: float
+    h: float
+    x_liq: float
+    g_ox_gas: float
+    p_CO2: float
+    cp_gas: float
+    m_gas: float
+
+
+def dew_point_CO2(fl: Fluids, p: float, g_ox: float, where: str = "") -> float:
+    """Temperature [K] at which CO2 starts condensing from a dry O2/CO2 gas.
+
+    The CO2 partial pressure ``y_CO2 p`` equals the CO2 saturation pressure.
+    """
+    p_CO2 = (1.0 - mass_to_mole_ox(fl, g_ox)) * p
+    return fl.T_sat("CO2", p_CO2, where)
+
+
+def condensing_stream(fl: Fluids, T: float, p: float, g_ox: float, T_dew: float,
+                      where: str = "") -> CondensingState:
+    """State of a dry O2/CO2 stream of overall O2 mass fraction `g_ox` at `T`, `p`.
+
+    Above the dew point `T_dew` the stream is all gas.  Below, the gas is in
+    equilibrium with liquid CO2: its CO2 partial pressure is the saturation
+    pressure at `T`, O2 takes the rest of `p`.
+    """
+    if T >= T_dew:
+        st = gas(fl, T, p, dry(g_ox), where)
+        p_CO2 = (1.0 - mass_to_mole_ox(fl, g_ox)) * p
+        return CondensingState(T, st.h, 0.0, g_ox, p_CO2, st.cp, 1.0)
+    sat_v = fl.saturation_T("CO2", T, "vapour", where)
+    sat_l = fl.saturation_T("CO2", T, "liquid", where)
+    p_O2 = p - sat_v.p
+    if p_O2 <= 0.0:
+        raise ArithmeticError(f"{where}: CO2 saturation pressure above the total pressure")
+    # kg CO2 vapour per kg O2 in the gas, from the partial pressures
+    r = sat_v.p / p_O2 * fl.M["CO2"] / fl.M["O2"]
+    m_O2 = g_ox
+    m_v = min(r * m_O2, 1.0 - g_ox)
+    x_liq = 1.0 - g_ox - m_v
+    o2 = fl.gas("O2", T, p_O2, where)
+    h = m_O2 * o2.h + m_v * sat_v.h + x_liq * sat_l.h
+    m_gas = m_O2 + m_v
+    cp_gas = (m_O2 * o2.cp + m_v * sat_v.cp) / m_gas
+    return CondensingState(T, h, x_liq, m_O2 / m_gas, sat_v.p, cp_gas, m_gas)

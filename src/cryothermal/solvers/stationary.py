@@ -1,0 +1,283 @@
+"""Stationary solver: the zero of the 12-state model at given n, C_r and f.
+
+At steady state the integral controllers hold their set points exactly
+(n = n_set, g_sox = g_sox,set), the on/off LOX valve holds p_so at the centre
+of its band with a duty cycle d, and the species balances of the whole plant
+fix the flows (all O2 fed is burnt, all CO2 formed is liquefied):
+
+* ``m_ox = a_O2 m_fuel``, ``m_lcd = Bf m_ox``,
+* ``m_de = f Bf m_ox / (1 - g_deox)`` (eqs. 1-2), ``g_iox`` from eq. 3,
+  ``m_i = m_de g_deox / g_iox``, ``m_r = m_e1 - m_de``.
+
+What is left is solved by Newton iteration (MINPACK hybrid method) on four
+unknowns with their four balances:
+
+=========  =====================================================
+unknown    equation
+=========  =====================================================
+``p_b``    recirculation pipe momentum, ``p_c - p_b = dp(m_r)``
+``T_b``    OMM energy (2.2)
+``p_c``    compressor P loop with the motor at torque balance (7.1, 8)
+``T_sc``   cold-system energy (9.1) with the OSH and the evaporator
+=========  =====================================================
+
+The first guess is derived from the physics (a dry-air-like intake at the
+set-point pressure, the vessel at the CO2 temperature that balances the cold
+available from the O2 against the condensation load).  The solution is then
+put back into the full dynamic right-hand side
+(:meth:`cryothermal.model.CryothermalModel.evaluate`) with the controller
+states and biases that make it stationary (valve openings from the valve
+equations, the vent set point from eq. 3); every scaled balance must vanish
+there, otherwise :class:`~cryothermal.errors.ConvergenceError` names the
+equations that do not.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import root
+
+from ..errors import ConvergenceError, CryothermalError, InputError, OperatingPointError
+from ..model import STATES, CryothermalModel, Inputs
+from ..plant import (
+    bypass,
+    co2_vessel,
+    compressor,
+    engine,
+    evaporator,
+    heat_leaks,
+    lox_vessel,
+    motor,
+    osh,
+    post_cooler,
+    separator,
+    valves,
+)
+from ..properties import mixtures as mx
+
+RPM = 2.0 * math.pi / 60.0
+UNKNOWNS = ("p_b", "T_b", "p_c", "T_sc")
+REDUCED_EQUATIONS = ("recirculation pipe (p_b)", "OMM energy (2.2)", "compressor P loop (p_c)",
+                     "cold-system energy (9.1)")
+#: tolerance on every scaled balance of the full model at the solution
+TOLERANCE = 1e-8
+
+
+@dataclass
+class StationaryResult:
+    """A stationary operating point.
+
+    Attributes
+    ----------
+    values : dict[str, float]
+        Every symbol (SI units, speeds in rpm).
+    x : ndarray
+        The 12 states.
+    inputs : Inputs
+        Inputs (with the controller biases) that make `x` stationary.
+    balances : dict[str, float]
+        Scaled residual of each balance of the full model at `x`.
+    profiles : dict
+        OSH temperature profiles (hot and cold, cold end first) [K].
+    """
+
+    values: dict
+    x: np.ndarray
+    inputs: Inputs
+    balances: dict
+    profiles: dict = field(default_factory=dict)
+
+    def __getitem__(self, key: str) -> float:
+        return self.values[key]
+
+
+def _residuals(model: CryothermalModel, u, n: float, C_r: float, f: float, out: dict | None = None):
+    """Reduced residuals at u = (p_b, T_b, p_c, T_sc) scaled; fills `out` with the point."""
+    P, fl, fu = model.p, model.fl, model.fuel
+    p_b, T_b, p_c, T_sc = (float(v) for v in u)
+    em, sp = P.engine_map, P.setpoints
+    T_e = P.environment.T_e
+    g_sox = sp.g_sox
+    g_r = C_r / engine.C_max(em, n)
+    C_m = engine.torque(em, n, g_r)
+    P_engine = C_m * n * RPM
+    m_fuel = engine.fuel_flow(em, n, C_m)
+    st_b = mx.gas(fl, T_b, p_b, mx.dry(g_sox), "OMM")
+    m_s = engine.intake_flow(em, n, st_b.rho)
+    ex = engine.exhaust(fl, em, fu, m_s, g_sox, st_b.h, m_fuel, P_engine,
+                        p_c + P.separator.dp_ex, P.engine.lambda_min)
+    T_ws = T_e + P.separator.dT_ws
+    ws = separator.separate(fl, ex.m_e, ex.w, ex.h_ex, p_c, T_ws)
+    g_deox = ws.g_deox
+    m_ox = fu.a_O2 * m_fuel
+    m_de = f * fu.Bf * m_ox / (1.0 - g_deox)
+    g_iox = f * g_deox / (f - 1.0 + g_deox)
+    m_i = m_de * g_deox / g_iox
+    m_r = ws.m_e1 - m_de
+    if m_r <= 0.0:
+        raise OperatingPointError(
+            f"the compressor would take m_de = {m_de * 1e3:.3f} g/s, more than the "
+            f"{ws.m_e1 * 1e3:.3f} g/s the separator delivers (f = {f:g}); lower f")
+    m_lcd = m_de - m_i
+    p_sc = co2_vessel.total_pressure(fl, T_sc, g_iox)
+    gas = co2_vessel.vapour_space(fl, T_sc, p_sc)
+    T_1 = post_cooler.outlet_temperature(T_e, P.post_cooler.dT_pc)
+    dp_hot = osh.hot_side_dp(fl, P.osh, m_de, p_sc, T_1, g_deox)
+    p_1 = p_sc + dp_hot
+    p_out = p_1 + P.post_cooler.dp
+    comp = compressor.compress(fl, P.compressor, m_de, p_c, T_ws, p_out, g_deox, T_e)
+    V_c, P_comp = motor.voltage_for(P.motor.k_t, P.motor.R_a, P.motor.I_0, comp.C_rc, comp.n_c * RPM)
+    c = P.controllers
+    so = lox_vessel.saturation(fl, sp.p_so)
+    sh = osh.solve_osh(fl, P.osh, m_de, g_deox, T_1, p_1, m_ox, sp.p_so, so.T_so, so.h_v,
+                       model.T_triple_CO2)
+    Q_ox_s = heat_leaks.heat_leak(P.lox_vessel.UA_leak, P.environment.T_amb, so.T_so)
+    Q_cd_s = heat_leaks.heat_leak(P.co2_vessel.UA_leak, P.environment.T_amb, T_sc)
+    Q_ev = m_ox * so.h_fg - Q_ox_s
+    Q_ev_open = evaporator.duty(P.evaporator.UA, T_sc, so.T_so)
+    E_cd = m_de * sh.h_cs - m_i * gas.h_4 - m_lcd * gas.h_l - Q_ev + Q_cd_s
+    rho_r = mx.gas(fl, T_ws, p_c, mx.dry(g_deox), "recirculation").rho
+    dp_pipe = bypass.pipe_dp(m_r, rho_r, P.recirculation.D, P.recirculation.K)
+    dU = m_ox * sh.h_3 + m_i * gas.h_4 + m_r * ws.h_e1 - m_s * st_b.h
+    r = np.array([
+        (p_c - p_b - dp_pipe) / sp.p_c,
+        dU / (m_s * 3.0e5),
+        (V_c - (c.V0_c + c.Kp_c * (p_c - sp.p_c))) / P.motor.V_max,
+        E_cd / (m_lcd * 3.0e5),
+    ])
+    if out is not None:
+        out.update(dict(g_r=g_r, m_fuel=m_fuel, m_ox=m_ox, m_de=m_de, m_i=m_i, m_r=m_r,
+                        p_sc=p_sc, gas=gas, comp=comp, V_c=V_c, P_comp=P_comp, so=so, sh=sh,
+                        Q_ev=Q_ev, Q_ev_open=Q_ev_open, g_deox=g_deox, g_iox=g_iox, p_1=p_1,
+                        dp_hot=dp_hot, T_ws=T_ws))
+    return r
+
+
+def first_guess(model: CryothermalModel, n: float, C_r: float, f: float) -> np.ndarray:
+    """Physically derived first guess of (p_b, T_b, p_c, T_sc).
+
+    ``p_c`` at its set point; ``p_b`` below it by the pipe loss of the
+    recirculated flow (about 80 % of the intake); ``T_b`` a few kelvin below
+    the separator outlet (the vent gas and O2 arrive colder); ``T_sc`` where
+    the cold-system energy balance changes sign on a coarse scan of CO2
+    temperatures between the triple point and -20 degC, with the other
+    three at their guesses.
+    """
+    P, fl = model.p, model.fl
+    sp = P.setpoints
+    T_ws = P.environment.T_e + P.separator.dT_ws
+    rho = sp.p_c / (mx.gas_constant(fl, mx.dry(sp.g_sox)) * T_ws)
+    m_s = engine.intake_flow(P.engine_map, n, rho)
+    p_b = sp.p_c - bypass.pipe_dp(0.8 * m_s, rho, P.recirculation.D, P.recirculation.K)
+    T_b = T_ws - 4.0
+    T_scan = np.linspace(model.T_triple_CO2 + 3.0, 253.15, 6)
+    r = []
+    for T in T_scan:
+        try:
+            r.append(_residuals(model, (p_b, T_b, sp.p_c, T), n, C_r, f)[3])
+        except (CryothermalError, ArithmeticError, ValueError):
+            r.append(math.nan)
+    r = np.array(r)
+    T_sc = 228.15
+    for k in range(len(T_scan) - 1):
+        if np.isfinite(r[k]) and np.isfinite(r[k + 1]) and r[k] * r[k + 1] <= 0.0:
+            T_sc = T_scan[k] - r[k] * (T_scan[k + 1] - T_scan[k]) / (r[k + 1] - r[k])
+            break
+    return np.array([p_b, T_b, sp.p_c, T_sc])
+
+
+def solve_stationary(model: CryothermalModel, n: float, C_r: float, f: float | None = None,
+                     x0: np.ndarray | None = None) -> StationaryResult:
+    """Stationary state of the plant at speed `n` [rpm], load `C_r` [N m] and flow coefficient `f`.
+
+    Parameters
+    ----------
+    model : CryothermalModel
+        The plant.
+    n : float
+        Engine speed (set point) [rpm].
+    C_r : float
+        Load torque [N m].
+    f : float, optional
+        Compressor mass flow coefficient [-], > 1; the parameter set's by default.
+    x0 : ndarray, optional
+        First guess of (p_b, T_b, p_c, T_sc), e.g. a neighbouring solution.
+
+    Raises
+    ------
+    OperatingPointError
+        Point outside the engine map or physically infeasible (named reason).
+    ConvergenceError
+        Newton iteration failed; names the equations with the largest residuals.
+    """
+    f = model.p.case.f if f is None else float(f)
+    if not (math.isfinite(f) and f > 1.0):
+        raise InputError(f"compressor flow coefficient f = {f:g} is out of range; allowed (1, inf)")
+    model.check_point(n, C_r)
+    guess = first_guess(model, n, C_r, f) if x0 is None else np.asarray(x0, float)
+    scale = np.array([1e5, 100.0, 1e5, 100.0])
+
+    def F(z):
+        try:
+            return _residuals(model, z * scale, n, C_r, f)
+        except OperatingPointError:
+            raise
+        except (CryothermalError, ArithmeticError, ValueError):
+            return np.full(4, 1e3)
+
+    sol = root(F, guess / scale, method="hybr", options={"xtol": 1e-12})
+    r = F(sol.x)
+    if not np.all(np.abs(r) < 1e-9):
+        raise ConvergenceError(
+            f"stationary solver did not converge at n = {n:g} rpm, C_r = {C_r:g} N m, f = {f:g} "
+            f"({sol.message.strip()})", dict(zip(REDUCED_EQUATIONS, r)))
+    return _assemble(model, sol.x * scale, n, C_r, f)
+
+
+def _assemble(model: CryothermalModel, u, n: float, C_r: float, f: float) -> StationaryResult:
+    """Put the reduced solution into the full model and check every balance."""
+    P, fl = model.p, model.fl
+    sp = P.setpoints
+    d: dict = {}
+    _residuals(model, u, n, C_r, f, d)
+    p_b, T_b, p_c, T_sc = (float(v) for v in u)
+    sh, gas, so = d["sh"], d["gas"], d["so"]
+    duty = d["Q_ev"] / d["Q_ev_open"]
+    if not 0.0 <= duty <= 1.0:
+        raise OperatingPointError(
+            f"the LOX evaporator would need a duty cycle of {duty:.3f} (allowed [0, 1]) to hold "
+            f"p_so at {sp.p_so / 1e5:.3g} bar: its UA = {P.evaporator.UA:g} W/K is too "
+            f"{'small' if duty > 1 else 'large for the heat leak'}")
+    R_O2 = mx.gas_constant(fl, {"O2": 1.0})
+    gam_o2 = mx.gamma_ideal(fl, sh.T_3, sp.p_so, {"O2": 1.0}, "OCV")
+    dp_cold = osh.cold_side_dp(fl, P.osh, d["m_ox"], sp.p_so, so.T_so)
+    x_ocv = valves.opening(d["m_ox"], P.valves.A_OCV, sp.p_so - dp_cold, p_b, sh.T_3, R_O2, gam_o2)
+    x_vi = valves.opening(d["m_i"], P.valves.A_VI, d["p_sc"], p_b, T_sc, gas.R, gas.gamma)
+    for name, x, what in (("OCV", x_ocv, "O2 control valve"), ("VI", x_vi, "vent valve")):
+        if not 0.0 < x <= 1.0:
+            raise OperatingPointError(
+                f"the {what} {name} would need an opening of {x:.3f} (allowed (0, 1]) at this "
+                f"point: its fully-open area is too small")
+    inputs = model.default_inputs(n, C_r, y_iox_set=gas.y_iox, x0_VI=x_vi, vlox=duty)
+    x = np.array([n, p_b, T_b, sp.g_sox, p_c, d["comp"].n_c, T_sc, d["p_sc"], sp.p_so,
+                  x_ocv, sp.g_sox, d["g_r"]])
+    full = model.evaluate(x, inputs, m_ox_guess=d["m_ox"])
+    bal = full.pop("balances")
+    full.pop("dxdt")
+    bad = {k: v for k, v in bal.items() if not abs(v) < TOLERANCE}
+    if bad:
+        raise ConvergenceError(
+            f"stationary point at n = {n:g} rpm, C_r = {C_r:g} N m does not satisfy the full "
+            f"model", bal)
+    values = dict(full)
+    values["Bf"] = model.fuel.Bf
+    values["f_set"] = f
+    values["P_useful"] = values["P_engine"] * P.mission.eta_gen - values["P_comp"]
+    prof = {"T_hot": sh.T_hot, "T_cold": sh.T_cold}
+    return StationaryResult(values, x, inputs, bal, prof)
+
+
+__all__ = ["StationaryResult", "solve_stationary", "first_guess", "STATES", "UNKNOWNS"]

@@ -1,0 +1,1 @@
+"""Studies built on the solvers: design points, sweeps, operating maps, reports."""

@@ -1,0 +1,42 @@
+"""Parameter files: every error names file, key, value and allowed range."""
+
+import shutil
+
+import pytest
+
+import cryothermal as ct
+from cryothermal.parameters import DESIGN_CASE, HERE
+
+
+def _variant(tmp_path, old, new):
+    shutil.copy(HERE / "engine_map.toml", tmp_path / "engine_map.toml")
+    text = DESIGN_CASE.read_text()
+    assert old in text
+    f = tmp_path / "case.toml"
+    f.write_text(text.replace(old, new, 1))
+    return f
+
+
+def test_design_case_loads(params):
+    assert params.case.f == 1.3 and params.setpoints.g_sox == 0.23
+
+
+@pytest.mark.parametrize("old,new,needle", [
+    ("f = 1.3 ", "f = 0.9 ", "f = 0.9 is out of range; allowed (1, inf)"),
+    ("eta_is = 0.85", "eta_is = 1.2", "eta_is = 1.2 is out of range; allowed (0, 1]"),
+    ("V_b = 4.0e-3", "V_b = -1.0", "V_b = -1 m3 is out of range"),
+    ("V_b = 4.0e-3", "V_bb = 4.0e-3", "did you mean 'V_b'"),
+    ("g_sox = 0.23", "g_sox = \"high\"", "must be a number"),
+])
+def test_bad_values(tmp_path, old, new, needle):
+    f = _variant(tmp_path, old, new)
+    with pytest.raises(ct.InputError) as e:
+        ct.load_parameters(f)
+    assert needle in str(e.value)
+    assert str(f) in str(e.value)
+
+
+def test_replace_checks_ranges(params):
+    assert params.replace(case={"f": 1.15}).case.f == 1.15
+    with pytest.raises(ct.InputError):
+        params.replace(compressor={"eta_is": 0.0})
