@@ -16,6 +16,8 @@ from .errors import CryothermalError
 from .nomenclature import SYMBOLS
 
 EXIT_USER = 2
+#: modules of cryothermal that add subcommands (``add_parser(subparsers)``)
+EXTRA_COMMANDS = ("cli_studies", "cli_simulate")
 
 
 def _params(path):
@@ -110,6 +112,16 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
     e.add_argument("--json", action="store_true", help="JSON output (rpm, N m, W)")
     e.set_defaults(func=cmd_engine)
+    # further commands live in their own modules; each has add_parser(subparsers)
+    import importlib
+    for name in EXTRA_COMMANDS:
+        try:
+            mod = importlib.import_module(f".{name}", __package__)
+        except ModuleNotFoundError as exc:
+            if exc.name != f"{__package__}.{name}":
+                raise
+            continue
+        mod.add_parser(sub)
     return ap
 
 
