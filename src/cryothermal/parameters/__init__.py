@@ -122,6 +122,7 @@ class PostCooler:
 
 @dataclass(frozen=True)
 class OSH:
+    n_tubes: int = _f((1, 10000, False))
     D_i: float = _f(unit="m")
     D_o: float = _f(unit="m")
     D_s: float = _f(unit="m")

@@ -1,9 +1,11 @@
 """Blocks 12-15 (part) - the OSH: O2 superheater and 1st-stage CO2 condenser.
 
-A counter-flow exchanger (coiled tube-in-tube): the compressed O2/CO2 gas
-(``m_de``, O2 mass fraction ``g_deox``) flows in the inner tube from ``T_1``
-down to ``T_cs``; O2 vapour from the LOX vessel (``m_ox``, saturated at
-``p_so``) flows in the annulus from ``T_so`` up to ``T_3``.  Heat-exchanger
+A counter-flow exchanger of ``n_tubes`` parallel coiled tube-in-tube
+elements (the small-channel, laminar-flow construction of cryogenic
+recuperators): the compressed O2/CO2 gas (``m_de``, O2 mass fraction
+``g_deox``) flows in the inner tubes from ``T_1`` down to ``T_cs``; O2 vapour
+from the LOX vessel (``m_ox``, saturated at ``p_so``) flows in the annuli
+from ``T_so`` up to ``T_3``.  Heat-exchanger
 storage is neglected (quasi-static, as in the paper).
 
 Equations, for the exchanger computed in sections along the hot stream:
@@ -13,9 +15,11 @@ Equations, for the exchanger computed in sections along the hot stream:
 * hot side: gas above the CO2 dew point ``T_dew`` (CO2 partial pressure =
   saturation pressure); below it the gas is in equilibrium with the
   condensate (:func:`cryothermal.properties.mixtures.condensing_stream`).
-* coefficients: Dittus-Boelter on both sides (Nu = 0.023 Re^0.8 Pr^n, n = 0.3
-  cooled, 0.4 heated; Nu >= 3.66 laminar), real transport properties along
-  the exchanger.  In the condensing sections the Silver-Bell-Ghaly method
+* coefficients: Gnielinski blended with the laminar limit on both sides
+  (:func:`_nu`), real transport properties along the exchanger.  With laminar
+  O2 flow the coefficient does not grow with flow, so the exchanger's NTU
+  falls as 1/m_ox and its effectiveness drops at high load (the paper's
+  explanation of Figs 10, 11 and 13).  In the condensing sections the Silver-Bell-Ghaly method
   (Bell & Ghaly, AIChE Symp. Ser. 69, 1973): ``1/h_eff = 1/h_film + Z/h_gas``
   with ``Z = m_gas cp_gas dT / dH`` the sensible fraction of the heat released.
 * U referred to the inner-tube inner area with the tube-wall conduction.
@@ -85,8 +89,19 @@ class OSHResult:
     UA: float
 
 
-def _nu(Re: np.ndarray, Pr: np.ndarray, n: float) -> np.ndarray:
-    return np.maximum(0.023 * Re**0.8 * Pr**n, 3.66)
+def _nu(Re: np.ndarray, Pr: np.ndarray) -> np.ndarray:
+    """Nusselt number of fully developed pipe flow, laminar to turbulent.
+
+    Gnielinski's correlation (turbulent and transitional, valid 2300 < Re < 5e6)
+    blended with the laminar constant-wall-temperature value 3.66 by the
+    Churchill-Usagi form ``Nu = (Nu_lam^10 + Nu_t^10)^(1/10)``, which is smooth
+    across the transition and tends to each limit away from it.
+    """
+    Re = np.asarray(Re, float)
+    f = (0.79 * np.log(np.maximum(Re, 1100.0)) - 1.64) ** -2
+    Nu_t = (f / 8.0) * np.maximum(Re - 1000.0, 0.0) * Pr / (
+        1.0 + 12.7 * np.sqrt(f / 8.0) * (Pr ** (2.0 / 3.0) - 1.0))
+    return (3.66**10 + Nu_t**10) ** 0.1
 
 
 def darcy_dp(m: float, rho: float, mu: float, D_h: float, A_flow: float, L: float) -> float:
@@ -104,7 +119,7 @@ def cold_side_dp(fl: Fluids, geo, m_c: float, p_so: float, T_so: float) -> float
     T_m = 0.5 * (T_so + 273.15)
     st = fl.gas("O2", T_m, p_so, BLOCK)
     mu, _ = fl.transport("O2", T_m, p_so, BLOCK)
-    return darcy_dp(m_c, st.rho, mu, Dh, A_c, geo.L)
+    return darcy_dp(m_c / geo.n_tubes, st.rho, mu, Dh, A_c, geo.L)
 
 
 def hot_side_dp(fl: Fluids, geo, m_h: float, p: float, T: float, g_ox: float) -> float:
@@ -113,7 +128,7 @@ def hot_side_dp(fl: Fluids, geo, m_h: float, p: float, T: float, g_ox: float) ->
     st = mx.gas(fl, T, p, w, BLOCK)
     mu, _ = mx.transport(fl, T, p, w, BLOCK)
     A = math.pi / 4.0 * geo.D_i**2
-    return darcy_dp(m_h, st.rho, mu, geo.D_i, A, geo.L)
+    return darcy_dp(m_h / geo.n_tubes, st.rho, mu, geo.D_i, A, geo.L)
 
 
 def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
@@ -153,31 +168,7 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
             f"compressed gas enters the OSH already saturated: dew point {T_dew - 273.15:.1f} degC "
             f"above T_1 = {T_1 - 273.15:.1f} degC at p = {p_1 / 1e5:.2f} bar")
     T_lo = max(T_floor, T_so + 0.5)
-    # hot grid: condensing zone below the dew point gets 2/3 of the nodes
-    n_c = max(2, (2 * N) // 3)
-    n_g = max(2, N - n_c)
-    if T_dew > T_lo:
-        Th = np.concatenate([np.linspace(T_lo, T_dew, n_c + 1)[:-1], np.linspace(T_dew, T_1, n_g + 1)])
-    else:
-        Th = np.linspace(T_lo, T_1, N + 1)
-    states = [mx.condensing_stream(fl, T, p_1, g_ox, T_dew, BLOCK) for T in Th]
-    H = np.array([s.h for s in states])
-    cp_g = np.array([s.cp_gas for s in states])
-    m_gas = np.array([s.m_gas for s in states])
-    g_gas = np.array([s.g_ox_gas for s in states])
-    # hot-side gas coefficient along the grid
-    A_i = math.pi / 4.0 * geo.D_i**2
-    mu_h = np.empty_like(Th)
-    k_h = np.empty_like(Th)
-    for j, T in enumerate(Th):
-        mu_h[j], k_h[j] = mx.transport(fl, T, p_1, mx.dry(g_gas[j]), BLOCK)
-    Re_h = m_h * m_gas * geo.D_i / (A_i * mu_h)
-    h_gas = _nu(Re_h, cp_g * mu_h / k_h, 0.3) * k_h / geo.D_i
-    dHdT = np.gradient(H, Th)
-    Z = np.clip(m_gas * cp_g / dHdT, 0.0, 1.0)
-    cond = Th < T_dew
-    h_hot = np.where(cond, 1.0 / (1.0 / geo.h_film + Z / h_gas), h_gas)
-    # cold grid: O2 vapour at p_so from T_so to T_1
+    # cold side: O2 vapour at p_so from T_so to T_1 (fixed grid, smooth properties)
     Tc_grid = np.linspace(T_so, T_1, N + 1)
     Tc_grid[0] = T_so * (1 + 1e-9) + 1e-6
     hc = np.empty_like(Tc_grid)
@@ -191,13 +182,38 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     hc[0] = h_c_in
     A_c = math.pi / 4.0 * (geo.D_s**2 - geo.D_o**2)
     Dh_c = geo.D_s - geo.D_o
-    Re_c = m_c * Dh_c / (A_c * mu_c)
-    h_cold = _nu(Re_c, cp_c * mu_c / k_c, 0.4) * k_c / Dh_c
+    Re_c = m_c / geo.n_tubes * Dh_c / (A_c * mu_c)
+    h_cold = _nu(Re_c, cp_c * mu_c / k_c) * k_c / Dh_c
     R_wall = geo.D_i * math.log(geo.D_o / geo.D_i) / (2.0 * geo.k_wall)
-    area = math.pi * geo.D_i * geo.L
+    area = geo.n_tubes * math.pi * geo.D_i * geo.L
+    A_i = math.pi / 4.0 * geo.D_i**2
 
-    def profile(T_out: float):
+    def hot_grid(T_a: float):
+        """Hot-stream enthalpy and coefficient on sections from T_a to T_1 (half condensing)."""
+        if T_dew > T_a:
+            n_c = N // 2
+            Th = np.concatenate([np.linspace(T_a, T_dew, n_c + 1)[:-1],
+                                 np.linspace(T_dew, T_1, N - n_c + 1)])
+        else:
+            Th = np.linspace(T_a, T_1, N + 1)
+        states = [mx.condensing_stream(fl, T, p_1, g_ox, T_dew, BLOCK) for T in Th]
+        H = np.array([s.h for s in states])
+        cp_g = np.array([s.cp_gas for s in states])
+        m_gas = np.array([s.m_gas for s in states])
+        mu_h = np.empty_like(Th)
+        k_h = np.empty_like(Th)
+        for j, s in enumerate(states):
+            mu_h[j], k_h[j] = mx.transport(fl, s.T, p_1, mx.dry(s.g_ox_gas), BLOCK)
+        Re_h = m_h / geo.n_tubes * m_gas * geo.D_i / (A_i * mu_h)
+        h_gas = _nu(Re_h, cp_g * mu_h / k_h) * k_h / geo.D_i
+        dHdT = np.gradient(H, Th)
+        Z = np.clip(m_gas * cp_g / dHdT, 0.0, 1.0)
+        h_hot = np.where(Th < T_dew, 1.0 / (1.0 / geo.h_film + Z / h_gas), h_gas)
+        return Th, H, h_hot
+
+    def profile(T_out: float, grid):
         """Hot/cold temperature profile and required area for a hot outlet T_out."""
+        Th, H, h_hot = grid
         H_out = float(np.interp(T_out, Th, H))
         sel = Th > T_out
         Th_s = np.concatenate([[T_out], Th[sel]])
@@ -217,17 +233,25 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
         A_req = float(np.sum(0.5 * (integrand[1:] + integrand[:-1]) * np.diff(q)))
         return Th_s, Tc_s, A_req, q
 
-    def resid(T_out: float) -> float:
-        A_req = profile(T_out)[2]
+    def resid(T_out: float, grid) -> float:
+        A_req = profile(T_out, grid)[2]
         return (min(A_req, 1e3 * area) - area) / area
 
     T_hi = T_1 - 1e-6 * T_1
-    if resid(T_lo) <= 0.0:
+    coarse = hot_grid(T_lo)
+    if resid(T_lo, coarse) <= 0.0:
         raise OperatingPointError(
             f"the OSH would cool the compressed gas below {T_lo - 273.15:.1f} degC "
             f"(CO2 triple point {T_floor - 273.15:.1f} degC): CO2 would freeze in the exchanger")
-    T_cs = brentq(resid, T_lo, T_hi, xtol=1e-10, rtol=1e-12)
-    Th_s, Tc_s, A_req, q = profile(T_cs)
+    T_est = brentq(resid, T_lo, T_hi, args=(coarse,), xtol=1e-6)
+    # second pass: all N sections between (just below) the outlet and the inlet
+    T_a = max(T_lo, T_est - 0.5)
+    fine = hot_grid(T_a)
+    if T_a > T_lo and resid(T_a, fine) <= 0.0:
+        T_a, fine = T_lo, coarse
+    T_cs = brentq(resid, T_a, T_hi, args=(fine,), xtol=1e-10, rtol=1e-12)
+    Th_s, Tc_s, A_req, q = profile(T_cs, fine)
+    Th, H, h_hot = fine
     # exact outlet states
     out = mx.condensing_stream(fl, T_cs, p_1, g_ox, T_dew, BLOCK)
     H_in = mx.condensing_stream(fl, T_1, p_1, g_ox, T_dew, BLOCK).h
