@@ -104,6 +104,11 @@ def _nu(Re: np.ndarray, Pr: np.ndarray) -> np.ndarray:
     return (3.66**10 + Nu_t**10) ** 0.1
 
 
+def _subset(n: int, step: int = 3) -> np.ndarray:
+    """Indices 0, step, 2 step, ... and the last of a grid of `n` nodes."""
+    return np.union1d(np.arange(0, n, step), [n - 1])
+
+
 def darcy_dp(m: float, rho: float, mu: float, D_h: float, A_flow: float, L: float) -> float:
     """Friction pressure drop [Pa]: Darcy with 64/Re laminar, Blasius turbulent."""
     Re = m * D_h / (A_flow * mu)
@@ -178,7 +183,11 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     for j, T in enumerate(Tc_grid):
         st = fl.gas("O2", T, p_so, BLOCK)
         hc[j], cp_c[j] = st.h, st.cp
-        mu_c[j], k_c[j] = fl.transport("O2", T, p_so, BLOCK)
+    # transport properties are smooth in T: evaluated at every third node, interpolated
+    sub = _subset(len(Tc_grid))
+    tr = np.array([fl.transport("O2", Tc_grid[j], p_so, BLOCK) for j in sub])
+    mu_c[:] = np.interp(Tc_grid, Tc_grid[sub], tr[:, 0])
+    k_c[:] = np.interp(Tc_grid, Tc_grid[sub], tr[:, 1])
     hc[0] = h_c_in
     A_c = math.pi / 4.0 * (geo.D_s**2 - geo.D_o**2)
     Dh_c = geo.D_s - geo.D_o
@@ -188,22 +197,25 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     area = geo.n_tubes * math.pi * geo.D_i * geo.L
     A_i = math.pi / 4.0 * geo.D_i**2
 
-    def hot_grid(T_a: float):
-        """Hot-stream enthalpy and coefficient on sections from T_a to T_1 (half condensing)."""
+    def hot_grid(T_a: float, n: int):
+        """Hot-stream enthalpy and coefficient on `n` sections from T_a to T_1 (half condensing)."""
         if T_dew > T_a:
-            n_c = N // 2
+            n_c = n // 2
             Th = np.concatenate([np.linspace(T_a, T_dew, n_c + 1)[:-1],
-                                 np.linspace(T_dew, T_1, N - n_c + 1)])
+                                 np.linspace(T_dew, T_1, n - n_c + 1)])
+            j_dew = n_c
         else:
-            Th = np.linspace(T_a, T_1, N + 1)
+            Th = np.linspace(T_a, T_1, n + 1)
+            j_dew = 0
         states = [mx.condensing_stream(fl, T, p_1, g_ox, T_dew, BLOCK) for T in Th]
         H = np.array([s.h for s in states])
         cp_g = np.array([s.cp_gas for s in states])
         m_gas = np.array([s.m_gas for s in states])
-        mu_h = np.empty_like(Th)
-        k_h = np.empty_like(Th)
-        for j, s in enumerate(states):
-            mu_h[j], k_h[j] = mx.transport(fl, s.T, p_1, mx.dry(s.g_ox_gas), BLOCK)
+        sub = np.union1d(_subset(len(Th)), [j_dew])
+        tr = np.array([mx.transport(fl, states[j].T, p_1, mx.dry(states[j].g_ox_gas), BLOCK)
+                       for j in sub])
+        mu_h = np.interp(Th, Th[sub], tr[:, 0])
+        k_h = np.interp(Th, Th[sub], tr[:, 1])
         Re_h = m_h / geo.n_tubes * m_gas * geo.D_i / (A_i * mu_h)
         h_gas = _nu(Re_h, cp_g * mu_h / k_h) * k_h / geo.D_i
         dHdT = np.gradient(H, Th)
@@ -238,7 +250,7 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
         return (min(A_req, 1e3 * area) - area) / area
 
     T_hi = T_1 - 1e-6 * T_1
-    coarse = hot_grid(T_lo)
+    coarse = hot_grid(T_lo, max(4, N // 2))
     if resid(T_lo, coarse) <= 0.0:
         raise OperatingPointError(
             f"the OSH would cool the compressed gas below {T_lo - 273.15:.1f} degC "
@@ -246,7 +258,7 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     T_est = brentq(resid, T_lo, T_hi, args=(coarse,), xtol=1e-6)
     # second pass: all N sections between (just below) the outlet and the inlet
     T_a = max(T_lo, T_est - 0.5)
-    fine = hot_grid(T_a)
+    fine = hot_grid(T_a, N)
     if T_a > T_lo and resid(T_a, fine) <= 0.0:
         T_a, fine = T_lo, coarse
     T_cs = brentq(resid, T_a, T_hi, args=(fine,), xtol=1e-10, rtol=1e-12)

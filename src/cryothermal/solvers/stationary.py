@@ -189,6 +189,21 @@ def first_guess(model: CryothermalModel, n: float, C_r: float, f: float) -> np.n
     return np.array([p_b, T_b, sp.p_c, T_sc])
 
 
+def _typical_guess(model: CryothermalModel, n: float) -> np.ndarray:
+    """Cheap first guess: set-point pressures, pipe loss of the intake flow, T_sc at -45 degC.
+
+    The paper's design condenses at about -45 degC; the full scan of
+    :func:`first_guess` is the fall-back when Newton fails from here.
+    """
+    P, fl = model.p, model.fl
+    sp = P.setpoints
+    T_ws = P.environment.T_e + P.separator.dT_ws
+    rho = sp.p_c / (mx.gas_constant(fl, mx.dry(sp.g_sox)) * T_ws)
+    m_s = engine.intake_flow(P.engine_map, n, rho)
+    p_b = sp.p_c - bypass.pipe_dp(0.8 * m_s, rho, P.recirculation.D, P.recirculation.K)
+    return np.array([p_b, T_ws - 4.0, sp.p_c, 228.15])
+
+
 def solve_stationary(model: CryothermalModel, n: float, C_r: float, f: float | None = None,
                      x0: np.ndarray | None = None) -> StationaryResult:
     """Stationary state of the plant at speed `n` [rpm], load `C_r` [N m] and flow coefficient `f`.
@@ -217,7 +232,7 @@ def solve_stationary(model: CryothermalModel, n: float, C_r: float, f: float | N
     if not (math.isfinite(f) and f > 1.0):
         raise InputError(f"compressor flow coefficient f = {f:g} is out of range; allowed (1, inf)")
     model.check_point(n, C_r)
-    guess = first_guess(model, n, C_r, f) if x0 is None else np.asarray(x0, float)
+    guess = _typical_guess(model, n) if x0 is None else np.asarray(x0, float)
     scale = np.array([1e5, 100.0, 1e5, 100.0])
 
     def F(z):
@@ -230,6 +245,10 @@ def solve_stationary(model: CryothermalModel, n: float, C_r: float, f: float | N
 
     sol = root(F, guess / scale, method="hybr", options={"xtol": 1e-12})
     r = F(sol.x)
+    if not np.all(np.abs(r) < 1e-9) and x0 is None:
+        # second try from the guess of the cold-balance scan
+        sol = root(F, first_guess(model, n, C_r, f) / scale, method="hybr", options={"xtol": 1e-12})
+        r = F(sol.x)
     if not np.all(np.abs(r) < 1e-9):
         raise ConvergenceError(
             f"stationary solver did not converge at n = {n:g} rpm, C_r = {C_r:g} N m, f = {f:g} "
