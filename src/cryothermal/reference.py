@@ -37,7 +37,6 @@ H_CC_CO2 = 381.0e3  # [J/kg] effective Clausius-Clapeyron heat of CO2 over 217-2
 #                     to the vapour pressure at -45 degC
 H_FG_CO2_TP = 348.0e3  # [J/kg] CO2 vaporisation at the triple point
 DH_FG_CO2_DT = -1.9e3  # [J/(kg K)] slope of the CO2 latent heat above the triple point
-CP_CO2_LIQ = 1.95e3  # [J/(kg K)] liquid CO2, 217-240 K
 T_TP, P_TP = 216.59, 5.18e5  # [K], [Pa] CO2 triple point
 
 
@@ -61,13 +60,13 @@ def stationary(m_fuel: float, a_O2: float, Bf: float, f: float, g_deox: float,
     m_i = m_de - m_lcd
     y_iox = y_from_g(g_iox)
     # cold available from the O2: liquid at T_so -> gas at T_3
-    cold = m_ox * (H_FG_O2 + CP_O2_GAS * (T_3 - T_so)) + 0.0
+    cold = m_ox * (H_FG_O2 + CP_O2_GAS * (T_3 - T_so))
 
     def balance(T_sc: float) -> float:
         h_fg = H_FG_CO2_TP + DH_FG_CO2_DT * (T_sc - T_TP)
         gas_cooling = (m_de * g_deox * CP_O2_GAS + m_de * (1.0 - g_deox) * CP_CO2_GAS) * (T_1 - T_sc)
         need = gas_cooling + m_lcd * h_fg
-        return cold + 0.0 - need - Q_leaks
+        return cold - need - Q_leaks
 
     T_sc = brentq(balance, T_TP + 0.01, 280.0)
     p_pcd = co2_vapour_pressure(T_sc)
