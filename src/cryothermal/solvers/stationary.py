@@ -264,6 +264,12 @@ def _assemble(model: CryothermalModel, u, n: float, C_r: float, f: float) -> Sta
     _residuals(model, u, n, C_r, f, d)
     p_b, T_b, p_c, T_sc = (float(v) for v in u)
     sh, gas, so = d["sh"], d["gas"], d["so"]
+    if T_sc <= model.T_triple_CO2:
+        raise OperatingPointError(
+            f"the CO2 vessel would settle at T_sc = {T_sc - 273.15:.2f} degC, below the CO2 triple "
+            f"point ({model.T_triple_CO2 - 273.15:.2f} degC): CO2 would freeze on the evaporator "
+            f"coil; the plant has more cold than this point needs (raise f = {f:g} or shorten "
+            f"the OSH)")
     duty = d["Q_ev"] / d["Q_ev_open"]
     if not 0.0 <= duty <= 1.0:
         raise OperatingPointError(
