@@ -27,6 +27,9 @@ def test_design_case_loads(params):
     ("V_b = 4.0e-3", "V_b = -1.0", "V_b = -1 m3 is out of range"),
     ("V_b = 4.0e-3", "V_bb = 4.0e-3", "did you mean 'V_b'"),
     ("g_sox = 0.23", "g_sox = \"high\"", "must be a number"),
+    ("p_c = 1.05e5", "p_c = \"15.2 psi\"", "unit 'psi', which is not allowed here; allowed units: Pa"),
+    ("dT_ws = 5.0", "dT_ws = \"5 degC\"", "allowed units: K"),
+    ("T_e = 288.15", "T_e = \"-5 degC\"", "T_e = 268.15 K is out of range"),
 ])
 def test_bad_values(tmp_path, old, new, needle):
     f = _variant(tmp_path, old, new)
@@ -34,6 +37,17 @@ def test_bad_values(tmp_path, old, new, needle):
         ct.load_parameters(f)
     assert needle in str(e.value)
     assert str(f) in str(e.value)
+
+
+def test_values_with_units(tmp_path):
+    f = _variant(tmp_path, "p_c = 1.05e5", "p_c = \"1.05 bar\"")
+    text = f.read_text().replace("T_e = 288.15", "T_e = \"15 degC\"").replace(
+        "V_b = 4.0e-3", "V_b = \"4 L\"")
+    f.write_text(text)
+    p = ct.load_parameters(f)
+    assert p.setpoints.p_c == 1.05e5
+    assert p.environment.T_e == 288.15
+    assert abs(p.omm.V_b - 4e-3) < 1e-15
 
 
 def test_replace_checks_ranges(params):

@@ -85,7 +85,7 @@ class OMM:
 @dataclass(frozen=True)
 class Separator:
     V_ws: float = _f(unit="m3")
-    dT_ws: float = _f(NONNEG, "K")
+    dT_ws: float = _f(NONNEG, "K diff")
     dp_ex: float = _f(NONNEG, "Pa")
 
 
@@ -101,7 +101,7 @@ class Compressor:
     clearance: float = _f((0.0, 0.5, False))
     eta_is: float = _f(EFFICIENCY)
     eta_mech: float = _f(EFFICIENCY)
-    dT_ic: float = _f(NONNEG, "K")
+    dT_ic: float = _f(NONNEG, "K diff")
     J_c: float = _f(unit="kg m2")
     n_c_max: float = _f(unit="rpm")
 
@@ -116,7 +116,7 @@ class Motor:
 
 @dataclass(frozen=True)
 class PostCooler:
-    dT_pc: float = _f(NONNEG, "K")
+    dT_pc: float = _f(NONNEG, "K diff")
     dp: float = _f(NONNEG, "Pa")
 
 
@@ -234,6 +234,44 @@ _SECTION_TYPES = {
 }
 
 
+#: units a value may be written in, as a string "<number> <unit>", per SI unit:
+#: factor (and offset) to SI.  A plain number is SI.
+UNITS: dict[str, dict[str, tuple[float, float]]] = {
+    "Pa": {"Pa": (1.0, 0.0), "kPa": (1e3, 0.0), "MPa": (1e6, 0.0), "bar": (1e5, 0.0),
+           "mbar": (1e2, 0.0)},
+    "K": {"K": (1.0, 0.0), "degC": (1.0, 273.15), "°C": (1.0, 273.15)},
+    "K diff": {"K": (1.0, 0.0)},
+    "m": {"m": (1.0, 0.0), "cm": (1e-2, 0.0), "mm": (1e-3, 0.0)},
+    "m2": {"m2": (1.0, 0.0), "cm2": (1e-4, 0.0), "mm2": (1e-6, 0.0)},
+    "m3": {"m3": (1.0, 0.0), "L": (1e-3, 0.0), "dm3": (1e-3, 0.0), "cm3": (1e-6, 0.0)},
+    "W": {"W": (1.0, 0.0), "kW": (1e3, 0.0)},
+    "J": {"J": (1.0, 0.0), "kJ": (1e3, 0.0), "MJ": (1e6, 0.0), "kWh": (3.6e6, 0.0)},
+    "J/kg": {"J/kg": (1.0, 0.0), "kJ/kg": (1e3, 0.0), "MJ/kg": (1e6, 0.0)},
+    "J/K": {"J/K": (1.0, 0.0), "kJ/K": (1e3, 0.0)},
+    "kg": {"kg": (1.0, 0.0), "g": (1e-3, 0.0)},
+    "rpm": {"rpm": (1.0, 0.0)},
+}
+
+
+def _parse_quantity(text: str, unit: str, where: str) -> float:
+    """SI value of a string ``"<number> <unit>"`` for a field whose SI unit is `unit`."""
+    parts = text.strip().split(None, 1)
+    try:
+        number = float(parts[0])
+    except (ValueError, IndexError):
+        raise InputError(f"{where} must be a number or '<number> <unit>', got {text!r}") from None
+    allowed = UNITS.get(unit, {unit: (1.0, 0.0)} if unit and unit != "-" else {})
+    if len(parts) == 1:
+        return number
+    u = parts[1].strip()
+    if u not in allowed:
+        names = ", ".join(allowed) or "none (dimensionless)"
+        raise InputError(f"{where} = {text!r} has unit '{u}', which is not allowed here; "
+                         f"allowed units: {names}")
+    k, off = allowed[u]
+    return number * k + off
+
+
 def _suggest(name: str, choices) -> str:
     close = difflib.get_close_matches(name, list(choices), n=1)
     return f" (did you mean '{close[0]}'?)" if close else ""
@@ -258,7 +296,7 @@ def _check_range(value: float, rng, where: str, unit: str) -> None:
         if hi is not None:
             ok = ok and ((value < hi) if kind is True else (value <= hi))
     if not ok:
-        u = f" {unit}" if unit and unit != "-" else ""
+        u = f" {unit.split()[0]}" if unit and unit != "-" else ""
         raise InputError(f"{where} = {value:g}{u} is out of range; allowed {_range_text(rng)}{u}")
 
 
@@ -279,6 +317,8 @@ def _build_section(cls, sec: str, data: dict, src: str):
                 raise InputError(f"{where} must be a string, got {v!r}")
             values[name] = v
             continue
+        if isinstance(v, str):
+            v = _parse_quantity(v, fdef.metadata.get("unit", ""), where)
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise InputError(f"{where} must be a number, got {v!r}")
         if fdef.type in (int, "int"):
