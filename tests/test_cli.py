@@ -45,7 +45,7 @@ def test_engine_json():
     (("point", "--speed", "3000", "--torque", "30", "--f", "0.7"), "allowed (1, inf)"),
     (("point", "--speed", "3000", "--torque", "30", "--params", "no-such.toml"), "not found"),
     (("point", "--speed", "9000", "--torque", "30"), "rpm"),
-    (("point", "--speed", "abc", "--torque", "30"), "--speed"),
+    (("point", "--speed", "abc", "--torque", "30"), "engine speed n must be a number, got 'abc'"),
 ])
 def test_bad_arguments_one_line_no_traceback(args, needle):
     p = run(*args)

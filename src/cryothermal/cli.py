@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 
 from . import __version__
@@ -23,18 +22,6 @@ EXTRA_COMMANDS = ("cli_studies", "cli_simulate")
 def _params(path):
     from .parameters import load_parameters
     return load_parameters(path)
-
-
-def _finite_float(name):
-    def conv(text):
-        try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number, got '{text}'") from None
-        if not math.isfinite(v):
-            raise argparse.ArgumentTypeError(f"{name} must be finite, got '{text}'")
-        return v
-    return conv
 
 
 def format_point(values: dict) -> str:
@@ -99,11 +86,12 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"cryothermal {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
     p = sub.add_parser("point", help="stationary state at one operating point")
-    p.add_argument("--speed", type=_finite_float("--speed"), default=None,
+    # numbers are checked by the solver, so the CLI and the API give the same message
+    p.add_argument("--speed", default=None,
                    help="engine speed [rpm] (default: the maximum-power design point's)")
-    p.add_argument("--torque", type=_finite_float("--torque"), default=None,
+    p.add_argument("--torque", default=None,
                    help="load torque [N m] (default: the maximum-power design point's)")
-    p.add_argument("--f", type=_finite_float("--f"), default=None,
+    p.add_argument("--f", default=None,
                    help="compressor mass flow coefficient (> 1; default: the parameter set's)")
     p.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
     p.add_argument("--json", action="store_true", help="one flat JSON object of SI values")

@@ -58,3 +58,20 @@ class ConvergenceError(CryothermalError, RuntimeError):
         )
         worst = ", ".join(f"{k} = {v:.3g}" for k, v in list(self.residuals.items())[:4])
         super().__init__(message + (f"; largest scaled residuals: {worst}" if worst else ""))
+
+
+def as_number(name: str, value, unit: str = "") -> float:
+    """`value` as a finite float, or :class:`InputError` naming `name` and the value.
+
+    Used by every entry point (API and CLI) so both give the same message.
+    """
+    if isinstance(value, bool):
+        raise InputError(f"{name} must be a number, got {value!r}")
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a number, got {value!r}") from None
+    if v != v or v in (float("inf"), float("-inf")):
+        u = f" {unit}" if unit else ""
+        raise InputError(f"{name} must be finite, got {value!r}{u}")
+    return v

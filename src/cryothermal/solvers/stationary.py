@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import root
 
-from ..errors import ConvergenceError, CryothermalError, InputError, OperatingPointError
+from ..errors import ConvergenceError, CryothermalError, InputError, OperatingPointError, as_number
 from ..model import STATES, CryothermalModel, Inputs
 from ..plant import (
     bypass,
@@ -228,8 +228,10 @@ def solve_stationary(model: CryothermalModel, n: float, C_r: float, f: float | N
     ConvergenceError
         Newton iteration failed; names the equations with the largest residuals.
     """
-    f = model.p.case.f if f is None else float(f)
-    if not (math.isfinite(f) and f > 1.0):
+    n = as_number("engine speed n", n, "rpm")
+    C_r = as_number("load torque C_r", C_r, "N m")
+    f = model.p.case.f if f is None else as_number("compressor flow coefficient f", f)
+    if not f > 1.0:
         raise InputError(f"compressor flow coefficient f = {f:g} is out of range; allowed (1, inf)")
     model.check_point(n, C_r)
     guess = _typical_guess(model, n) if x0 is None else np.asarray(x0, float)
