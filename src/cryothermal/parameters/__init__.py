@@ -296,7 +296,8 @@ def _check_range(value: float, rng, where: str, unit: str) -> None:
         if hi is not None:
             ok = ok and ((value < hi) if kind is True else (value <= hi))
     if not ok:
-        u = f" {unit.split()[0]}" if unit and unit != "-" else ""
+        shown = "K" if unit == "K diff" else unit
+        u = f" {shown}" if shown and shown != "-" else ""
         raise InputError(f"{where} = {value:g}{u} is out of range; allowed {_range_text(rng)}{u}")
 
 
@@ -353,7 +354,12 @@ def load_engine_map(path: Path) -> EngineMap:
         n = np.asarray(air["n"], float)
         C = np.asarray(air["C_max"], float)
         load = np.asarray(air["load"], float)
-        bsfc = np.asarray(air["bsfc"], float) / 3.6e9  # g/kWh -> kg/J
+        rows = air["bsfc"]
+        if not isinstance(rows, list) or len(rows) != len(n) or any(
+                not isinstance(r, list) or len(r) != len(load) for r in rows):
+            raise InputError(f"{src}: [air] bsfc must be {len(n)} rows of {len(load)} values "
+                             f"(one row per speed, one value per load)")
+        bsfc = np.asarray(rows, float) / 3.6e9  # g/kWh -> kg/J
         eta_v = np.asarray(air["eta_v"], float)
         V_d, derate, x_cool = float(geo["V_d"]), float(cc["derate"]), float(cc["x_cool"])
     except KeyError as exc:
@@ -397,7 +403,8 @@ def load_parameters(path: str | Path | None = None) -> Parameters:
     src = str(p)
     for sec in d:
         if sec not in _SECTION_TYPES:
-            raise InputError(f"{src}: unknown section [{sec}]{_suggest(sec, _SECTION_TYPES)}")
+            hint = _suggest(sec, _SECTION_TYPES).replace(" '", " [").replace("'?", "]?")
+            raise InputError(f"{src}: unknown section [{sec}]{hint}")
     secs = {}
     for sec, cls in _SECTION_TYPES.items():
         if sec not in d:
