@@ -234,6 +234,12 @@ def solve_stationary(model: CryothermalModel, n: float, C_r: float, f: float | N
     if not f > 1.0:
         raise InputError(f"compressor flow coefficient f = {f:g} is out of range; allowed (1, inf)")
     model.check_point(n, C_r)
+    sp = model.p.setpoints
+    if sp.p_so <= sp.p_c:
+        raise OperatingPointError(
+            f"O2 cannot flow from the LOX vessel at p_so = {sp.p_so / 1e5:.3g} bar into the "
+            f"closed loop at p_c = {sp.p_c / 1e5:.3g} bar: the LOX pressure set point must be "
+            f"above the closed-loop one")
     guess = _typical_guess(model, n) if x0 is None else np.asarray(x0, float)
     scale = np.array([1e5, 100.0, 1e5, 100.0])
 
@@ -278,6 +284,16 @@ def _assemble(model: CryothermalModel, u, n: float, C_r: float, f: float) -> Sta
             f"the LOX evaporator would need a duty cycle of {duty:.3f} (allowed [0, 1]) to hold "
             f"p_so at {sp.p_so / 1e5:.3g} bar: its UA = {P.evaporator.UA:g} W/K is too "
             f"{'small' if duty > 1 else 'large for the heat leak'}")
+    comp, mo = d["comp"], P.motor
+    if d["V_c"] > mo.V_max:
+        raise OperatingPointError(
+            f"the compressor motor would need {d['V_c']:.1f} V at {comp.n_c:.0f} rpm, above its "
+            f"supply V_max = {mo.V_max:g} V: the compressor cannot deliver m_de = "
+            f"{d['m_de'] * 1e3:.2f} g/s (lower f = {f:g})")
+    if comp.n_c > P.compressor.n_c_max:
+        raise OperatingPointError(
+            f"the compressor would run at n_c = {comp.n_c:.0f} rpm, above its limit "
+            f"{P.compressor.n_c_max:g} rpm (lower f = {f:g})")
     R_O2 = mx.gas_constant(fl, {"O2": 1.0})
     gam_o2 = mx.gamma_ideal(fl, sh.T_3, sp.p_so, {"O2": 1.0}, "OCV")
     dp_cold = osh.cold_side_dp(fl, P.osh, d["m_ox"], sp.p_so, so.T_so)

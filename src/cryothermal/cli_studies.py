@@ -1,0 +1,281 @@
+"""Command-line interface of the stationary studies: ``sweep-f``, ``map``, ``report``.
+
+Inputs are in the units of the parameter files (rpm, N m, Pa); the printed
+tables are in engineering units (bar, degC, g/s, kW, %).  A run interrupted
+with Ctrl-C still writes its table (and report) for the points computed, then
+exits with status 130.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+from .errors import InputError
+
+EXIT_INTERRUPTED = 130
+
+
+# ----------------------------------------------------------------------------- argument helpers
+def _number(text: str, what: str) -> float:
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        raise InputError(f"{what} must be a number, got '{text}'") from None
+    if not math.isfinite(v):
+        raise InputError(f"{what} must be finite, got '{text}'")
+    return v
+
+
+def _count(text: str | None, what: str, lo: int) -> int | None:
+    if text is None:
+        return None
+    try:
+        v = int(text)
+    except (TypeError, ValueError):
+        raise InputError(f"{what} must be a whole number, got '{text}'") from None
+    if v < lo:
+        raise InputError(f"{what} = {v} is out of range; allowed >= {lo}")
+    return v
+
+
+def _numbers(text: str | None, what: str) -> list[float] | None:
+    if text is None:
+        return None
+    items = [t for t in text.replace(";", ",").replace(" ", ",").split(",") if t]
+    if not items:
+        raise InputError(f"{what} is empty; give comma-separated numbers, e.g. 1.1,1.2,1.3")
+    return [_number(t, what) for t in items]
+
+
+def _opt_number(text: str | None, what: str) -> float | None:
+    return None if text is None else _number(text, what)
+
+
+def _params(path):
+    from .parameters import load_parameters
+    return load_parameters(path)
+
+
+def _executor(args):
+    from .studies.executor import make_executor
+    return make_executor(None if args.workers is None else _count(args.workers, "--workers", 1))
+
+
+def _variant(args) -> dict | None:
+    from .studies.defaults import DEFAULT_VARIANT
+    if args.no_variant:
+        return None
+    changes = {k: dict(v) for k, v in DEFAULT_VARIANT.items()}
+    for item in args.variant or []:
+        key, sep, val = item.partition("=")
+        sec, dot, name = key.strip().partition(".")
+        if not (sep and dot and sec and name):
+            raise InputError(f"--variant '{item}' must read SECTION.KEY=VALUE, e.g. setpoints.p_so=2.5e5")
+        changes.setdefault(sec, {})[name] = _number(val, f"--variant {key}")
+    return changes
+
+
+def _grid_sweep(args) -> dict:
+    return dict(f=_numbers(args.f, "--f"), f_min=_number(args.f_min, "--f-min"),
+                f_max=_number(args.f_max, "--f-max"),
+                points=[p for p in args.points.split(",") if p] if args.points else None)
+
+
+def _grid_map(args) -> dict:
+    return dict(speeds=_numbers(args.speeds, "--speeds"),
+                speed_count=_count(args.speed_count, "--speed-count", 1),
+                torque_min_fraction=_number(args.torque_min_fraction, "--torque-min-fraction"),
+                torque_count=_count(args.torque_count, "--torque-count", 2),
+                torque_fractions=_numbers(args.torque_fractions, "--torque-fractions"),
+                torques=_numbers(args.torques, "--torques"))
+
+
+# ----------------------------------------------------------------------------- printing
+def _cell(df_row, sym: str) -> str:
+    from .nomenclature import SYMBOLS
+    v = df_row.get(sym)
+    if v is None or not isinstance(v, (int, float)) or not math.isfinite(v):
+        return "-"
+    s = SYMBOLS.get(sym)
+    return f"{s.to_display(v) if s else v:.4g}"
+
+
+def print_table(df, cols: list[str], stream=None) -> None:
+    """A compact table of a study in engineering units, failures listed below it."""
+    from .nomenclature import SYMBOLS
+    stream = sys.stdout if stream is None else stream
+    head = ["point", "status"] + cols
+    units = ["", ""] + [SYMBOLS[c].display if c in SYMBOLS else "" for c in cols]
+    rows = [[str(r["point"]), str(r["status"])] + [_cell(r, c) for c in cols] for _, r in df.iterrows()]
+    w = [max(len(h), len(u), *(len(r[i]) for r in rows)) for i, (h, u) in enumerate(zip(head, units))]
+    print("  ".join(h.rjust(x) for h, x in zip(head, w)), file=stream)
+    print("  ".join(f"[{u}]".rjust(x) if u else "".rjust(x) for u, x in zip(units, w)), file=stream)
+    for r in rows:
+        print("  ".join(c.rjust(x) for c, x in zip(r, w)), file=stream)
+    bad = df[df["status"] != "ok"]
+    if len(bad):
+        print(f"{len(bad)} of {len(df)} points did not solve:", file=stream)
+        for _, r in bad.iterrows():
+            print(f"  n = {r['n']:g} rpm, C_r = {r['C_r']:.4g} N m, f = {r['f_set']:.4g}: "
+                  f"{r['status']}: {r['error']}", file=stream)
+
+
+def _finish(df_or_dfs, out: Path | None, what: str) -> int:
+    dfs = df_or_dfs if isinstance(df_or_dfs, list) else [df_or_dfs]
+    if out is not None:
+        print(f"wrote {what} to {out}", file=sys.stderr)
+    if any(d.attrs.get("interrupted") for d in dfs):
+        print("cryothermal: interrupted; the tables hold the points computed so far "
+              "(the others have status 'interrupted')", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    return 0
+
+
+def _write_study(df, out: Path, stem: str, figure_specs, case: str) -> None:
+    from .studies import figures as figs
+    from .studies.tables import counts, write_table, write_units
+    try:
+        (out / "figures").mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the output directory '{out}': {exc.strerror}") from None
+    write_table(df, out / f"{stem}.csv")
+    write_units(list(df.columns), out / "units.csv")
+    if counts(df)["ok"]:
+        for spec in figure_specs:
+            f = figs.draw(df, spec, "point", case)
+            (out / "figures" / f"{f.key}.png").write_bytes(f.png)
+
+
+# ----------------------------------------------------------------------------- commands
+def cmd_sweep_f(args) -> int:
+    from .studies import figures as figs
+    from .studies.defaults import F_COUNT, SWEEP_POINTS
+    from .studies.sweeps import sweep_f
+    params = _params(args.params)
+    g = _grid_sweep(args)
+    f_count = _count(args.f_count, "--f-count", 2) or F_COUNT
+    with _executor(args) as ex:
+        df = sweep_f(params, g["f"], f_min=g["f_min"], f_max=g["f_max"], f_count=f_count,
+                     points=g["points"] or SWEEP_POINTS, executor=ex, progress=args.progress)
+    print(f"f sweep of '{params.case.name}'")
+    print_table(df, ["n", "C_r", "f", "p_sc", "T_dew", "T_cs", "T_sc", "P_comp", "CLF"])
+    out = Path(args.out) if args.out else None
+    if out is not None:
+        _write_study(df, out, "sweep_f", figs.SWEEP_FIGURES, "")
+    return _finish(df, out, "sweep_f.csv, units.csv and figures/")
+
+
+def cmd_map(args) -> int:
+    from .studies import figures as figs
+    from .studies.sweeps import operating_map
+    params = _params(args.params)
+    with _executor(args) as ex:
+        df = operating_map(params, **_grid_map(args), f=_opt_number(args.f, "--f"), executor=ex,
+                           progress=args.progress)
+    print(f"operating map of '{params.case.name}'")
+    print_table(df, ["C_r", "P_engine", "p_pcd", "T_sc", "m_ox", "T_3", "p_sc", "g_eox", "g_iox", "m_de",
+                     "P_comp", "CLF"])
+    out = Path(args.out) if args.out else None
+    if out is not None:
+        _write_study(df, out, "map", figs.MAP_FIGURES, "")
+    return _finish(df, out, "map.csv, units.csv and figures/")
+
+
+def cmd_report(args) -> int:
+    from .studies.defaults import REPORT_F_COUNT
+    from .studies.report import run_studies, write_report
+    params = _params(args.params)
+    g = _grid_sweep(args)
+    f_count = _count(args.f_count, "--f-count", 2) or REPORT_F_COUNT
+    kw = dict(variant=_variant(args), f=g["f"], f_min=g["f_min"], f_max=g["f_max"], f_count=f_count,
+              **_grid_map(args))
+    if g["points"]:
+        kw["points"] = g["points"]
+    out = Path(args.out)
+    with _executor(args) as ex:
+        res = run_studies(params, executor=ex, progress=args.progress, **kw)
+        path = write_report(out, res, executor=ex)
+    claims = res.claims()
+    print(f"report of '{params.case.name}': {path}  ({res.seconds:.1f} s of studies)")
+    width = max(len(c.id) for c in claims)
+    for c in claims:
+        print(f"  {c.id:<{width}}  {'holds' if c.holds else 'FAILS':<5}  {c.value}")
+    print(f"{sum(c.holds for c in claims)} of {len(claims)} claims hold")
+    return _finish(list(res.tables.values()), out, "report.html, the tables, claims.csv and figures/")
+
+
+# ----------------------------------------------------------------------------- parsers
+def _common(p, out_required: bool = False) -> None:
+    p.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
+    if out_required:
+        p.add_argument("--out", required=True, help="output directory (created if needed)")
+    else:
+        p.add_argument("--out", default=None,
+                       help="directory for the table (CSV, units in its 2nd row) and the figures (PNG)")
+    p.add_argument("--workers", default=None,
+                   help="number of processes computing points (default: one per core; 1 = serial)")
+    p.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
+                   help="progress bar on stderr (default: only if stderr is a terminal)")
+
+
+def _sweep_args(p, f_count_default: int) -> None:
+    g = p.add_argument_group("f grid")
+    g.add_argument("--f-min", default="1.05", help="lowest f (default 1.05)")
+    g.add_argument("--f-max", default="2.0", help="highest f (default 2.0)")
+    g.add_argument("--f-count", default=None, help=f"number of f values (default {f_count_default})")
+    g.add_argument("--f", dest="f", default=None,
+                   help="explicit f values, comma-separated (overrides the range)")
+    g.add_argument("--points", default=None,
+                   help="design points of the sweep, comma-separated: min_power, max_power, "
+                        "average_power, rated (default min_power,max_power)")
+
+
+def _map_args(p) -> None:
+    g = p.add_argument_group("map grid")
+    g.add_argument("--speeds", default=None,
+                   help="engine speeds [rpm], comma-separated (default: the engine map's tabulated speeds)")
+    g.add_argument("--speed-count", default=None,
+                   help="number of speeds evenly spaced over the engine's range")
+    g.add_argument("--torque-min-fraction", default="0.25",
+                   help="lowest torque as a fraction of C_max(n) (default 0.25)")
+    g.add_argument("--torque-count", default="8", help="number of torque levels per speed (default 8)")
+    g.add_argument("--torque-fractions", default=None,
+                   help="explicit torque fractions of C_max(n), comma-separated")
+    g.add_argument("--torques", default=None,
+                   help="explicit torques [N m], the same at every speed (points outside the map fail)")
+
+
+def add_parser(subparsers) -> None:
+    """Add the ``sweep-f``, ``map`` and ``report`` subcommands."""
+    from .studies.defaults import F_COUNT, REPORT_F_COUNT
+    s = subparsers.add_parser("sweep-f", help="f sweep at the minimum- and maximum-power points (Figs 6-8)",
+                              description="Sweep the compressor mass flow coefficient f at the minimum- "
+                                          "and maximum-power design points.")
+    _common(s)
+    _sweep_args(s, F_COUNT)
+    s.set_defaults(func=cmd_sweep_f)
+    m = subparsers.add_parser("map", help="operating map: curves of constant speed over torque (Figs 9-19)",
+                              description="Curves of constant engine speed over torque.")
+    _common(m)
+    _map_args(m)
+    m.add_argument("--f", dest="f", default=None,
+                   help="compressor mass flow coefficient (default: the parameter set's)")
+    m.set_defaults(func=cmd_map)
+    r = subparsers.add_parser("report", help="both studies for the design case and the variant, claims, HTML",
+                              description="Run the f sweep and the operating map for the parameter set "
+                                          "and for the paper's variant (f = 1.12, p_c = 2 bar), evaluate "
+                                          "the claims R1-R11, write DIR/report.html, the tables and the "
+                                          "figures.")
+    _common(r, out_required=True)
+    _sweep_args(r, REPORT_F_COUNT)
+    _map_args(r)
+    r.add_argument("--variant", action="append", default=None, metavar="SECTION.KEY=VALUE",
+                   help="change of the variant's parameters, added to the default "
+                        "case.f=1.12, setpoints.p_c=2e5 (repeatable), e.g. setpoints.p_so=2.5e5")
+    r.add_argument("--no-variant", action="store_true", help="do not compute the variant")
+    r.set_defaults(func=cmd_report)
+
+
+__all__ = ["add_parser", "print_table"]

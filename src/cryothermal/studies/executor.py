@@ -1,0 +1,280 @@
+"""Executors: how the independent points of a study are computed.
+
+A study turns its grid into a list of :class:`PointTask` objects — each one
+self-contained and picklable (the parameter set, ``n``, ``C_r``, ``f`` and the
+labels of the point) — and hands them with the module-level function
+:func:`solve_task` to an executor.  The executor runs the function on every
+task, wherever it likes, and yields a :class:`Completed` record per task as
+they finish, in any order.  The studies never see how or where points are
+computed, so another engine (a cluster scheduler, a job queue) plugs in by
+implementing :class:`Executor` — one method, :meth:`Executor.imap_unordered`
+— and passing an instance as ``executor=`` to any study.
+
+Two executors come with the package:
+
+* :class:`SerialExecutor`: in this process, one point after the other.
+* :class:`ProcessExecutor` (the default): a local pool of worker processes,
+  one per core.  On Linux the workers are forked, so they inherit the already
+  imported property library (importing CoolProp takes seconds) and the
+  models built in the parent; elsewhere they are spawned and each builds its
+  model once, on its first point.  Workers ignore SIGINT: an interrupt
+  (Ctrl-C) reaches the parent, which stops handing out points and keeps the
+  results it has.
+
+:func:`solve_task` never raises for a point that fails: the failure becomes
+part of its result (``status = "failed"`` and the error's message), so one
+bad point does not stop a sweep.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import multiprocessing as mp
+import os
+import pickle
+import signal
+import time
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..errors import CryothermalError, InputError
+from ..parameters import Parameters
+
+#: status of a point: solved, failed (with its reason), not computed (run interrupted)
+OK, FAILED, INTERRUPTED = "ok", "failed", "interrupted"
+
+
+@dataclass(frozen=True)
+class PointTask:
+    """One stationary point to compute.
+
+    Attributes
+    ----------
+    index : int
+        Position of the point in its study's grid.
+    params : Parameters
+        Parameter set of the plant.
+    params_key : str
+        Fingerprint of `params` (see :func:`params_key`); workers keep one model per key.
+    n, C_r, f : float
+        Engine speed [rpm], load torque [N m], compressor mass flow coefficient [-].
+    tags : dict
+        Labels of the point in its study (case, study, point, ...), copied to its table row.
+    """
+
+    index: int
+    params: Parameters
+    params_key: str
+    n: float
+    C_r: float
+    f: float
+    tags: dict = field(default_factory=dict)
+
+
+@dataclass
+class PointResult:
+    """What :func:`solve_task` returns for one point."""
+
+    index: int
+    status: str
+    values: dict | None
+    error: str = ""
+    error_type: str = ""
+    seconds: float = 0.0
+
+
+@dataclass
+class Completed:
+    """One finished task as an executor reports it.
+
+    ``result`` is what the function returned; ``error`` is set instead when the
+    executor itself lost the task (a worker died, a remote node vanished).
+    """
+
+    index: int
+    result: Any = None
+    error: BaseException | None = None
+
+
+def params_key(params: Parameters) -> str:
+    """A fingerprint of a parameter set (SHA-1 of its pickle)."""
+    return hashlib.sha1(pickle.dumps(params)).hexdigest()
+
+
+_MODELS: dict = {}
+_MAX_MODELS = 8
+
+
+def model_for(params: Parameters, key: str | None = None):
+    """The process-wide model of a parameter set, built on first use."""
+    from ..model import CryothermalModel
+    key = params_key(params) if key is None else key
+    m = _MODELS.get(key)
+    if m is None:
+        if len(_MODELS) >= _MAX_MODELS:
+            _MODELS.pop(next(iter(_MODELS)))
+        m = _MODELS[key] = CryothermalModel(params)
+    return m
+
+
+def solve_task(task: PointTask) -> PointResult:
+    """Solve one point; a failure is returned with its reason, never raised."""
+    from ..solvers import solve_stationary
+    t0 = time.perf_counter()
+    try:
+        model = model_for(task.params, task.params_key)
+        res = solve_stationary(model, task.n, task.C_r, task.f)
+        values = {k: float(v) for k, v in res.values.items() if isinstance(v, (int, float))}
+        return PointResult(task.index, OK, values, seconds=time.perf_counter() - t0)
+    except Exception as exc:  # noqa: BLE001 (any failure of one point is that point's result)
+        msg = " ".join(str(exc).split()) or type(exc).__name__
+        if not isinstance(exc, CryothermalError):
+            msg = f"{type(exc).__name__}: {msg}"
+        return PointResult(task.index, FAILED, None, msg, type(exc).__name__,
+                           time.perf_counter() - t0)
+
+
+class Executor:
+    """Interface of an executor: run a function on many items, report as they finish.
+
+    Subclasses implement :meth:`imap_unordered`; :meth:`close` releases
+    resources (called by ``with`` blocks).  ``workers`` is the number of items
+    computed at once (informative).
+    """
+
+    workers: int = 1
+
+    def imap_unordered(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Completed]:
+        """Yield one :class:`Completed` per item (``index`` = its position), in any order.
+
+        `fn` is a picklable module-level function.  If the consumer stops
+        iterating (an interrupt), pending items must not be started.
+        """
+        raise NotImplementedError
+
+    def prepare(self, tasks: list[PointTask]) -> None:  # noqa: B027 (optional hook)
+        """Optional hook called with the tasks before :meth:`imap_unordered`."""
+
+    def close(self) -> None:  # noqa: B027 (optional hook)
+        """Release workers; the executor may not be used afterwards."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+
+class SerialExecutor(Executor):
+    """Computes every item in this process, in order."""
+
+    workers = 1
+
+    def imap_unordered(self, fn, items):
+        for i, item in enumerate(items):
+            yield Completed(i, fn(item))
+
+
+def _worker_init() -> None:
+    # Ctrl-C goes to the whole process group; only the parent acts on it
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class ProcessExecutor(Executor):
+    """A local pool of worker processes (one per core by default).
+
+    Parameters
+    ----------
+    workers : int, optional
+        Number of processes; ``os.cpu_count()`` by default.
+    start_method : str, optional
+        ``"fork"`` (default where available: workers inherit the imported
+        property library and the models already built), ``"spawn"`` or
+        ``"forkserver"``.
+    """
+
+    def __init__(self, workers: int | None = None, start_method: str | None = None):
+        n = (os.cpu_count() or 1) if workers is None else int(workers)
+        if n < 1:
+            raise InputError(f"number of worker processes {workers} is out of range; allowed >= 1")
+        methods = mp.get_all_start_methods()
+        if start_method is None:
+            start_method = "fork" if "fork" in methods else "spawn"
+        if start_method not in methods:
+            raise InputError(f"process start method '{start_method}' is not available here; "
+                             f"allowed: {', '.join(methods)}")
+        self.workers = n
+        self.start_method = start_method
+        self._pool: ProcessPoolExecutor | None = None
+
+    def prepare(self, tasks):
+        # build the models in the parent before forking, so every worker inherits them
+        if self.start_method == "fork" and self._pool is None:
+            for key, params in {t.params_key: t.params for t in tasks}.items():
+                model_for(params, key)
+
+    def _ensure_pool(self) -> ProcessPoolExecutor:
+        if self._pool is None:
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=mp.get_context(self.start_method),
+                                             initializer=_worker_init)
+        return self._pool
+
+    def imap_unordered(self, fn, items):
+        items = list(items)
+        pool = self._ensure_pool()
+        # keep a bounded number of submitted items, so an interrupt leaves little queued work
+        pending: dict = {}
+        nxt = 0
+        limit = 2 * self.workers
+        try:
+            while nxt < len(items) or pending:
+                while nxt < len(items) and len(pending) < limit:
+                    pending[pool.submit(fn, items[nxt])] = nxt
+                    nxt += 1
+                done, _ = wait(list(pending), return_when=FIRST_COMPLETED)
+                for fut in done:
+                    i = pending.pop(fut)
+                    exc = fut.exception()
+                    yield Completed(i, None, exc) if exc is not None else Completed(i, fut.result())
+        finally:
+            for fut in pending:
+                fut.cancel()
+
+    def close(self):
+        if self._pool is not None:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
+
+
+def make_executor(spec: Executor | str | int | None = None) -> Executor:
+    """An executor from a short description.
+
+    ``None`` or ``"process"``: a process pool on all cores; an int or
+    ``"process:N"``: a pool of N processes (1 means serial); ``"serial"``;
+    an :class:`Executor` instance is returned as is.
+    """
+    if isinstance(spec, Executor):
+        return spec
+    if spec is None or spec == "process":
+        n = os.cpu_count() or 1
+        return ProcessExecutor(n) if n > 1 else SerialExecutor()
+    if spec == "serial":
+        return SerialExecutor()
+    if isinstance(spec, str) and spec.startswith("process:"):
+        spec = spec.split(":", 1)[1]
+    try:
+        n = int(spec)
+    except (TypeError, ValueError):
+        raise InputError(f"executor '{spec}' is not known; allowed: 'process', 'process:N', "
+                         f"'serial', a number of workers or an Executor instance") from None
+    if n < 1:
+        raise InputError(f"number of worker processes {n} is out of range; allowed >= 1")
+    return SerialExecutor() if n == 1 else ProcessExecutor(n)
+
+
+__all__ = ["Completed", "Executor", "FAILED", "INTERRUPTED", "OK", "PointResult", "PointTask",
+           "ProcessExecutor", "SerialExecutor", "make_executor", "model_for", "params_key",
+           "solve_task"]

@@ -1,0 +1,377 @@
+"""The paper's stationary analysis in one report: ``cryothermal report --out DIR``.
+
+:func:`run_studies` computes, as one parallel batch, the f sweep and the
+operating map of the design case and of the paper's suggested variant (f
+about 1.12 with the closed loop at 2 bar, claim R9).  :func:`write_report`
+writes into a directory:
+
+============================  ==================================================
+``report.html``               self-contained report (figures embedded as PNG):
+                              the claims table R1-R11, every figure, the points
+                              that failed and why
+``sweep_f_design.csv``        f sweep of the design case (one row per point)
+``map_design.csv``            operating map of the design case
+``sweep_f_variant.csv``       the same for the variant
+``map_variant.csv``
+``claims.csv``                id, statement, model value, holds, note
+``units.csv``                 every column of the tables: SI unit, display unit, meaning
+``figures/*.png``             every figure as a PNG file
+============================  ==================================================
+
+The study tables have the symbols as their header row and the SI units as
+their second row (:func:`cryothermal.studies.tables.read_table` reads them).
+A run that was interrupted, or in which points failed, still writes every
+file for what was computed; the report says what is missing.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import os
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+
+import pandas as pd
+
+from .. import __version__
+from ..errors import CryothermalError, InputError
+from ..parameters import Parameters, design_case
+from . import figures as figs
+from .claims import Claim, claims_frame, evaluate_claims
+from .defaults import DEFAULT_VARIANT, REPORT_F_COUNT
+from .executor import Executor, make_executor
+from .sweeps import (
+    F_MAX,
+    F_MIN,
+    SWEEP_POINTS,
+    TORQUE_COUNT,
+    TORQUE_MIN_FRACTION,
+    plan_map,
+    plan_sweep_f,
+    run_plans,
+)
+from .tables import counts, write_table, write_units
+
+TABLES = ("sweep_f_design", "map_design", "sweep_f_variant", "map_variant")
+
+
+@dataclass
+class StudyResults:
+    """The tables of a report run and how they were made."""
+
+    tables: dict[str, pd.DataFrame]
+    params: Parameters
+    variant: Parameters | None = None
+    variant_changes: dict = field(default_factory=dict)
+    variant_error: str = ""
+    seconds: float = 0.0
+    grid: dict = field(default_factory=dict)
+
+    @property
+    def interrupted(self) -> bool:
+        return any(df.attrs.get("interrupted", False) for df in self.tables.values())
+
+    def claims(self) -> list[Claim]:
+        t = self.tables
+        return evaluate_claims(t.get("sweep_f_design"), t.get("map_design"), t.get("map_variant"),
+                               t.get("sweep_f_variant"))
+
+
+def make_variant(params: Parameters, changes: Mapping | None = DEFAULT_VARIANT) -> Parameters:
+    """The variant parameter set: `changes` as ``{section: {key: value}}``."""
+    if not changes:
+        raise InputError("the variant has no changes")
+    return params.replace(**{k: dict(v) for k, v in changes.items()})
+
+
+def run_studies(params: Parameters | None = None, *, variant: Mapping | None = DEFAULT_VARIANT,
+                f: Sequence[float] | None = None, f_min: float = F_MIN, f_max: float = F_MAX,
+                f_count: int = REPORT_F_COUNT, points: Sequence = SWEEP_POINTS,
+                speeds: Sequence[float] | None = None, speed_count: int | None = None,
+                torque_min_fraction: float = TORQUE_MIN_FRACTION, torque_count: int = TORQUE_COUNT,
+                torque_fractions: Sequence[float] | None = None, torques: Sequence[float] | None = None,
+                executor: Executor | str | int | None = None,
+                progress: bool | str | None = None) -> StudyResults:
+    """Both studies for the design case and (unless `variant` is None) the variant.
+
+    The grid options are those of :func:`~cryothermal.studies.sweeps.sweep_f`
+    and :func:`~cryothermal.studies.sweeps.operating_map`; the variant uses the
+    same grids (its map at its own f).  If the variant's parameters are invalid
+    it is skipped and the reason kept in ``variant_error``.
+    """
+    t0 = time.perf_counter()
+    params = design_case() if params is None else params
+    sweep_kw = dict(f_min=f_min, f_max=f_max, f_count=f_count, points=points)
+    map_kw = dict(speed_count=speed_count, torque_min_fraction=torque_min_fraction,
+                  torque_count=torque_count, torque_fractions=torque_fractions, torques=torques)
+    plans = {"sweep_f_design": plan_sweep_f(params, f, case="design", **sweep_kw),
+             "map_design": plan_map(params, speeds, case="design", **map_kw)}
+    var, var_err = None, ""
+    if variant:
+        try:
+            var = make_variant(params, variant)
+        except CryothermalError as exc:
+            var_err = f"the variant's parameters are invalid: {exc}"
+        if var is not None:
+            plans["sweep_f_variant"] = plan_sweep_f(var, f, case="variant", **sweep_kw)
+            plans["map_variant"] = plan_map(var, speeds, case="variant", **map_kw)
+    tables = run_plans(plans, executor, progress, "report")
+    grid = {"f": sorted({t.f for t in plans["sweep_f_design"]}),
+            "speeds": sorted({t.n for t in plans["map_design"]}),
+            "torque levels": len(plans["map_design"]) // max(1, len({t.n for t in plans["map_design"]})),
+            "torque_min_fraction": torque_min_fraction if torques is None and torque_fractions is None
+            else None}
+    return StudyResults(tables, params, var, dict(variant or {}), var_err,
+                        time.perf_counter() - t0, grid)
+
+
+# ----------------------------------------------------------------------------- HTML
+CSS = """
+body{font-family:system-ui,-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;margin:1.5em auto;
+max-width:1100px;color:#222;line-height:1.4;padding:0 1em}
+h1{font-size:1.5em}h2{font-size:1.25em;border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:1.6em}
+table{border-collapse:collapse;margin:.6em 0;font-size:.88em}
+th,td{border:1px solid #ccc;padding:.3em .5em;vertical-align:top;text-align:left}
+th{background:#f0f0f0}
+tr.holds td.verdict{background:#dff3df;font-weight:bold}
+tr.fails td.verdict{background:#f8dcdc;font-weight:bold}
+.warning{background:#fff3cd;border:1px solid #e0c060;padding:.6em}
+.figs{display:flex;flex-wrap:wrap;gap:1em}
+figure{margin:0;width:520px}figure img{width:100%;border:1px solid #ddd}
+figcaption{font-size:.8em;color:#444}
+code{background:#f4f4f4;padding:0 .2em}
+"""
+
+
+def _e(x) -> str:
+    return html.escape(str(x), quote=True)
+
+
+def _fig_html(f: figs.RenderedFigure) -> str:
+    b64 = base64.b64encode(f.png).decode("ascii")
+    return (f'<figure id="{_e(f.key)}"><img src="data:image/png;base64,{b64}" alt="{_e(f.title)}">'
+            f'<figcaption><b>{_e(f.title)}</b> ({_e(f.case)}). {_e(f.caption)} '
+            f'File: <code>figures/{_e(f.key)}.png</code></figcaption></figure>')
+
+
+def _claims_html(claims: Sequence[Claim]) -> str:
+    rows = []
+    for c in claims:
+        cls = "holds" if c.holds else "fails"
+        rows.append(f'<tr class="{cls}" id="claim-{_e(c.id)}"><td>{_e(c.id)}</td><td>{_e(c.statement)}</td>'
+                    f'<td>{_e(c.value)}</td><td class="verdict">{"holds" if c.holds else "fails"}</td>'
+                    f'<td>{_e(c.note)}</td></tr>')
+    return ('<table id="claims"><thead><tr><th>claim</th><th>the paper</th><th>the model</th>'
+            '<th>verdict</th><th>note</th></tr></thead><tbody>' + "".join(rows) + "</tbody></table>")
+
+
+def _failed_html(tables: Mapping[str, pd.DataFrame], limit: int = 300) -> str:
+    bad = [df[df["status"] != "ok"] for df in tables.values() if len(df)]
+    bad = pd.concat(bad) if bad else pd.DataFrame()
+    if len(bad) == 0:
+        return '<p id="failed-points">Every point solved.</p>'
+    rows = []
+    for _, r in bad.head(limit).iterrows():
+        rows.append("<tr>" + "".join(f"<td>{_e(v)}</td>" for v in (
+            r["case"], r["study"], r["point"], f"{r['n']:g}", f"{r['C_r']:.4g}", f"{r['f_set']:.4g}",
+            r["status"], r["error"])) + "</tr>")
+    more = f"<p>... and {len(bad) - limit} more (see the CSV tables).</p>" if len(bad) > limit else ""
+    return ('<table id="failed-points"><thead><tr><th>case</th><th>study</th><th>point</th>'
+            '<th>n [rpm]</th><th>C_r [N m]</th><th>f</th><th>status</th><th>reason</th></tr></thead>'
+            "<tbody>" + "".join(rows) + "</tbody></table>" + more)
+
+
+def _counts_html(tables: Mapping[str, pd.DataFrame]) -> str:
+    rows = []
+    for k, df in tables.items():
+        c = counts(df)
+        rows.append(f"<tr><td><code>{_e(k)}.csv</code></td><td>{len(df)}</td><td>{c['ok']}</td>"
+                    f"<td>{c['failed']}</td><td>{c['interrupted']}</td></tr>")
+    return ('<table id="point-counts"><thead><tr><th>table</th><th>points</th><th>solved</th>'
+            '<th>failed</th><th>not computed</th></tr></thead><tbody>' + "".join(rows) + "</tbody></table>")
+
+
+def variant_diagnosis(res: StudyResults) -> str:
+    """Why the variant does not solve, from its parameters and its failed points ('' if it does)."""
+    if res.variant_error:
+        return res.variant_error
+    if res.variant is None:
+        return ""
+    vt = [res.tables.get("sweep_f_variant"), res.tables.get("map_variant")]
+    vt = [d for d in vt if d is not None and len(d)]
+    if not vt:
+        return ""
+    allv = pd.concat(vt)
+    c = counts(allv)
+    if c["ok"] > 0 or c["failed"] == 0:
+        return ""
+    reason = allv[allv["status"] == "failed"]["error"].value_counts().index[0]
+    sp = res.variant.setpoints
+    text = f"The variant does not solve at any point; the solver's reason: {reason}."
+    if sp.p_c >= sp.p_so:
+        text += (f" With the closed loop at p_c = {sp.p_c / 1e5:.3g} bar and the LOX vessel held at "
+                 f"p_so = {sp.p_so / 1e5:.3g} bar, the oxygen mixing manifold (at about p_c) is at a "
+                 f"higher pressure than the oxygen supply, so no O2 can flow through the OCV into it: "
+                 f"the variant also needs the LOX vessel pressure set above the loop pressure plus the "
+                 f"OSH and valve pressure drops (e.g. a changed setpoints.p_so), which the paper does "
+                 f"not state.")
+    return text
+
+
+def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.RenderedFigure],
+          title: str, figures_interrupted: bool = False) -> str:
+    p = res.params
+    n_hold = sum(c.holds for c in claims)
+    src = Path(p.source).name if p.source else "design case"
+    now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
+    parts = [f"<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>{_e(title)}</title>"
+             f"<style>{CSS}</style></head><body>", f"<h1>{_e(title)}</h1>",
+             f"<p>cryothermal {__version__}; parameter set <code>{_e(p.case.name)}</code> "
+             f"(<code>{_e(src)}</code>); computed {now} in {res.seconds:.1f} s.</p>"]
+    if res.interrupted:
+        parts.append('<p class="warning" id="interrupted">The run was interrupted: the points not '
+                     'computed are marked <code>interrupted</code> in the tables, and the claims and '
+                     'figures below use only the points that were computed.</p>')
+    if figures_interrupted:
+        parts.append('<p class="warning" id="figures-interrupted">Drawing the figures was interrupted: '
+                     'some figures are missing.</p>')
+    parts.append(f"<h2>Claims of the paper</h2><p>{n_hold} of {len(claims)} claims hold. Each model value "
+                 "is computed from the tables of this run; the note says how the claim was read and why "
+                 "it fails.</p>")
+    parts.append(_claims_html(claims))
+    g = res.grid
+    f_txt = ", ".join(f"{v:.3g}" for v in g.get("f", []))
+    n_txt = ", ".join(f"{v:g}" for v in g.get("speeds", []))
+    lo = g.get("torque_min_fraction")
+    parts.append(f"<h2>Studies</h2><p>f sweep at the minimum- and maximum-power design points, f = "
+                 f"{_e(f_txt)}; operating map at n = {_e(n_txt)} rpm with {g.get('torque levels')} torque "
+                 f"levels per speed" + (f" from {lo:g} C_max(n) to C_max(n)" if lo else "") + ".</p>")
+    var_txt = "not computed"
+    if res.variant_changes:
+        var_txt = ", ".join(f"{s}.{k} = {v:g}" for s, d in res.variant_changes.items() for k, v in d.items())
+    parts.append(f"<p>Variant (claim R9): {_e(var_txt)}, same grids.</p>")
+    diag = variant_diagnosis(res)
+    if diag:
+        parts.append(f'<p class="warning" id="variant-diagnosis">{_e(diag)}</p>')
+    parts.append(_counts_html(res.tables))
+    sections = [("sweep_f_design", "Design case: f sweep (cf. the paper's Figs 6-8)"),
+                ("map_design", "Design case: operating map (cf. the paper's Figs 9-19)"),
+                ("sweep_f_variant", "Variant: f sweep"), ("map_variant", "Variant: operating map"),
+                ("comparison", "Variant against the design case (R9)")]
+    for key, head in sections:
+        fs = [f for f in figures if f.section == key]
+        if key in res.tables or key == "comparison":
+            parts.append(f'<h2 id="section-{key}">{_e(head)}</h2>')
+            if fs:
+                parts.append('<div class="figs">' + "".join(_fig_html(f) for f in fs) + "</div>")
+            else:
+                parts.append("<p>No figure: no point of this study solved.</p>")
+    parts.append("<h2>Points that did not solve</h2>")
+    parts.append(_failed_html(res.tables))
+    parts.append("<h2>Files</h2><p>Tables: the first row holds the symbols, the second their SI units "
+                 "(speeds in rpm); <code>units.csv</code> lists the meaning of every column; "
+                 "<code>claims.csv</code> is the claims table; <code>figures/</code> holds every figure "
+                 "as PNG.</p>")
+    parts.append("</body></html>")
+    return "\n".join(parts)
+
+
+def figure_items(res: StudyResults) -> list[tuple]:
+    """Descriptions of every figure of the report (see :func:`figures.render_item`)."""
+    items = []
+    for key, df in res.tables.items():
+        if df is None or counts(df)["ok"] == 0:
+            continue
+        case = key.split("_")[-1]
+        specs = figs.SWEEP_FIGURES if key.startswith("sweep") else figs.MAP_FIGURES
+        items += [("draw", df, s.key, case, key) for s in specs]
+    dm, vm = res.tables.get("map_design"), res.tables.get("map_variant")
+    if dm is not None and vm is not None and counts(dm)["ok"] and counts(vm)["ok"]:
+        items.append(("compare", dm, vm, "CLF", "comparison"))
+    return items
+
+
+def render_figures(res: StudyResults, executor: Executor | str | int | None = "serial"
+                   ) -> tuple[list[figs.RenderedFigure], bool]:
+    """Every figure of the report, in report order; (figures, interrupted).
+
+    An interrupt keeps the figures drawn so far.
+    """
+    items = figure_items(res)
+    got: dict[int, figs.RenderedFigure] = {}
+    own = not isinstance(executor, Executor)
+    ex = make_executor(executor)
+    interrupted = False
+    try:
+        for c in ex.imap_unordered(figs.render_item, items):
+            if c.error is not None:
+                raise c.error
+            got[c.index] = c.result
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        if own:
+            ex.close()
+    return [got[i] for i in sorted(got)], interrupted
+
+
+def _write_text(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
+
+
+def write_report(out_dir: str | Path, res: StudyResults, title: str | None = None,
+                 executor: Executor | str | int | None = "serial") -> Path:
+    """Write the report, the tables, the claims and the figures into `out_dir`; returns report.html.
+
+    The tables are written first, then the figures are drawn (on `executor`,
+    serially by default); an interrupt while drawing still writes the report
+    with the figures drawn so far.
+    """
+    out = Path(out_dir)
+    try:
+        (out / "figures").mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the output directory '{out}': {exc.strerror}") from None
+    columns: list[str] = []
+    for key, df in res.tables.items():
+        write_table(df, out / f"{key}.csv")
+        columns += list(df.columns)
+    write_units(columns, out / "units.csv")
+    claims = res.claims()
+    claims_frame(claims).to_csv(out / "claims.csv", index=False)
+    rendered, fig_interrupted = render_figures(res, executor)
+    for f in rendered:
+        (out / "figures" / f"{f.key}.png").write_bytes(f.png)
+    title = title or f"cryothermal: stationary analysis of '{res.params.case.name}'"
+    path = out / "report.html"
+    _write_text(path, _html(res, claims, rendered, title, fig_interrupted))
+    return path
+
+
+def report(out_dir: str | Path, params: Parameters | None = None, *,
+           executor: Executor | str | int | None = None, progress: bool | str | None = None,
+           title: str | None = None, **kw) -> tuple[Path, StudyResults]:
+    """Run the studies (options of :func:`run_studies`) and write the report.
+
+    One executor (a process pool on all cores by default) computes the points
+    and then draws the figures.  Returns (path of report.html, results).
+    """
+    own = not isinstance(executor, Executor)
+    ex = make_executor(executor)
+    try:
+        res = run_studies(params, executor=ex, progress=progress, **kw)
+        return write_report(out_dir, res, title, ex), res
+    finally:
+        if own:
+            ex.close()
+
+
+__all__ = ["DEFAULT_VARIANT", "REPORT_F_COUNT", "StudyResults", "figure_items", "make_variant",
+           "render_figures", "report", "run_studies",
+           "variant_diagnosis", "write_report"]

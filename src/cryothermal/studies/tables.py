@@ -1,0 +1,153 @@
+"""Study tables: one row per point, columns named by symbol, written with their units.
+
+Every table of a study has, in this order, the labels of the point (``case``,
+``study``, ``point``), its ``status`` (``ok``, ``failed``, ``interrupted``)
+and ``error`` (the reason of a failure), the requested grid values
+(``n``, ``C_r``, ``f_set``; ``C_max`` the full-load torque at that speed) and
+then every symbol of :data:`cryothermal.nomenclature.SYMBOLS` the solver
+returned, in SI units (speeds in rpm).  A failed or interrupted point keeps
+its labels and grid values; its other columns are empty (NaN).
+
+On disk (:func:`write_table`) a table is a CSV file whose first row holds the
+symbols and whose second row their units; :func:`read_table` reads it back.
+"""
+
+from __future__ import annotations
+
+import csv
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..nomenclature import SYMBOLS
+from .executor import FAILED, INTERRUPTED, OK, PointResult, PointTask
+
+#: columns that are not model symbols: (unit, meaning)
+EXTRA_COLUMNS: dict[str, tuple[str, str]] = {
+    "case": ("", "parameter case of the point (design, variant, ...)"),
+    "study": ("", "study the point belongs to (sweep_f, map)"),
+    "point": ("", "label of the operating point or speed curve"),
+    "status": ("", "ok, failed (see error) or interrupted (not computed)"),
+    "error": ("", "why the point failed"),
+    "error_type": ("", "class of the error"),
+    "C_max": ("N m", "full-load torque of the engine map at this speed"),
+    "seconds": ("s", "time to solve the point"),
+}
+LEAD = ("case", "study", "point", "status", "error", "n", "C_r", "f_set", "f", "C_max")
+UNITS_ROW = "units"
+
+
+def unit(column: str) -> str:
+    """SI unit of a table column ('-' for a fraction, '' for a label)."""
+    if column in SYMBOLS:
+        return SYMBOLS[column].unit
+    return EXTRA_COLUMNS.get(column, ("", ""))[0]
+
+
+def meaning(column: str) -> str:
+    if column in SYMBOLS:
+        return SYMBOLS[column].meaning
+    return EXTRA_COLUMNS.get(column, ("", ""))[1]
+
+
+def build_frame(tasks: Sequence[PointTask], results: Sequence[PointResult | None]) -> pd.DataFrame:
+    """The table of a study from its tasks and their results (None: not computed)."""
+    rows = []
+    keys: dict[str, None] = {}
+    for task, res in zip(tasks, results):
+        row = dict(task.tags)
+        row.update(n=task.n, C_r=task.C_r, f_set=task.f, f=task.f)
+        if res is None:
+            row.update(status=INTERRUPTED, error="not computed: the run was interrupted")
+        else:
+            row.update(status=res.status, error=res.error, error_type=res.error_type,
+                       seconds=res.seconds)
+            if res.status == OK and res.values:
+                row.update(res.values)
+                for k in res.values:
+                    keys[k] = None
+        rows.append(row)
+    df = pd.DataFrame(rows)
+    sym = [s for s in SYMBOLS if s in keys]
+    rest = sorted(k for k in keys if k not in SYMBOLS)
+    order = [c for c in LEAD if c in df.columns]
+    tail = [c for c in ("error_type", "seconds") if c in df.columns]
+    cols = order + [c for c in sym + rest if c not in order] + tail
+    cols += [c for c in df.columns if c not in cols]
+    df = df.reindex(columns=cols)
+    for c in df.columns:
+        if c not in ("case", "study", "point", "status", "error", "error_type"):
+            df[c] = pd.to_numeric(df[c], errors="coerce")
+    df["error"] = df["error"].fillna("")
+    if "error_type" in df.columns:
+        df["error_type"] = df["error_type"].fillna("")
+    df.attrs["interrupted"] = any(r is None for r in results)
+    return df
+
+
+def ok(df: pd.DataFrame) -> pd.DataFrame:
+    """The solved rows of a table."""
+    if df is None or len(df) == 0 or "status" not in df.columns:
+        return df.iloc[0:0] if df is not None else pd.DataFrame()
+    return df[df["status"] == OK]
+
+
+def counts(df: pd.DataFrame | None) -> dict:
+    """Number of points by status."""
+    if df is None or len(df) == 0:
+        return {OK: 0, FAILED: 0, INTERRUPTED: 0}
+    c = df["status"].value_counts()
+    return {s: int(c.get(s, 0)) for s in (OK, FAILED, INTERRUPTED)}
+
+
+def write_table(df: pd.DataFrame, path: str | Path) -> Path:
+    """CSV with the symbols as the header row and their SI units as the second row."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(list(df.columns))
+        w.writerow([unit(c) for c in df.columns])
+        df.to_csv(fh, header=False, index=False, lineterminator="\n", float_format="%.10g")
+    return path
+
+
+def read_table(path: str | Path) -> pd.DataFrame:
+    """A table written by :func:`write_table`; its units go to ``df.attrs["units"]``."""
+    path = Path(path)
+    with path.open(newline="") as fh:
+        r = csv.reader(fh)
+        header = next(r)
+        units = next(r)
+    labels = [c for c in ("case", "study", "point", "status", "error", "error_type") if c in header]
+    df = pd.read_csv(path, skiprows=[1], dtype={c: str for c in labels})
+    for c in ("error", "error_type"):
+        if c in df.columns:
+            df[c] = df[c].fillna("")
+    df.attrs["units"] = dict(zip(header, units))
+    return df
+
+
+def write_units(columns: Sequence[str], path: str | Path) -> Path:
+    """A CSV listing each column with its SI unit, display unit and meaning."""
+    path = Path(path)
+    rows = []
+    for c in dict.fromkeys(columns):
+        s = SYMBOLS.get(c)
+        rows.append({"symbol": c, "unit": unit(c), "display_unit": s.display if s else unit(c),
+                     "meaning": meaning(c)})
+    pd.DataFrame(rows).to_csv(path, index=False)
+    return path
+
+
+def display(df: pd.DataFrame, column: str) -> np.ndarray:
+    """A column converted to its display (engineering) unit."""
+    v = df[column].to_numpy(float)
+    s = SYMBOLS.get(column)
+    return v * s.scale + s.offset if s else v
+
+
+__all__ = ["EXTRA_COLUMNS", "build_frame", "counts", "display", "meaning", "ok", "read_table",
+           "unit", "write_table", "write_units"]

@@ -1,0 +1,121 @@
+"""The study commands end to end: `cryothermal sweep-f`, `map`, `report`, errors and Ctrl-C."""
+
+import os
+import selectors
+import signal
+import subprocess
+import sys
+import time
+from html.parser import HTMLParser
+
+import pytest
+
+from cryothermal.cli import main
+from cryothermal.studies.tables import read_table
+
+
+class Result:
+    def __init__(self, returncode, stdout, stderr):
+        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
+
+
+@pytest.fixture
+def run(capsys):
+    """Run the command line in this process (the package is imported once)."""
+    def go(*args):
+        capsys.readouterr()
+        try:
+            rc = main(list(args))
+        except SystemExit as exc:  # argparse errors
+            rc = exc.code
+        out, err = capsys.readouterr()
+        return Result(rc, out, err)
+    return go
+
+
+class _Ids(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.figures, self.claims = [], []
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "figure":
+            self.figures.append(a["id"])
+        if tag == "tr" and a.get("id", "").startswith("claim-"):
+            self.claims.append(a["id"][6:])
+
+
+def test_report_command_writes_the_report_tables_and_figures(run, tmp_path):
+    out = tmp_path / "rep"
+    p = run("report", "--out", str(out), "--f", "1.1,1.3,1.5", "--speeds", "1500,3000",
+            "--torque-count", "3", "--progress", "never")
+    assert p.returncode == 0, p.stderr
+    assert "claims hold" in p.stdout and "R11" in p.stdout
+    for name in ("report.html", "sweep_f_design.csv", "map_design.csv", "sweep_f_variant.csv",
+                 "map_variant.csv", "claims.csv", "units.csv"):
+        assert (out / name).exists(), name
+    doc = _Ids()
+    doc.feed((out / "report.html").read_text(encoding="utf-8"))
+    assert doc.claims == [f"R{i}" for i in range(1, 12)]
+    assert "fig06_p_sc_vs_f_design" in doc.figures and "fig19_CLF_design" in doc.figures
+    pngs = {f.stem for f in (out / "figures").glob("*.png")}
+    assert pngs == set(doc.figures)
+    m = read_table(out / "map_design.csv")
+    assert len(m) == 6 and m.attrs["units"]["p_sc"] == "Pa"
+
+
+def test_sweep_and_map_commands(run, tmp_path):
+    p = run("sweep-f", "--f", "1.2,1.4", "--points", "max_power", "--out", str(tmp_path / "s"),
+            "--workers", "1")
+    assert p.returncode == 0, p.stderr
+    assert "T_dew" in p.stdout and "[bar]" in p.stdout
+    assert len(read_table(tmp_path / "s" / "sweep_f.csv")) == 2
+    assert (tmp_path / "s" / "figures" / "fig06_p_sc_vs_f.png").exists()
+    # a torque above the map's maximum at 1500 rpm: recorded, the other point solves
+    p = run("map", "--speeds", "1500", "--torques", "20,44", "--out", str(tmp_path / "m"))
+    assert p.returncode == 0, p.stderr
+    assert "1 of 2 points did not solve" in p.stdout and "outside the engine map" in p.stdout
+    m = read_table(tmp_path / "m" / "map.csv")
+    assert list(m["status"]) == ["ok", "failed"]
+
+
+@pytest.mark.parametrize("args,needle", [
+    (("sweep-f", "--f", "1.2,0.8"), "allowed (1, inf)"),
+    (("sweep-f", "--f-count", "x"), "--f-count"),
+    (("map", "--speeds", "900"), "rpm"),
+    (("map", "--torque-min-fraction", "0.01"), "fraction"),
+    (("report", "--out", "unused", "--variant", "nonsense"), "SECTION.KEY=VALUE"),
+    (("sweep-f", "--params", "no-such.toml"), "not found"),
+])
+def test_bad_arguments_one_line(run, args, needle):
+    p = run(*args)
+    assert p.returncode == 2
+    assert "Traceback" not in p.stderr and needle in p.stderr
+    assert len([ln for ln in p.stderr.splitlines() if "error" in ln]) == 1
+
+
+def test_ctrl_c_still_writes_the_table(tmp_path):
+    out = tmp_path / "m"
+    proc = subprocess.Popen([sys.executable, "-m", "cryothermal", "map", "--speed-count", "4",
+                             "--torque-count", "10", "--out", str(out), "--progress", "always",
+                             "--workers", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    sel = selectors.DefaultSelector()
+    sel.register(proc.stderr, selectors.EVENT_READ)
+    seen, t_end = b"", time.monotonic() + 120
+    # wait until a few points are done (the progress bar shows them), then interrupt
+    while b"3/40" not in seen and b"4/40" not in seen and time.monotonic() < t_end:
+        if sel.select(timeout=1.0):
+            chunk = os.read(proc.stderr.fileno(), 4096)
+            if not chunk:
+                break
+            seen += chunk
+    assert proc.poll() is None, "the map finished before it could be interrupted"
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, (seen + err).decode(errors="replace")
+    m = read_table(out / "map.csv")
+    assert len(m) == 40
+    st = set(m["status"])
+    assert "ok" in st and "interrupted" in st
+    assert (out / "figures" / "fig19_CLF.png").exists()
