@@ -27,7 +27,14 @@ perturb = st.fixed_dictionaries({
 })
 
 
-def _check(res, model):
+def _check_point(model, pt):
+    """Solve at `pt`; a clear error is fine, a result must be finite and balanced."""
+    n, frac, f = pt
+    try:
+        res = ct.solve_stationary(model, n, frac * engine.C_max(model.p.engine_map, n), f)
+    except ct.CryothermalError as exc:
+        assert str(exc)
+        return
     v = res.values
     for k, x in v.items():
         assert math.isfinite(x), k
@@ -43,14 +50,7 @@ def _check(res, model):
 @settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(point)
 def test_random_operating_points(pt):
-    n, frac, f = pt
-    C = frac * engine.C_max(BASE.engine_map, n)
-    try:
-        res = ct.solve_stationary(MODEL, n, C, f)
-    except ct.CryothermalError as exc:
-        assert str(exc)
-        return
-    _check(res, MODEL)
+    _check_point(MODEL, pt)
 
 
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -61,12 +61,4 @@ def test_random_parameter_perturbations(pp, pt):
                           co2_vessel={"UA_leak": pp["UA_leak"]},
                           lox_vessel={"UA_leak": pp["UA_leak"] * 1.0833},
                           environment={"T_e": pp["T_e"], "T_amb": pp["T_e"]})
-    model = ct.CryothermalModel(params)
-    n, frac, f = pt
-    C = frac * engine.C_max(params.engine_map, n)
-    try:
-        res = ct.solve_stationary(model, n, C, f)
-    except ct.CryothermalError as exc:
-        assert str(exc)
-        return
-    _check(res, model)
+    _check_point(ct.CryothermalModel(params), pt)

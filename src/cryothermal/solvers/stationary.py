@@ -166,27 +166,20 @@ def first_guess(model: CryothermalModel, n: float, C_r: float, f: float) -> np.n
     temperatures between the triple point and -20 degC, with the other
     three at their guesses.
     """
-    P, fl = model.p, model.fl
-    sp = P.setpoints
-    T_ws = P.environment.T_e + P.separator.dT_ws
-    rho = sp.p_c / (mx.gas_constant(fl, mx.dry(sp.g_sox)) * T_ws)
-    m_s = engine.intake_flow(P.engine_map, n, rho)
-    p_b = sp.p_c - bypass.pipe_dp(0.8 * m_s, rho, P.recirculation.D, P.recirculation.K)
-    T_b = T_ws - 4.0
+    p_b, T_b, p_c, T_sc = _typical_guess(model, n)
     T_scan = np.linspace(model.T_triple_CO2 + 3.0, 253.15, 6)
     r = []
     for T in T_scan:
         try:
-            r.append(_residuals(model, (p_b, T_b, sp.p_c, T), n, C_r, f)[3])
+            r.append(_residuals(model, (p_b, T_b, p_c, T), n, C_r, f)[3])
         except (CryothermalError, ArithmeticError, ValueError):
             r.append(math.nan)
     r = np.array(r)
-    T_sc = 228.15
     for k in range(len(T_scan) - 1):
         if np.isfinite(r[k]) and np.isfinite(r[k + 1]) and r[k] * r[k + 1] <= 0.0:
             T_sc = T_scan[k] - r[k] * (T_scan[k + 1] - T_scan[k]) / (r[k + 1] - r[k])
             break
-    return np.array([p_b, T_b, sp.p_c, T_sc])
+    return np.array([p_b, T_b, p_c, T_sc])
 
 
 def _typical_guess(model: CryothermalModel, n: float) -> np.ndarray:
