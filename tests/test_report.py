@@ -63,6 +63,14 @@ def test_report_command_writes_the_report_tables_and_figures(run, tmp_path):
     assert pngs == set(doc.figures)
     m = read_table(out / "map_design.csv")
     assert len(m) == 6 and m.attrs["units"]["p_sc"] == "Pa"
+    # every point was kept as it finished: the same report resumed computes nothing
+    assert (out / "report.checkpoint.jsonl").exists()
+    p = run("report", "--out", str(out), "--f", "1.1,1.3,1.5", "--speeds", "1500,3000",
+            "--torque-count", "3", "--progress", "never", "--resume")
+    assert p.returncode == 0, p.stderr
+    assert "24 of 24 points reused, 0 computed" in p.stderr
+    back = read_table(out / "map_design.csv").drop(columns="seconds")
+    assert back.equals(m.drop(columns="seconds"))
 
 
 def test_sweep_and_map_commands(run, tmp_path):

@@ -1,56 +1,51 @@
 """Command-line interface of the stationary studies: ``sweep-f``, ``map``, ``report``.
 
 Inputs are in the units of the parameter files (rpm, N m, Pa); the printed
-tables are in engineering units (bar, degC, g/s, kW, %).  A run interrupted
-with Ctrl-C still writes its table (and report) for the points computed, then
-exits with status 130.
+tables are in engineering units (bar, degC, g/s, kW, %).  The options are
+passed to the studies' API as typed, which checks them
+(:mod:`cryothermal.studies.validate`); a bad one gives one line,
+``cryothermal: error: --option: <the API's message>``, and exit status 2,
+before any point is computed.
+
+With ``--out DIR`` every finished point is kept at once in
+``DIR/<table>.checkpoint.jsonl``; ``--resume`` reuses the points there that
+were computed with the same parameters and computes only the rest
+(``--retry-failed``: the failed ones too).  A run interrupted with Ctrl-C
+still writes its table (and report) for the points computed, then exits with
+status 130.
 """
 
 from __future__ import annotations
 
+import functools
 import math
+import re
 import sys
 from pathlib import Path
 
-from .errors import InputError
+from .errors import InputError, as_number
 
 EXIT_INTERRUPTED = 130
 
 
 # ----------------------------------------------------------------------------- argument helpers
-def _number(text: str, what: str) -> float:
-    try:
-        v = float(text)
-    except (TypeError, ValueError):
-        raise InputError(f"{what} must be a number, got '{text}'") from None
-    if not math.isfinite(v):
-        raise InputError(f"{what} must be finite, got '{text}'")
-    return v
+def _options(cmd):
+    """Name the command-line option in the message of a bad study argument."""
+    @functools.wraps(cmd)
+    def run(args):
+        from .studies.validate import StudyInputError, option
+        try:
+            return cmd(args)
+        except StudyInputError as exc:
+            raise InputError(f"{option(exc.argument)}: {exc}") from None
+    return run
 
 
-def _count(text: str | None, what: str, lo: int) -> int | None:
+def _list(text: str | None) -> list[str] | None:
+    """A list typed on the command line (comma-, semicolon- or space-separated); the API checks it."""
     if text is None:
         return None
-    try:
-        v = int(text)
-    except (TypeError, ValueError):
-        raise InputError(f"{what} must be a whole number, got '{text}'") from None
-    if v < lo:
-        raise InputError(f"{what} = {v} is out of range; allowed >= {lo}")
-    return v
-
-
-def _numbers(text: str | None, what: str) -> list[float] | None:
-    if text is None:
-        return None
-    items = [t for t in text.replace(";", ",").replace(" ", ",").split(",") if t]
-    if not items:
-        raise InputError(f"{what} is empty; give comma-separated numbers, e.g. 1.1,1.2,1.3")
-    return [_number(t, what) for t in items]
-
-
-def _opt_number(text: str | None, what: str) -> float | None:
-    return None if text is None else _number(text, what)
+    return [t for t in re.split(r"[,;\s]+", text) if t]
 
 
 def _params(path):
@@ -59,8 +54,9 @@ def _params(path):
 
 
 def _executor(args):
-    from .studies.executor import make_executor
-    return make_executor(None if args.workers is None else _count(args.workers, "--workers", 1))
+    from .studies.executor import WORKERS, make_executor
+    from .studies.validate import count
+    return make_executor(None if args.workers is None else count("workers", args.workers, WORKERS, 1))
 
 
 def _variant(args) -> dict | None:
@@ -73,23 +69,44 @@ def _variant(args) -> dict | None:
         sec, dot, name = key.strip().partition(".")
         if not (sep and dot and sec and name):
             raise InputError(f"--variant '{item}' must read SECTION.KEY=VALUE, e.g. setpoints.p_so=2.5e5")
-        changes.setdefault(sec, {})[name] = _number(val, f"--variant {key}")
+        changes.setdefault(sec, {})[name] = as_number(f"--variant {key.strip()}", val.strip())
     return changes
 
 
-def _grid_sweep(args) -> dict:
-    return dict(f=_numbers(args.f, "--f"), f_min=_number(args.f_min, "--f-min"),
-                f_max=_number(args.f_max, "--f-max"),
-                points=[p for p in args.points.split(",") if p] if args.points else None)
+def _grid_sweep(args, f_count_default: int) -> dict:
+    from .studies.defaults import SWEEP_POINTS
+    points = _list(args.points)
+    return dict(f=_list(args.f), f_min=args.f_min, f_max=args.f_max,
+                f_count=f_count_default if args.f_count is None else args.f_count,
+                points=SWEEP_POINTS if points is None else points)
 
 
 def _grid_map(args) -> dict:
-    return dict(speeds=_numbers(args.speeds, "--speeds"),
-                speed_count=_count(args.speed_count, "--speed-count", 1),
-                torque_min_fraction=_number(args.torque_min_fraction, "--torque-min-fraction"),
-                torque_count=_count(args.torque_count, "--torque-count", 2),
-                torque_fractions=_numbers(args.torque_fractions, "--torque-fractions"),
-                torques=_numbers(args.torques, "--torques"))
+    return dict(speeds=_list(args.speeds), speed_count=args.speed_count,
+                torque_min_fraction=args.torque_min_fraction, torque_count=args.torque_count,
+                torque_fractions=_list(args.torque_fractions), torques=_list(args.torques))
+
+
+def _output(args, stem: str) -> tuple[Path | None, dict]:
+    """The output folder (checked, created) and the checkpoint options of the study."""
+    from .studies.checkpoint import path_for
+    from .studies.validate import output_dir
+    out = None if args.out is None else output_dir(args.out, "out")
+    resume = bool(args.resume or args.retry_failed)
+    return out, dict(checkpoint=None if out is None else path_for(out, stem), resume=resume,
+                     retry_failed=bool(args.retry_failed))
+
+
+def _tell_checkpoint(df) -> None:
+    from .studies.sweeps import resume_stats
+    st = resume_stats(df)
+    if st is None:
+        return
+    if st.resume:
+        print(f"cryothermal: {st.summary()}", file=sys.stderr)
+    if st.write_error:
+        print(f"cryothermal: warning: {st.write_error}; the points after it cannot be resumed",
+              file=sys.stderr)
 
 
 # ----------------------------------------------------------------------------- printing
@@ -127,8 +144,9 @@ def _finish(df_or_dfs, out: Path | None, what: str) -> int:
     if out is not None:
         print(f"wrote {what} to {out}", file=sys.stderr)
     if any(d.attrs.get("interrupted") for d in dfs):
+        hint = "; run the same command with --resume to compute only the rest" if out is not None else ""
         print("cryothermal: interrupted; the tables hold the points computed so far "
-              "(the others have status 'interrupted')", file=sys.stderr)
+              f"(the others have status 'interrupted'){hint}", file=sys.stderr)
         return EXIT_INTERRUPTED
     return 0
 
@@ -136,66 +154,65 @@ def _finish(df_or_dfs, out: Path | None, what: str) -> int:
 def _write_study(df, out: Path, stem: str, figure_specs, case: str) -> None:
     from .studies import figures as figs
     from .studies.tables import counts, write_table, write_units
-    try:
-        (out / "figures").mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot create the output directory '{out}': {exc.strerror}") from None
+    from .studies.validate import output_dir
+    output_dir(out / "figures", "out")
     write_table(df, out / f"{stem}.csv")
     write_units(list(df.columns), out / "units.csv")
     if counts(df)["ok"]:
-        for spec in figure_specs:
-            f = figs.draw(df, spec, "point", case)
-            (out / "figures" / f"{f.key}.png").write_bytes(f.png)
+        figs.write_figures([figs.draw(df, spec, "point", case) for spec in figure_specs], out / "figures")
 
 
 # ----------------------------------------------------------------------------- commands
+@_options
 def cmd_sweep_f(args) -> int:
     from .studies import figures as figs
-    from .studies.defaults import F_COUNT, SWEEP_POINTS
+    from .studies.defaults import F_COUNT
     from .studies.sweeps import sweep_f
     params = _params(args.params)
-    g = _grid_sweep(args)
-    f_count = _count(args.f_count, "--f-count", 2) or F_COUNT
+    g = _grid_sweep(args, F_COUNT)
+    out, cp = _output(args, "sweep_f")
     with _executor(args) as ex:
-        df = sweep_f(params, g["f"], f_min=g["f_min"], f_max=g["f_max"], f_count=f_count,
-                     points=g["points"] or SWEEP_POINTS, executor=ex, progress=args.progress)
+        df = sweep_f(params, g["f"], f_min=g["f_min"], f_max=g["f_max"], f_count=g["f_count"],
+                     points=g["points"], executor=ex, progress=args.progress, **cp)
+    _tell_checkpoint(df)
     print(f"f sweep of '{params.case.name}'")
     print_table(df, ["n", "C_r", "f", "p_sc", "T_dew", "T_cs", "T_sc", "P_comp", "CLF"])
-    out = Path(args.out) if args.out else None
     if out is not None:
         _write_study(df, out, "sweep_f", figs.SWEEP_FIGURES, "")
     return _finish(df, out, "sweep_f.csv, units.csv and figures/")
 
 
+@_options
 def cmd_map(args) -> int:
     from .studies import figures as figs
     from .studies.sweeps import operating_map
     params = _params(args.params)
+    grid = _grid_map(args)
+    out, cp = _output(args, "map")
     with _executor(args) as ex:
-        df = operating_map(params, **_grid_map(args), f=_opt_number(args.f, "--f"), executor=ex,
-                           progress=args.progress)
+        df = operating_map(params, **grid, f=args.f, executor=ex, progress=args.progress, **cp)
+    _tell_checkpoint(df)
     print(f"operating map of '{params.case.name}'")
     print_table(df, ["C_r", "P_engine", "p_pcd", "T_sc", "m_ox", "T_3", "p_sc", "g_eox", "g_iox", "m_de",
                      "P_comp", "CLF"])
-    out = Path(args.out) if args.out else None
     if out is not None:
         _write_study(df, out, "map", figs.MAP_FIGURES, "")
     return _finish(df, out, "map.csv, units.csv and figures/")
 
 
+@_options
 def cmd_report(args) -> int:
     from .studies.defaults import REPORT_F_COUNT
-    from .studies.report import run_studies, write_report
+    from .studies.report import CHECKPOINT, make_variant, run_studies, write_report
     params = _params(args.params)
-    g = _grid_sweep(args)
-    f_count = _count(args.f_count, "--f-count", 2) or REPORT_F_COUNT
-    kw = dict(variant=_variant(args), f=g["f"], f_min=g["f_min"], f_max=g["f_max"], f_count=f_count,
-              **_grid_map(args))
-    if g["points"]:
-        kw["points"] = g["points"]
-    out = Path(args.out)
+    variant = _variant(args)
+    if variant is not None and args.variant:
+        make_variant(params, variant)  # changes the user asked for must hold
+    kw = dict(variant=variant, **_grid_sweep(args, REPORT_F_COUNT), **_grid_map(args))
+    out, cp = _output(args, CHECKPOINT)
     with _executor(args) as ex:
-        res = run_studies(params, executor=ex, progress=args.progress, **kw)
+        res = run_studies(params, executor=ex, progress=args.progress, **kw, **cp)
+        _tell_checkpoint(next(iter(res.tables.values())))
         path = write_report(out, res, executor=ex)
     claims = res.claims()
     print(f"report of '{params.case.name}': {path}  ({res.seconds:.1f} s of studies)")
@@ -218,6 +235,11 @@ def _common(p, out_required: bool = False) -> None:
                    help="number of processes computing points (default: one per core; 1 = serial)")
     p.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
                    help="progress bar on stderr (default: only if stderr is a terminal)")
+    p.add_argument("--resume", action="store_true",
+                   help="reuse the points of the checkpoint in --out computed with the same parameters "
+                        "and compute only the rest (every run keeps its points there as they finish)")
+    p.add_argument("--retry-failed", action="store_true",
+                   help="with --resume (implied), also compute again the points that failed")
 
 
 def _sweep_args(p, f_count_default: int) -> None:

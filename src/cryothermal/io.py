@@ -8,14 +8,29 @@ interruption never leaves a half-written file: the old file or the new one.
 from __future__ import annotations
 
 import os
+import stat
 import tempfile
 from pathlib import Path
 
 from .nomenclature import unit_of
 
 
+def _file_mode(path: Path) -> int:
+    """Permissions for a new version of `path`: those of the old file, else the usual 0o666 - umask."""
+    try:
+        return stat.S_IMODE(os.stat(path).st_mode)
+    except OSError:
+        mask = os.umask(0)
+        os.umask(mask)
+        return 0o666 & ~mask
+
+
 def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
-    """Write `data` to `path` atomically; returns the path."""
+    """Write `data` to `path` atomically; returns the path.
+
+    The file gets the permissions of the file it replaces, or those of a newly
+    created file (not the private ones of a temporary file).
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -24,6 +39,7 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
             fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
+        os.chmod(tmp, _file_mode(path))
         os.replace(tmp, path)
     except BaseException:
         try:
@@ -45,13 +61,23 @@ def units_row(columns, extra: dict[str, str] | None = None) -> list[str]:
     return [extra.get(c) or unit_of(c) or "-" for c in columns]
 
 
-def write_table_csv(path: str | Path, df, extra_units: dict[str, str] | None = None) -> Path:
-    """Write a DataFrame as CSV: a header of symbols, then a row of SI units, then the data."""
+def write_table_csv(path: str | Path, df, extra_units: dict[str, str] | None = None, *,
+                    units: list[str] | None = None, float_format: str | None = None) -> Path:
+    """Write a DataFrame as CSV (atomically): a header of symbols, then a row of SI units, then the data.
+
+    `units` gives the units row explicitly (one entry per column); otherwise it
+    comes from :func:`units_row`.  `float_format` (e.g. ``"%.10g"``) formats the
+    numbers; by default they are written in full precision.
+    """
     import io as _io
 
     buf = _io.StringIO()
     cols = list(df.columns)
+    if units is None:
+        units = units_row(cols, extra_units)
+    elif len(units) != len(cols):
+        raise ValueError(f"{len(units)} units for {len(cols)} columns")
     buf.write(",".join(cols) + "\n")
-    buf.write(",".join(units_row(cols, extra_units)) + "\n")
-    df.to_csv(buf, header=False, index=False)
+    buf.write(",".join(units) + "\n")
+    df.to_csv(buf, header=False, index=False, lineterminator="\n", float_format=float_format)
     return atomic_write_text(path, buf.getvalue())

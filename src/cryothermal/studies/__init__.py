@@ -5,6 +5,8 @@
 * :mod:`~cryothermal.studies.claims`: the paper's claims R1-R11 from those tables.
 * :mod:`~cryothermal.studies.report`: :func:`run_studies`, :func:`write_report`, :func:`report.report`.
 * :mod:`~cryothermal.studies.executor`: where points are computed (process pool, serial, your own).
+* :mod:`~cryothermal.studies.checkpoint`: points kept on disk as they finish; resuming a run.
+* :mod:`~cryothermal.studies.validate`: the checks of the studies' arguments (:class:`StudyInputError`).
 
 The names above are importable from this package; they load on first use.
 """
@@ -19,6 +21,7 @@ _LAZY = {
     "run_studies": "report", "write_report": "report",
     "Executor": "executor", "ProcessExecutor": "executor", "SerialExecutor": "executor",
     "make_executor": "executor",
+    "Checkpoint": "checkpoint", "resume_stats": "sweeps", "StudyInputError": "validate",
     "read_table": "tables", "write_table": "tables",
     "operating_range": "design_points",
 }

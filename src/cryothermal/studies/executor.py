@@ -19,7 +19,7 @@ Two executors come with the package:
   models built in the parent; elsewhere they are spawned and each builds its
   model once, on its first point.  Workers ignore SIGINT: an interrupt
   (Ctrl-C) reaches the parent, which stops handing out points and keeps the
-  results it has.
+  results it has.  A worker whose parent is killed exits by itself.
 
 :func:`solve_task` never raises for a point that fails: the failure becomes
 part of its result (``status = "failed"`` and the error's message), so one
@@ -28,19 +28,27 @@ bad point does not stop a sweep.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
+import json
 import multiprocessing as mp
 import os
-import pickle
 import signal
+import threading
 import time
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from ..errors import CryothermalError, InputError
 from ..parameters import Parameters
+from .validate import StudyInputError, count
+
+#: what the number of workers is called in messages
+WORKERS = "number of worker processes"
 
 #: status of a point: solved, failed (with its reason), not computed (run interrupted)
 OK, FAILED, INTERRUPTED = "ok", "failed", "interrupted"
@@ -83,6 +91,9 @@ class PointResult:
     error: str = ""
     error_type: str = ""
     seconds: float = 0.0
+    #: the failure need not happen again (the executor lost the point, an unexpected error):
+    #: it is not kept in a checkpoint, so a resumed run computes the point again
+    transient: bool = False
 
 
 @dataclass
@@ -98,9 +109,36 @@ class Completed:
     error: BaseException | None = None
 
 
+def _canonical(obj):
+    """A parameter set as plain JSON data: every value, floats exact, without file names."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return {f.name: _canonical(getattr(obj, f.name)) for f in dataclasses.fields(obj)
+                if f.name != "source"}
+    if isinstance(obj, np.ndarray):
+        return [_canonical(v) for v in obj.tolist()]
+    if isinstance(obj, (list, tuple)):
+        return [_canonical(v) for v in obj]
+    if isinstance(obj, dict):
+        return {str(k): _canonical(v) for k, v in obj.items()}
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return float(obj).hex()
+    if obj is None or isinstance(obj, str):
+        return obj
+    return repr(obj)
+
+
 def params_key(params: Parameters) -> str:
-    """A fingerprint of a parameter set (SHA-1 of its pickle)."""
-    return hashlib.sha1(pickle.dumps(params)).hexdigest()
+    """A fingerprint of a parameter set: SHA-1 of all its values (not of the file it came from).
+
+    The same values give the same key in every process and session, so the key
+    also tells whether a checkpointed point was computed with these parameters.
+    """
+    text = json.dumps(_canonical(params), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha1(text.encode("utf-8")).hexdigest()
 
 
 _MODELS: dict = {}
@@ -130,10 +168,11 @@ def solve_task(task: PointTask) -> PointResult:
         return PointResult(task.index, OK, values, seconds=time.perf_counter() - t0)
     except Exception as exc:  # noqa: BLE001 (any failure of one point is that point's result)
         msg = " ".join(str(exc).split()) or type(exc).__name__
-        if not isinstance(exc, CryothermalError):
+        expected = isinstance(exc, CryothermalError)
+        if not expected:
             msg = f"{type(exc).__name__}: {msg}"
         return PointResult(task.index, FAILED, None, msg, type(exc).__name__,
-                           time.perf_counter() - t0)
+                           time.perf_counter() - t0, transient=not expected)
 
 
 class Executor:
@@ -178,9 +217,20 @@ class SerialExecutor(Executor):
             yield Completed(i, fn(item))
 
 
-def _worker_init() -> None:
+def _exit_with_parent(parent: int, every: float = 0.5) -> None:
+    # a worker whose parent was killed (SIGKILL, crash) would wait for work forever
+    while True:
+        time.sleep(every)
+        if os.getppid() != parent:
+            os._exit(1)
+
+
+def _worker_init(parent: int | None = None) -> None:
     # Ctrl-C goes to the whole process group; only the parent acts on it
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if parent is not None:
+        threading.Thread(target=_exit_with_parent, args=(parent,), daemon=True,
+                         name="exit-with-parent").start()
 
 
 class ProcessExecutor(Executor):
@@ -197,9 +247,7 @@ class ProcessExecutor(Executor):
     """
 
     def __init__(self, workers: int | None = None, start_method: str | None = None):
-        n = (os.cpu_count() or 1) if workers is None else int(workers)
-        if n < 1:
-            raise InputError(f"number of worker processes {workers} is out of range; allowed >= 1")
+        n = (os.cpu_count() or 1) if workers is None else count("workers", workers, WORKERS, 1)
         methods = mp.get_all_start_methods()
         if start_method is None:
             start_method = "fork" if "fork" in methods else "spawn"
@@ -219,7 +267,7 @@ class ProcessExecutor(Executor):
     def _ensure_pool(self) -> ProcessPoolExecutor:
         if self._pool is None:
             self._pool = ProcessPoolExecutor(self.workers, mp_context=mp.get_context(self.start_method),
-                                             initializer=_worker_init)
+                                             initializer=_worker_init, initargs=(os.getpid(),))
         return self._pool
 
     def imap_unordered(self, fn, items):
@@ -265,13 +313,14 @@ def make_executor(spec: Executor | str | int | None = None) -> Executor:
         return SerialExecutor()
     if isinstance(spec, str) and spec.startswith("process:"):
         spec = spec.split(":", 1)[1]
-    try:
-        n = int(spec)
-    except (TypeError, ValueError):
-        raise InputError(f"executor '{spec}' is not known; allowed: 'process', 'process:N', "
-                         f"'serial', a number of workers or an Executor instance") from None
-    if n < 1:
-        raise InputError(f"number of worker processes {n} is out of range; allowed >= 1")
+    if isinstance(spec, str):
+        try:
+            float(spec)
+        except ValueError:
+            raise StudyInputError("executor", f"executor '{spec}' is not known; allowed: 'process', "
+                                              f"'process:N', 'serial', a number of workers or an "
+                                              f"Executor instance") from None
+    n = count("executor", spec, WORKERS, 1)
     return SerialExecutor() if n == 1 else ProcessExecutor(n)
 
 

@@ -11,12 +11,14 @@ from __future__ import annotations
 
 import io
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from ..io import atomic_write_bytes
 from ..nomenclature import SYMBOLS
 from .tables import counts, display, ok
 
@@ -196,6 +198,11 @@ def map_figures(df: pd.DataFrame, case: str = "") -> list[RenderedFigure]:
     return [draw(df, s, "point", case) for s in MAP_FIGURES]
 
 
+def write_figures(figures: list[RenderedFigure], folder: str | Path) -> list[Path]:
+    """Write every figure as ``folder/<key>.png``, each atomically (:mod:`cryothermal.io`)."""
+    return [atomic_write_bytes(Path(folder) / f"{f.key}.png", f.png) for f in figures]
+
+
 _SPECS = {s.key: s for s in SWEEP_FIGURES + MAP_FIGURES}
 
 
@@ -219,4 +226,4 @@ def render_item(item: tuple) -> RenderedFigure:
 
 
 __all__ = ["MAP_FIGURES", "SWEEP_FIGURES", "FigureSpec", "RenderedFigure", "axis_label", "compare",
-           "draw", "map_figures", "render_item", "sweep_figures"]
+           "draw", "map_figures", "render_item", "sweep_figures", "write_figures"]

@@ -32,6 +32,7 @@ class ProgressBar:
     def __init__(self, total: int, label: str = "", enabled: bool | str | None = None, stream=None):
         self.total, self.label = int(total), label
         self.stream = sys.stderr if stream is None else stream
+        self.check(enabled)
         if enabled in (None, "auto"):
             isatty = getattr(self.stream, "isatty", None)
             enabled = bool(isatty and isatty())
@@ -42,6 +43,14 @@ class ProgressBar:
         self.t0 = time.monotonic()
         self._last = 0.0
         self._drawn = False
+
+    @staticmethod
+    def check(enabled) -> None:
+        """Raise an InputError unless `enabled` is a bool, None, "auto", "always" or "never"."""
+        if not (enabled is None or isinstance(enabled, bool) or enabled in ("auto", "always", "never")):
+            from .validate import StudyInputError
+            raise StudyInputError("progress", f"progress must be 'auto', 'always' or 'never', "
+                                              f"got {enabled!r}")
 
     def update(self, failed: bool = False) -> None:
         """One more point finished (`failed` if it did not solve)."""

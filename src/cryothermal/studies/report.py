@@ -16,19 +16,22 @@ writes into a directory:
 ``claims.csv``                id, statement, model value, holds, note
 ``units.csv``                 every column of the tables: SI unit, display unit, meaning
 ``figures/*.png``             every figure as a PNG file
+``report.checkpoint.jsonl``   every point as it was finished (:func:`report` and
+                              ``cryothermal report``), to resume an interrupted run
 ============================  ==================================================
 
 The study tables have the symbols as their header row and the SI units as
 their second row (:func:`cryothermal.studies.tables.read_table` reads them).
 A run that was interrupted, or in which points failed, still writes every
-file for what was computed; the report says what is missing.
+file for what was computed; the report says what is missing.  Every file is
+written atomically, and a run resumed with ``resume=True`` (``--resume``)
+computes only the points its checkpoint lacks.
 """
 
 from __future__ import annotations
 
 import base64
 import html
-import os
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -39,8 +42,10 @@ import pandas as pd
 
 from .. import __version__
 from ..errors import CryothermalError, InputError
+from ..io import atomic_write_text
 from ..parameters import Parameters, design_case
 from . import figures as figs
+from .checkpoint import path_for as checkpoint_path
 from .claims import Claim, claims_frame, evaluate_claims
 from .defaults import DEFAULT_VARIANT, REPORT_F_COUNT
 from .executor import Executor, make_executor
@@ -55,8 +60,11 @@ from .sweeps import (
     run_plans,
 )
 from .tables import counts, write_table, write_units
+from .validate import StudyInputError, output_dir
 
 TABLES = ("sweep_f_design", "map_design", "sweep_f_variant", "map_variant")
+#: stem of the report's checkpoint in its output folder (``report.checkpoint.jsonl``)
+CHECKPOINT = "report"
 
 
 @dataclass
@@ -81,11 +89,21 @@ class StudyResults:
                                t.get("sweep_f_variant"))
 
 
+def _check_changes(changes) -> None:
+    if not isinstance(changes, Mapping) or not all(isinstance(v, Mapping) for v in changes.values()):
+        raise StudyInputError("variant", f"the variant's changes must read {{section: {{key: value}}}}, "
+                                         f"got {changes!r}")
+
+
 def make_variant(params: Parameters, changes: Mapping | None = DEFAULT_VARIANT) -> Parameters:
     """The variant parameter set: `changes` as ``{section: {key: value}}``."""
     if not changes:
-        raise InputError("the variant has no changes")
-    return params.replace(**{k: dict(v) for k, v in changes.items()})
+        raise StudyInputError("variant", "the variant has no changes")
+    _check_changes(changes)
+    try:
+        return params.replace(**{k: dict(v) for k, v in changes.items()})
+    except InputError as exc:
+        raise StudyInputError("variant", f"the variant's parameters are invalid: {exc}") from None
 
 
 def run_studies(params: Parameters | None = None, *, variant: Mapping | None = DEFAULT_VARIANT,
@@ -95,13 +113,17 @@ def run_studies(params: Parameters | None = None, *, variant: Mapping | None = D
                 torque_min_fraction: float = TORQUE_MIN_FRACTION, torque_count: int = TORQUE_COUNT,
                 torque_fractions: Sequence[float] | None = None, torques: Sequence[float] | None = None,
                 executor: Executor | str | int | None = None,
-                progress: bool | str | None = None) -> StudyResults:
+                progress: bool | str | None = None, checkpoint: str | Path | None = None,
+                resume: bool = False, retry_failed: bool = False) -> StudyResults:
     """Both studies for the design case and (unless `variant` is None) the variant.
 
     The grid options are those of :func:`~cryothermal.studies.sweeps.sweep_f`
     and :func:`~cryothermal.studies.sweeps.operating_map`; the variant uses the
     same grids (its map at its own f).  If the variant's parameters are invalid
-    it is skipped and the reason kept in ``variant_error``.
+    it is skipped and the reason kept in ``variant_error``.  `checkpoint`,
+    `resume` and `retry_failed` are those of :func:`~cryothermal.studies.sweeps.run_plans`:
+    every point is kept in the checkpoint file as it is finished, and a resumed
+    run computes only the points it lacks.
     """
     t0 = time.perf_counter()
     params = design_case() if params is None else params
@@ -112,18 +134,20 @@ def run_studies(params: Parameters | None = None, *, variant: Mapping | None = D
              "map_design": plan_map(params, speeds, case="design", **map_kw)}
     var, var_err = None, ""
     if variant:
+        _check_changes(variant)
         try:
             var = make_variant(params, variant)
         except CryothermalError as exc:
-            var_err = f"the variant's parameters are invalid: {exc}"
+            var_err = str(exc)
         if var is not None:
             plans["sweep_f_variant"] = plan_sweep_f(var, f, case="variant", **sweep_kw)
             plans["map_variant"] = plan_map(var, speeds, case="variant", **map_kw)
-    tables = run_plans(plans, executor, progress, "report")
+    tables = run_plans(plans, executor, progress, "report", checkpoint=checkpoint, resume=resume,
+                       retry_failed=retry_failed)
     grid = {"f": sorted({t.f for t in plans["sweep_f_design"]}),
             "speeds": sorted({t.n for t in plans["map_design"]}),
             "torque levels": len(plans["map_design"]) // max(1, len({t.n for t in plans["map_design"]})),
-            "torque_min_fraction": torque_min_fraction if torques is None and torque_fractions is None
+            "torque_min_fraction": float(torque_min_fraction) if torques is None and torque_fractions is None
             else None}
     return StudyResults(tables, params, var, dict(variant or {}), var_err,
                         time.perf_counter() - t0, grid)
@@ -319,59 +343,58 @@ def render_figures(res: StudyResults, executor: Executor | str | int | None = "s
     return [got[i] for i in sorted(got)], interrupted
 
 
-def _write_text(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
-
-
 def write_report(out_dir: str | Path, res: StudyResults, title: str | None = None,
                  executor: Executor | str | int | None = "serial") -> Path:
     """Write the report, the tables, the claims and the figures into `out_dir`; returns report.html.
 
     The tables are written first, then the figures are drawn (on `executor`,
     serially by default); an interrupt while drawing still writes the report
-    with the figures drawn so far.
+    with the figures drawn so far.  Every file is written atomically
+    (:mod:`cryothermal.io`): an interruption leaves the old file or the new one.
     """
-    out = Path(out_dir)
-    try:
-        (out / "figures").mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot create the output directory '{out}': {exc.strerror}") from None
+    out = output_dir(out_dir)
+    output_dir(out / "figures", "out_dir")
     columns: list[str] = []
     for key, df in res.tables.items():
         write_table(df, out / f"{key}.csv")
         columns += list(df.columns)
     write_units(columns, out / "units.csv")
     claims = res.claims()
-    claims_frame(claims).to_csv(out / "claims.csv", index=False)
+    atomic_write_text(out / "claims.csv", claims_frame(claims).to_csv(index=False, lineterminator="\n"))
     rendered, fig_interrupted = render_figures(res, executor)
-    for f in rendered:
-        (out / "figures" / f"{f.key}.png").write_bytes(f.png)
+    figs.write_figures(rendered, out / "figures")
     title = title or f"cryothermal: stationary analysis of '{res.params.case.name}'"
     path = out / "report.html"
-    _write_text(path, _html(res, claims, rendered, title, fig_interrupted))
+    atomic_write_text(path, _html(res, claims, rendered, title, fig_interrupted))
     return path
 
 
 def report(out_dir: str | Path, params: Parameters | None = None, *,
            executor: Executor | str | int | None = None, progress: bool | str | None = None,
-           title: str | None = None, **kw) -> tuple[Path, StudyResults]:
+           title: str | None = None, resume: bool = False, retry_failed: bool = False,
+           **kw) -> tuple[Path, StudyResults]:
     """Run the studies (options of :func:`run_studies`) and write the report.
 
     One executor (a process pool on all cores by default) computes the points
-    and then draws the figures.  Returns (path of report.html, results).
+    and then draws the figures.  Every point is kept as it is finished in
+    ``out_dir/report.checkpoint.jsonl`` (:data:`CHECKPOINT`); with `resume`
+    the points already there for the same parameters are reused and only the
+    rest computed (`retry_failed`: the failed ones too).  Returns (path of
+    report.html, results).
     """
+    out = output_dir(out_dir)
     own = not isinstance(executor, Executor)
     ex = make_executor(executor)
     try:
-        res = run_studies(params, executor=ex, progress=progress, **kw)
-        return write_report(out_dir, res, title, ex), res
+        res = run_studies(params, executor=ex, progress=progress,
+                          checkpoint=checkpoint_path(out, CHECKPOINT), resume=resume,
+                          retry_failed=retry_failed, **kw)
+        return write_report(out, res, title, ex), res
     finally:
         if own:
             ex.close()
 
 
-__all__ = ["DEFAULT_VARIANT", "REPORT_F_COUNT", "StudyResults", "figure_items", "make_variant",
+__all__ = ["CHECKPOINT", "DEFAULT_VARIANT", "REPORT_F_COUNT", "StudyResults", "figure_items", "make_variant",
            "render_figures", "report", "run_studies",
            "variant_diagnosis", "write_report"]

@@ -10,6 +10,7 @@ its labels and grid values; its other columns are empty (NaN).
 
 On disk (:func:`write_table`) a table is a CSV file whose first row holds the
 symbols and whose second row their units; :func:`read_table` reads it back.
+Every file is written atomically (:mod:`cryothermal.io`).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..io import atomic_write_text, write_table_csv
 from ..nomenclature import SYMBOLS
 from .executor import FAILED, INTERRUPTED, OK, PointResult, PointTask
 
@@ -103,15 +105,12 @@ def counts(df: pd.DataFrame | None) -> dict:
 
 
 def write_table(df: pd.DataFrame, path: str | Path) -> Path:
-    """CSV with the symbols as the header row and their SI units as the second row."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(list(df.columns))
-        w.writerow([unit(c) for c in df.columns])
-        df.to_csv(fh, header=False, index=False, lineterminator="\n", float_format="%.10g")
-    return path
+    """CSV with the symbols as the header row and their SI units as the second row.
+
+    Written atomically (:func:`cryothermal.io.write_table_csv`): an interruption
+    leaves the old file or the new one, never half of it.
+    """
+    return write_table_csv(path, df, units=[unit(c) for c in df.columns], float_format="%.10g")
 
 
 def read_table(path: str | Path) -> pd.DataFrame:
@@ -138,8 +137,7 @@ def write_units(columns: Sequence[str], path: str | Path) -> Path:
         s = SYMBOLS.get(c)
         rows.append({"symbol": c, "unit": unit(c), "display_unit": s.display if s else unit(c),
                      "meaning": meaning(c)})
-    pd.DataFrame(rows).to_csv(path, index=False)
-    return path
+    return atomic_write_text(path, pd.DataFrame(rows).to_csv(index=False, lineterminator="\n"))
 
 
 def display(df: pd.DataFrame, column: str) -> np.ndarray:

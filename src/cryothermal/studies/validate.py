@@ -1,0 +1,150 @@
+"""Checks of the arguments of the studies, shared by the Python API and the command line.
+
+Every check raises :class:`StudyInputError` (an :class:`~cryothermal.errors.InputError`)
+with one sentence naming the quantity, the value and the allowed range, and
+records in ``argument`` which argument of the API was wrong.  The command
+line turns that argument into its option (``f_count`` -> ``--f-count``) and
+prints ``--f-count: <the same sentence>``, so both give the same message.
+
+Values may be given as numbers or as the text of a number (as the command line
+passes them); lists as any sequence of those.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError, as_number
+
+
+class StudyInputError(InputError):
+    """An invalid argument of a study.
+
+    Attributes
+    ----------
+    argument : str or tuple of str
+        The argument(s) of the API at fault (``"f_count"``, ``("f_min", "f_max")``).
+    """
+
+    def __init__(self, argument: str | tuple[str, ...], message: str):
+        super().__init__(message)
+        self.argument = argument
+
+
+def _range_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool, unit: str) -> str:
+    a = "(" if lo_open or lo is None else "["
+    b = ")" if hi_open or hi is None else "]"
+    lo_t = "-inf" if lo is None else f"{lo:g}"
+    hi_t = "inf" if hi is None else f"{hi:g}"
+    return f"{a}{lo_t}, {hi_t}{b}" + (f" {unit}" if unit else "")
+
+
+def number(argument: str, value, what: str, *, lo: float | None = None, hi: float | None = None,
+           lo_open: bool = False, hi_open: bool = False, unit: str = "", note: str = "",
+           fault: str = "is out of range") -> float:
+    """`value` as a finite float within the range, else :class:`StudyInputError`.
+
+    `what` names the quantity in the message (``"compressor flow coefficient f"``),
+    `fault` says what is wrong with a value out of range; `note` is added after
+    the allowed range.
+    """
+    try:
+        v = as_number(what, value, unit)
+    except InputError as exc:
+        raise StudyInputError(argument, str(exc)) from None
+    below = lo is not None and (v <= lo if lo_open else v < lo)
+    above = hi is not None and (v >= hi if hi_open else v > hi)
+    if below or above:
+        u = f" {unit}" if unit else ""
+        raise StudyInputError(argument, f"{what} = {v:g}{u} {fault}; allowed "
+                                        f"{_range_text(lo, hi, lo_open, hi_open, unit)}"
+                                        + (f" {note}" if note else ""))
+    return v
+
+
+def count(argument: str, value, what: str, lo: int) -> int:
+    """`value` as a whole number >= `lo`, else :class:`StudyInputError`."""
+    v = None
+    if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
+        v = int(value)
+    elif isinstance(value, str):
+        try:
+            v = int(value.strip())
+        except ValueError:
+            v = None
+    elif isinstance(value, (float, np.floating)) and math.isfinite(value) and float(value).is_integer():
+        v = int(value)
+    if v is None:
+        raise StudyInputError(argument, f"{what} must be a whole number, got {value!r}")
+    if v < lo:
+        raise StudyInputError(argument, f"{what} {v} is out of range; allowed >= {lo}")
+    return v
+
+
+def items(argument: str, values, what: str) -> list:
+    """`values` as a non-empty list (a single number or text is not a list)."""
+    if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):
+        raise StudyInputError(argument, f"the {what} must be a list, got {values!r}")
+    out = list(values)
+    if not out:
+        raise StudyInputError(argument, f"the list of {what} is empty; give at least one")
+    return out
+
+
+def flag(argument: str, value) -> bool:
+    """`value` as a bool (True/False only)."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise StudyInputError(argument, f"{argument} must be True or False, got {value!r}")
+
+
+def output_dir(path, argument: str = "out_dir") -> Path:
+    """The output folder `path`, created if needed and checked to be writable."""
+    if path is None or (isinstance(path, str) and not path.strip()):
+        raise StudyInputError(argument, f"the output folder must be a path, got {path!r}")
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise StudyInputError(argument, f"the output folder '{p}' is a file; give a folder")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise StudyInputError(argument, f"cannot create the output folder '{p}': "
+                                        f"{exc.strerror or exc}") from None
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".write-test-", dir=p)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise StudyInputError(argument, f"the output folder '{p}' is not writable: "
+                                        f"{exc.strerror or exc}") from None
+    return p
+
+
+def checkpoint_file(path, argument: str = "checkpoint") -> Path:
+    """The checkpoint file `path`: not a folder, in a writable folder."""
+    p = Path(path)
+    if p.is_dir():
+        raise StudyInputError(argument, f"the checkpoint '{p}' is a folder; give a file")
+    output_dir(p.parent, argument)
+    return p
+
+
+#: the command-line option of each API argument (the others: --name-with-dashes)
+OPTIONS = {"out_dir": "--out", "out": "--out", "checkpoint": "--out", "executor": "--workers"}
+
+
+def option(argument: str | tuple[str, ...]) -> str:
+    """The command-line option(s) of an API argument: ``"f_count"`` -> ``"--f-count"``."""
+    args = (argument,) if isinstance(argument, str) else tuple(argument)
+    opts = dict.fromkeys(OPTIONS.get(a, "--" + a.replace("_", "-")) for a in args)
+    return " and ".join(opts)
+
+
+__all__ = ["OPTIONS", "StudyInputError", "checkpoint_file", "count", "flag", "items", "number",
+           "option", "output_dir"]
