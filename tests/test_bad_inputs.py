@@ -130,3 +130,13 @@ def test_table_has_at_least_30_cases():
 def test_copy_of_design_case_loads(tmp_path):
     shutil.copy(HERE / "engine_map.toml", tmp_path / "engine_map.toml")
     ct.load_parameters(_case(tmp_path))
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["point", "--bogus"], "unrecognized arguments: --bogus"),
+    (["map", "--progress", "maybe"], "invalid choice: 'maybe'"),
+    ([], "the following arguments are required: command"),
+])
+def test_argument_errors_are_one_line(capsys, argv, needle):
+    code, err = _cli(argv, capsys)
+    _assert_one_clear_line(code, err, needle)

@@ -80,8 +80,15 @@ def cmd_engine(args) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``cryothermal: error: ...`` and exit status 2."""
+
+    def error(self, message: str):
+        self.exit(EXIT_USER, f"cryothermal: error: {message} (see '{self.prog} --help')\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="cryothermal", description=(
+    ap = _Parser(prog="cryothermal", description=(
         "Simulation of the Cryo-thermal closed-cycle Diesel plant (Brighenti, Cantore, Osti)."))
     ap.add_argument("--version", action="version", version=f"cryothermal {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
