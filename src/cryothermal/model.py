@@ -2,8 +2,9 @@
 
 One model, two solvers: :meth:`CryothermalModel.evaluate` computes, for a
 state vector and the inputs, every auxiliary variable of the blocks and the
-time derivatives of the 12 states; the stationary solver finds the zero of
-the same equations and the dynamic integrators integrate them.
+time derivatives of the 12 states; the stationary solver
+(:mod:`cryothermal.solvers.stationary`) finds the zero of the same equations
+and the integrators (:mod:`cryothermal.solvers.dynamic`) integrate them.
 
 States (SI, speeds in rpm):
 
@@ -23,6 +24,72 @@ States (SI, speeds in rpm):
 11 z_f       O2 PID derivative filter state (filtered g_sox)       -
 12 z_n       speed PI integral state (rack)                        -
 == ========= ===================================================== =========
+
+Time-domain details (none of them changes a stationary point):
+
+* **Engine map outside its speed range.**  During transients the speed may
+  leave the tabulated range; the full-load torque and the fuel per cycle are
+  then held at their values at the nearest end of the map.  The integrators
+  stop the run (a clear message) when the speed leaves the map by more than
+  :data:`SPEED_MARGIN`.
+* **Compressor at low speed.**  Its load torque is computed as work per
+  revolution, ``C_rc = eta_vol rho_in V_sw w / (2 pi eta_mech)``, which does
+  not depend on the speed, so ``n_c -> 0`` is regular.  The reciprocating
+  machine does not turn backwards: at ``n_c <= 0`` with a motor torque below
+  the load, ``dn_c/dt = 0``; it delivers no gas at ``n_c <= 0``, and with no
+  compressed gas (below :data:`M_DE_MIN`) the OSH has no duty and the O2 leaves
+  it as it came.  (With a small but finite gas flow and the O2 flowing, the
+  OSH would cool the gas below the CO2 triple point: the model then stops the
+  run with that reason.)
+* **O2 line.**  The OCV flow, the OSH outlet temperature ``T_3`` and the O2-side
+  pressure drop depend on each other; they are iterated to a relative 1e-11 on
+  ``m_ox`` (Newton steps on ``m - G(m)`` with a secant slope; 2 OSH solutions
+  an evaluation in transients, 1 at steady state) from ``warm`` (the previous
+  evaluation, in time) or ``m_ox_guess``.  A closed OCV (``m_ox -> 0``) is
+  regular: the OSH is computed with at least :data:`M_OX_MIN` on its cold side.
+* **LOX vessel.**  Its pressure equation uses a central difference for the
+  slope of the saturated vapour density, so that the vapour mass the on/off
+  cycle moves in and out of the ullage (about 5 g a half cycle) balances.
+* **Vent loop VI** (P on ``p_sc``, set point ``p_sc,set = p_sat,CO2(T_sc) /
+  (1 - y_iox*)``).  Two ways of fixing ``y_iox*`` and the valve bias ``x0``:
+
+  - ``Inputs.f_set = None`` (what the stationary solver returns): constants.
+    The stationary solver returns the ``y_iox*`` (eq. 3 for the chosen f) and
+    the bias ``x0_VI`` (the valve opening at that point) that make the chosen
+    f stationary at *that* operating point.  At another operating point the
+    P loop settles with an offset and the plant runs at another f.
+  - ``Inputs.f_set = f`` (the default of the time-domain simulation): the set
+    point is scheduled on the measured O2 fraction of the compressor delivery,
+    ``g_iox* = f g_deox / (f - 1 + g_deox)`` (eq. 3), and the bias is the
+    feed-forward opening that passes the vent flow eq. 3 calls for,
+    ``x0 = m_de g_deox / g_iox* / (A_VI G(p_sc, p_b, T_sc))`` with ``G`` the
+    valve's mass flux.  Every steady state then has ``p_sc = p_sc,set`` (no
+    offset) and ``f`` exactly the chosen value; at the point the stationary
+    solver computed, both laws give the same opening.
+* **LOX valve VLOX** (on/off with hysteresis on ``p_so``).  ``Inputs.lox_valve =
+  "given"`` uses ``Inputs.vlox`` as it is: 1 open, 0 shut (the integrators
+  switch it as a discrete state at events), or a duty cycle.
+  ``"average"`` represents the valve by its time average: the duty cycle is
+  the equivalent control that holds ``p_so`` (the duty at which the O2 boiled
+  off equals ``m_ox``, the sliding-mode average of the on/off loop) plus a
+  correction that brings ``p_so`` back to its set point, full open or shut at
+  the band edges: ``d = clip(d_eq + (p_so,set - p_so) / (band / 2), 0, 1)``.
+  Its fixed points are the stationary solver's (``p_so = p_so,set``, duty
+  ``d_eq``); use it for runs of hours, where the on/off valve would switch
+  every few seconds, and to compare with stationary points.
+* **Water separator.**  Its gas follows the inlet composition and
+  temperature (the paper's simplification), so the dry-gas inventory
+  ``M_ws(p_c, g_deox, T_ws)`` also changes when ``g_deox`` or ``T_e`` do; the
+  pressure equation accounts for that, ``dM_ws/dt = m_e1,in - m_e1``, so that
+  the gas mass is conserved.  ``dg_deox/dt`` is the derivative of the engine
+  outlet composition along the state derivatives; the input rates
+  ``Inputs.dn_set_dt`` and ``Inputs.dT_e_dt`` (ramps) enter it; a *step* of
+  ``T_e`` moves the separator temperature at once and so its gas mass at the
+  pressure it has (give sea-water changes as ramps).  This is the paper's own
+  formulation: its state is the gas mass ``M_gsc`` and ``p_c`` follows from it.
+  The O2 the instantaneous composition change adds to the separator,
+  ``M_ws dg_deox/dt`` (and takes from its CO2), is reported as
+  ``O2_ws_defect``: it is the size of the simplification.
 """
 
 from __future__ import annotations
@@ -61,6 +128,13 @@ EQUATIONS = ("engine shaft (1.1)", "OMM mass (2.1)", "OMM energy (2.2)", "OMM O2
              "CO2 vessel O2 (11.1)", "LOX vapour mass (10.1)", "O2 PID integral",
              "O2 PID filter", "speed PI integral")
 RPM = 2.0 * math.pi / 60.0
+#: the run stops when the engine speed leaves the map's range by more than this fraction
+SPEED_MARGIN = 0.10
+#: smallest O2 flow the OSH is computed with [kg/s] (0.03 % of the rated flow)
+M_OX_MIN = 1.0e-6
+#: smallest compressor flow the compressor work is computed at [kg/s]
+M_DE_MIN = 1.0e-6
+LOX_VALVE_MODES = ("given", "average")
 
 
 @dataclass(frozen=True)
@@ -75,14 +149,28 @@ class Inputs:
         Load torque [N m].
     T_e : float
         Cooling (sea) water temperature [K].
-    g_sox_set, p_c_set, p_so_set : float
-        Set points of the O2, closed-loop pressure and LOX pressure loops.
+    g_sox_set : float
+        Set point of the O2 mass fraction at the engine inlet [-].
+    p_c_set : float
+        Set point of the closed-loop (separator) pressure [Pa].
+    p_so_set : float
+        Set point (band centre) of the LOX vessel pressure [Pa].
     y_iox_set : float
-        O2 mole fraction of the vent-loop set point law (see controllers).
+        O2 mole fraction of the vent-loop set point law [-] (used when `f_set` is None).
     x0_VI : float
-        Bias of the vent P loop [-].
+        Bias of the vent P loop [-] (used when `f_set` is None).
     vlox : float
         LOX valve: 1 open, 0 shut (dynamic); the duty cycle in [0, 1] at steady state.
+    f_set : float or None
+        Compressor mass flow coefficient [-] the vent loop is scheduled for; None
+        for the constant set point and bias (see the module docstring).
+    lox_valve : str
+        ``"given"`` (use `vlox`) or ``"average"`` (duty cycle from the
+        equivalent control, see the module docstring).
+    dn_set_dt : float
+        Rate of change of the speed set point [rpm/s] (ramps).
+    dT_e_dt : float
+        Rate of change of the sea-water temperature [K/s] (ramps).
     """
 
     n_set: float
@@ -94,6 +182,10 @@ class Inputs:
     y_iox_set: float
     x0_VI: float
     vlox: float
+    f_set: float | None = None
+    lox_valve: str = "given"
+    dn_set_dt: float = 0.0
+    dT_e_dt: float = 0.0
 
 
 class CryothermalModel:
@@ -125,8 +217,32 @@ class CryothermalModel:
         base = Inputs(n_set, C_r, env.T_e, sp.g_sox, sp.p_c, sp.p_so, 0.4, 0.5, 1.0)
         return replace(base, **changes)
 
-    def evaluate(self, x, u: Inputs, m_ox_guess: float | None = None) -> dict:
+    def _engine_fuel(self, n: float, g_r: float) -> float:
+        """Fuel flow [kg/s] at speed `n` [rpm] and rack `g_r`, map held at its speed ends."""
+        em = self.p.engine_map
+        if g_r <= 0.0 or n <= 0.0:
+            return 0.0
+        lo, hi = engine.speed_range(em)
+        n_map = min(max(n, lo), hi)
+        return engine.fuel_flow(em, n_map, g_r * engine.C_max(em, n_map)) * (n / n_map)
+
+    def evaluate(self, x, u: Inputs, m_ox_guess: float | None = None,
+                 warm: dict | None = None) -> dict:
         """All auxiliaries and the 12 state derivatives at state `x` and inputs `u`.
+
+        Parameters
+        ----------
+        x : array_like
+            The 12 states (order of :data:`STATES`; SI, speeds in rpm).
+        u : Inputs
+            Inputs, set points and controller biases.
+        m_ox_guess : float, optional
+            First guess of the O2 flow [kg/s] for the O2-line iteration (e.g.
+            the value of the previous evaluation).
+        warm : dict, optional
+            The result of a previous evaluation at a nearby state: its O2
+            temperature, O2-side pressure drop and iteration slope give the
+            first guess of the O2 flow (then `m_ox_guess` is not used).
 
         Returns
         -------
@@ -134,19 +250,23 @@ class CryothermalModel:
             Symbols to values (SI), with ``"dxdt"`` the derivative vector and
             ``"balances"`` the scaled residual of each named balance.
         """
-        P, fl = self.p, self.fl
+        P, fl, fu = self.p, self.fl, self.fuel
         (n, p_b, T_b, g_sox, p_c, n_c, T_sc, p_sc, p_so, z_ox, z_f, z_n) = [float(v) for v in x]
         em, c = P.engine_map, P.controllers
         a: dict = {}
-        # ---- engine + speed PI --------------------------------------------------
+        # ---- engine + speed PI (map held at its speed ends) ------------------------
+        n_lo, n_hi = engine.speed_range(em)
+        n_map = min(max(n, n_lo), n_hi)
         e_n = u.n_set - n
         g_r, sat_n = controllers.pi_output(c.Kp_n, e_n, z_n, 0.0, 1.0)
-        C_m = engine.torque(em, n, g_r)
+        rack_clipped = g_r != c.Kp_n * e_n + z_n
+        cmax = engine.C_max(em, n_map)
+        C_m = engine.torque(em, n_map, g_r)
         P_engine = C_m * n * RPM
-        m_fuel = engine.fuel_flow(em, n, C_m) if g_r > 0 else 0.0
+        m_fuel = self._engine_fuel(n, g_r)
         st_b = mx.gas(fl, T_b, p_b, mx.dry(g_sox), "OMM")
         m_s = engine.intake_flow(em, n, st_b.rho)
-        ex = engine.exhaust(fl, em, self.fuel, m_s, g_sox, st_b.h, m_fuel, P_engine,
+        ex = engine.exhaust(fl, em, fu, m_s, g_sox, st_b.h, m_fuel, P_engine,
                             p_c + P.separator.dp_ex, P.engine.lambda_min)
         # ---- separator ----------------------------------------------------------
         T_ws = u.T_e + P.separator.dT_ws
@@ -160,74 +280,130 @@ class CryothermalModel:
         gas = co2_vessel.vapour_space(fl, T_sc, p_sc)
         # ---- compressor and motor ---------------------------------------------------
         T_1 = post_cooler.outlet_temperature(u.T_e, P.post_cooler.dT_pc)
-        g_prev = m_ox_guess
+        n_c_run = max(n_c, 0.0)
         # delivered flow and OSH pressure drop depend on each other (weakly): fixed point
         p_out = p_sc + P.post_cooler.dp
         for _ in range(20):
-            m_de = compressor.delivered_flow(fl, P.compressor, n_c, p_c, T_ws, p_out, g_deox)
+            m_de = compressor.delivered_flow(fl, P.compressor, n_c_run, p_c, T_ws, p_out, g_deox)
             dp_hot = osh.hot_side_dp(fl, P.osh, max(m_de, 1e-9), p_sc, T_1, g_deox)
             p_new = p_sc + dp_hot + P.post_cooler.dp
             if abs(p_new - p_out) <= 1e-12 * p_out:
                 break
             p_out = p_new
-        m_de = compressor.delivered_flow(fl, P.compressor, n_c, p_c, T_ws, p_out, g_deox)
+        m_de = compressor.delivered_flow(fl, P.compressor, n_c_run, p_c, T_ws, p_out, g_deox)
         p_1 = p_sc + dp_hot
-        comp = compressor.compress(fl, P.compressor, m_de, p_c, T_ws, p_out, g_deox, u.T_e)
+        # work per revolution: the load torque does not depend on the speed
+        m_ref = max(m_de, M_DE_MIN)
+        comp = compressor.compress(fl, P.compressor, m_ref, p_c, T_ws, p_out, g_deox, u.T_e)
+        omega_c = n_c_run * RPM
+        C_rc = comp.C_rc
+        P_shaft = C_rc * omega_c
         V_c = controllers.p_output(c.V0_c, c.Kp_c, p_c - u.p_c_set, 0.0, P.motor.V_max)
-        C_mc, P_comp = motor.torque(P.motor.k_t, P.motor.R_a, P.motor.I_0, V_c, n_c * RPM)
+        C_mc, P_comp = motor.torque(P.motor.k_t, P.motor.R_a, P.motor.I_0, V_c, omega_c)
         h_1 = mx.gas(fl, T_1, p_1, mx.dry(g_deox), "post-cooler").h
         Q_pc = m_de * (comp.h_out - h_1)
-        # ---- O2 line: OCV <-> OSH (fixed point on m_ox through T_3) -----------------
+        # ---- O2 line: OCV <-> OSH (fixed point on m_ox through T_3 and the O2-side drop) -
         e_ox = u.g_sox_set - g_sox
         D = -c.Kd_ox * (g_sox - z_f) / c.Tf_ox
         x_ocv, sat_ox = controllers.pi_output(c.Kp_ox, e_ox, z_ox + D, 0.0, 1.0)
         R_O2 = mx.gas_constant(fl, {"O2": 1.0})
-        dp_cold = osh.cold_side_dp(fl, P.osh, max(g_prev or 1e-3, 1e-6), p_so, so.T_so)
-        m_ox = g_prev if g_prev is not None else 1e-3
-        for _ in range(30):
-            sh = osh.solve_osh(fl, P.osh, m_de, g_deox, T_1, p_1, m_ox, p_so, so.T_so, so.h_v,
-                               self.T_triple_CO2)
+        m_ox = m_ox_guess if (m_ox_guess is not None and math.isfinite(m_ox_guess)
+                              and m_ox_guess >= 0.0) else 1e-3
+        slope = 0.0  # estimate of dG/dm of the fixed point m = G(m)
+        if warm is not None and "T_3" in warm:
+            # the valve equation with the previous O2 temperature and pressure drop
+            gam0 = mx.gamma_ideal(fl, warm["T_3"], p_so, {"O2": 1.0}, "OCV")
+            m_ox = valves.flow(x_ocv, P.valves.A_OCV, p_so - warm["dp_osh_cold"], p_b, warm["T_3"],
+                               R_O2, gam0)
+            slope = warm.get("ox_slope", 0.0)
+        prev = None
+        for _ in range(40):
+            m_osh = max(m_ox, M_OX_MIN)
+            dp_cold = osh.cold_side_dp(fl, P.osh, m_osh, p_so, so.T_so)
+            if m_de > M_DE_MIN:
+                sh = osh.solve_osh(fl, P.osh, m_de, g_deox, T_1, p_1, m_osh, p_so, so.T_so, so.h_v,
+                                   self.T_triple_CO2)
+            else:
+                sh = self._osh_without_gas(T_1, p_1, g_deox, h_1, so)
             gam = mx.gamma_ideal(fl, sh.T_3, p_so, {"O2": 1.0}, "OCV")
             m_new = valves.flow(x_ocv, P.valves.A_OCV, p_so - dp_cold, p_b, sh.T_3, R_O2, gam)
-            if abs(m_new - m_ox) <= 1e-12 + 1e-11 * m_ox:
+            if abs(m_new - m_ox) <= 1e-13 + 1e-11 * m_ox:
                 m_ox = m_new
                 break
-            m_ox = m_new
+            if prev is not None and m_ox != prev[0]:
+                slope = (m_new - prev[1]) / (m_ox - prev[0])  # secant slope of G
+            if not (math.isfinite(slope) and abs(slope) < 0.9):
+                slope = 0.0
+            prev = (m_ox, m_new)
+            # Newton step on m - G(m) with the estimated slope
+            nxt = m_ox + (m_new - m_ox) / (1.0 - slope)
+            m_ox = nxt if nxt >= 0.0 else m_new
         # ---- vent valve ---------------------------------------------------------------
-        p_sc_set = gas.p_pcd / (1.0 - u.y_iox_set)
-        x_vi = controllers.p_output(u.x0_VI, c.Kp_sc, p_sc - p_sc_set, 0.0, 1.0)
+        if u.f_set is None:
+            y_set, x0_vi = u.y_iox_set, u.x0_VI
+        else:
+            f_s = u.f_set
+            g_set = f_s * g_deox / (f_s - 1.0 + g_deox)
+            y_set = mx.mass_to_mole_ox(fl, g_set)
+            G_vi = valves.mass_flux(p_sc, p_b, T_sc, gas.R, gas.gamma)
+            x0_vi = m_de * g_deox / g_set / (P.valves.A_VI * G_vi) if G_vi > 0.0 else 1.0
+        p_sc_set = gas.p_pcd / (1.0 - y_set)
+        x_vi = controllers.p_output(x0_vi, c.Kp_sc, p_sc - p_sc_set, 0.0, 1.0)
         m_i = valves.flow(x_vi, P.valves.A_VI, p_sc, p_b, T_sc, gas.R, gas.gamma)
         # ---- evaporator, heat leaks, vessels --------------------------------------------
         Q_ev_open = evaporator.duty(P.evaporator.UA, T_sc, so.T_so)
-        Q_ev = u.vlox * Q_ev_open
         Q_ox_s = heat_leaks.heat_leak(P.lox_vessel.UA_leak, P.environment.T_amb, so.T_so)
         Q_cd_s = heat_leaks.heat_leak(P.co2_vessel.UA_leak, P.environment.T_amb, T_sc)
+        if u.lox_valve == "average":
+            d_eq = (m_ox * so.h_fg - Q_ox_s) / Q_ev_open
+            vlox = controllers.clip(d_eq + (u.p_so_set - p_so) / (0.5 * c.dp_so_band), 0.0, 1.0)
+        elif u.lox_valve == "given":
+            vlox = u.vlox
+        else:
+            raise ValueError(f"Inputs.lox_valve = {u.lox_valve!r}; allowed {LOX_VALVE_MODES}")
+        Q_ev = vlox * Q_ev_open
         E = m_de * sh.h_cs - m_i * gas.h_4 - Q_ev + Q_cd_s
         A_CO2 = m_de * (1.0 - g_deox) - m_i * (1.0 - gas.g_iox)
         A_O2 = m_de * g_deox - m_i * gas.g_iox
         dT_sc, dp_sc, m_lcd = co2_vessel.derivatives(fl, P.co2_vessel, T_sc, p_sc, gas, E, A_CO2, A_O2)
         m_ox_evap = lox_vessel.evaporation(Q_ev, Q_ox_s, so.h_fg)
-        dp_so = lox_vessel.pressure_derivative(m_ox_evap, m_ox, P.lox_vessel.V_v, so.drho_v_dp)
+        dp_so = lox_vessel.pressure_derivative(m_ox_evap, m_ox, P.lox_vessel.V_v, self._drho_v_dp(p_so))
         # ---- OMM ---------------------------------------------------------------------------
         h_r = ws.h_e1
         dM, dU, dMox = omm.balances(m_ox, sh.h_3, m_i, gas.g_iox, gas.h_4, m_r, g_deox, h_r,
                                     m_s, g_sox, st_b.h)
         dp_b, dT_b, dg = omm.state_derivatives(fl, p_b, T_b, g_sox, P.omm.V_b, dM, dU, dMox)
-        # ---- separator pressure ------------------------------------------------------------
-        m_e1 = m_r + m_de
-        dMws = ws.m_e1 - m_e1  # dry-gas balance (water drained quasi-statically)
-        Mws0 = separator.inventory(fl, p_c, T_ws, g_deox, ws.p_w, P.separator.V_ws)
-        Mws1 = separator.inventory(fl, p_c * (1 + 1e-5), T_ws, g_deox, ws.p_w, P.separator.V_ws)
-        dp_c = dMws / ((Mws1 - Mws0) / (1e-5 * p_c))
         # ---- shafts and controller states ----------------------------------------------------
         dn = engine.shaft_derivative(P.engine.J, C_m, u.C_r)
-        dn_c = compressor.shaft_derivative(P.compressor.J_c, C_mc, comp.C_rc)
+        dn_c = compressor.shaft_derivative(P.compressor.J_c, C_mc, C_rc)
+        if n_c <= 0.0 and dn_c < 0.0:
+            dn_c = 0.0  # the compressor does not turn backwards
         dz_ox = 0.0 if sat_ox else c.Ki_ox * e_ox
         dz_f = (g_sox - z_f) / c.Tf_ox
         dz_n = 0.0 if sat_n else c.Ki_n * e_n
+        # ---- separator pressure: dry-gas mass with the composition it follows ----------------
+        m_e1 = m_r + m_de
+        dMws = ws.m_e1 - m_e1
+        dg_deox = self._g_deox_rate(n, g_r, 0.0 if rack_clipped else c.Kp_n * (u.dn_set_dt - dn) + dz_n,
+                                    m_s, g_sox, m_fuel, dn, dM / (st_b.rho * P.omm.V_b), dg)
+        V_ws = P.separator.V_ws
+        Mws0 = separator.inventory(fl, p_c, T_ws, g_deox, ws.p_w, V_ws)
+        Mws1 = separator.inventory(fl, p_c * (1 + 1e-5), T_ws, g_deox, ws.p_w, V_ws)
+        dMws_dp = (Mws1 - Mws0) / (1e-5 * p_c)
+        rate_other = 0.0
+        if dg_deox != 0.0:
+            dgs = 1e-6
+            Mg = separator.inventory(fl, p_c, T_ws, g_deox + dgs, ws.p_w, V_ws)
+            rate_other += (Mg - Mws0) / dgs * dg_deox
+        if u.dT_e_dt != 0.0:
+            dTs = 1e-3
+            p_w1 = fl.p_sat("H2O", T_ws + dTs, separator.BLOCK)
+            MT = separator.inventory(fl, p_c, T_ws + dTs, g_deox, p_w1, V_ws)
+            rate_other += (MT - Mws0) / dTs * u.dT_e_dt
+        dp_c = (dMws - rate_other) / dMws_dp
         dxdt = np.array([dn, dp_b, dT_b, dg, dp_c, dn_c, dT_sc, dp_sc, dp_so, dz_ox, dz_f, dz_n])
         # ---- bookkeeping -------------------------------------------------------------------
-        m_de_min = self.fuel.Bf * m_ox / (1.0 - g_deox)
+        m_de_min = fu.Bf * m_ox / (1.0 - g_deox)
         a.update(
             n=n, n_set=u.n_set, C_r=u.C_r, C_m=C_m, g_r=g_r, P_engine=P_engine, m_fuel=m_fuel,
             p_b=p_b, T_b=T_b, g_sox=g_sox, m_s=m_s, h_s=st_b.h, lambda_ox=ex.lambda_ox,
@@ -235,30 +411,36 @@ class CryothermalModel:
             p_c=p_c, T_ws=T_ws, g_deox=g_deox, m_e1=m_e1, m_H2O=ws.m_H2O, m_H2O_dh=ws.m_H2O_dh,
             Q_wc=ws.Q_wc, m_r=m_r, h_r=h_r, m_de=m_de, m_de_min=m_de_min,
             f=m_de / m_de_min if m_de_min > 0 else math.nan,
-            n_c=n_c, V_c=V_c, C_mc=C_mc, C_rc=comp.C_rc, P_shaft_comp=comp.P_shaft, P_comp=P_comp,
+            n_c=n_c, V_c=V_c, C_mc=C_mc, C_rc=C_rc, P_shaft_comp=P_shaft, P_comp=P_comp,
             CLF=P_comp / P_engine if P_engine > 0 else math.nan, eta_vol=comp.eta_vol,
-            p_mid=comp.p_mid, T_2=comp.T_2, T_ic=comp.T_ic, T_out_comp=comp.T_out, Q_ic=comp.Q_ic,
+            p_mid=comp.p_mid, T_2=comp.T_2, T_ic=comp.T_ic, T_out_comp=comp.T_out,
+            Q_ic=comp.Q_ic * m_de / m_ref,
             Q_pc=Q_pc, w_iso=comp.w_iso, P_iso=m_de * comp.w_iso,
             p_1=p_1, T_1=T_1, h_1=h_1, T_dew=sh.T_dew, T_cs=sh.T_cs, h_cs=sh.h_cs,
-            x_liq_osh=sh.x_liq, Q_osh=sh.Q, UA_osh=sh.UA, dT_min_osh=sh.dT_min,
+            x_liq_osh=sh.x_liq, Q_osh=sh.Q * m_ox / m_osh, UA_osh=sh.UA, dT_min_osh=sh.dT_min,
             T_wall_min_osh=sh.T_wall_min, T_3=sh.T_3, h_3=sh.h_3, dp_osh_hot=dp_hot,
             dp_osh_cold=dp_cold,
             m_ox=m_ox, x_OCV=x_ocv, p_sc=p_sc, T_sc=T_sc, p_pcd=gas.p_pcd, g_iox=gas.g_iox,
             y_iox=gas.y_iox, h_4=gas.h_4, h_lcd=gas.h_l, m_i=m_i, x_VI=x_vi, p_sc_set=p_sc_set,
-            m_lcd=m_lcd, Q_ev=Q_ev, Q_ev_open=Q_ev_open, vlox=u.vlox,
+            y_iox_set=y_set, x0_VI=x0_vi, ox_slope=slope,
+            m_lcd=m_lcd, Q_ev=Q_ev, Q_ev_open=Q_ev_open, vlox=vlox,
             p_so=p_so, T_so=so.T_so, h_v_so=so.h_v, h_l_so=so.h_l, h_fg_so=so.h_fg,
             m_ox_evap=m_ox_evap, Q_ox_s=Q_ox_s, Q_cd_s=Q_cd_s, T_e=u.T_e,
             z_ox=z_ox, z_f=z_f, z_n=z_n,
+            # net inflows of the gas volumes and plant-wide species rates [kg/s]
+            dM_b_dt=dM, dM_box_dt=dMox, dM_ws_dt=dMws, dM_vox_dt=A_O2, dM_vcd_dt=A_CO2 - m_lcd,
+            dM_oxg_dt=m_ox_evap - m_ox, m_O2_burnt=fu.a_O2 * m_fuel,
+            m_CO2_formed=fu.b_CO2 * m_fuel, M_ws=Mws0, dg_deox_dt=dg_deox,
+            O2_ws_defect=Mws0 * dg_deox,
         )
-        cmax = engine.C_max(em, n)
-        h_scale = max(abs(self.fuel.b_CO2 * m_fuel), 1e-6) * 3.0e5
+        h_scale = max(abs(fu.b_CO2 * m_fuel), 1e-6) * 3.0e5
         a["balances"] = {
             EQUATIONS[0]: (C_m - u.C_r) / cmax,
             EQUATIONS[1]: dM / m_s,
             EQUATIONS[2]: dU / (m_s * 3.0e5),
             EQUATIONS[3]: dMox / m_s,
             EQUATIONS[4]: dMws / ex.m_e,
-            EQUATIONS[5]: (C_mc - comp.C_rc) / max(comp.C_rc, 1e-3),
+            EQUATIONS[5]: (C_mc - C_rc) / max(C_rc, 1e-3),
             EQUATIONS[6]: (E - gas.h_l * A_CO2 - self._u_o2(T_sc, p_sc - gas.p_pcd) * A_O2) / h_scale,
             EQUATIONS[7]: A_O2 / max(m_de * g_deox, 1e-9),
             EQUATIONS[8]: (m_ox_evap - m_ox) / max(m_ox, 1e-9),
@@ -268,6 +450,81 @@ class CryothermalModel:
         }
         a["dxdt"] = dxdt
         return a
+
+    def _drho_v_dp(self, p_so: float) -> float:
+        """Slope of the saturated O2 vapour density with pressure [kg/(m3 Pa)], central difference.
+
+        The on/off valve swings the ullage's vapour by about 5 g a half cycle; the
+        forward difference of :func:`cryothermal.plant.lox_vessel.saturation` (3e-6
+        relative) would leave that much of a defect in the vessel's mass balance.
+        """
+        d = 1e-4 * p_so
+        hi = self.fl.saturation_p("O2", p_so + d, "vapour", lox_vessel.BLOCK).rho
+        lo = self.fl.saturation_p("O2", p_so - d, "vapour", lox_vessel.BLOCK).rho
+        return (hi - lo) / (2.0 * d)
+
+    def _osh_without_gas(self, T_1: float, p_1: float, g_deox: float, h_1: float, so) -> osh.OSHResult:
+        """The OSH with no compressed gas (compressor stopped): no duty, the O2 leaves as it came."""
+        T_dew = mx.dew_point_CO2(self.fl, p_1, g_deox, osh.BLOCK)
+        return osh.OSHResult(0.0, so.T_so, so.h_v, T_1, h_1, 0.0, T_dew, np.array([T_1, T_1]),
+                             np.array([so.T_so, so.T_so]), T_1 - so.T_so, so.T_so, 0.0)
+
+    def _g_deox_rate(self, n: float, g_r: float, dg_r: float, m_s: float, g_sox: float,
+                     m_fuel: float, dn: float, drho_rel: float, dg_sox: float) -> float:
+        """Time derivative of the O2 mass fraction of the dry exhaust g_deox [1/s].
+
+        ``g_deox = (g_sox m_s - a_O2 m_fuel) / (m_s + (1 - c_H2O) m_fuel)``
+        differentiated along the state derivatives: the intake flow changes
+        with the manifold density (``drho_rel = d ln rho_b / dt``, exact from the
+        OMM mass balance) and the speed, the fuel flow with speed and rack
+        (rack rate `dg_r`).
+        """
+        fu, em = self.fuel, self.p.engine_map
+        den = m_s + (1.0 - fu.c_H2O) * m_fuel
+        g = (g_sox * m_s - fu.a_O2 * m_fuel) / den
+        # intake: m_s = eta_v(n) rho V_d n / 120; fuel: directional derivative along (dn, dg_r).
+        # Differences are taken in the direction of motion, so that at a node of the engine
+        # map they follow the branch the state is moving onto.
+        dm_s = m_s * drho_rel
+        dm_f = 0.0
+        if dn != 0.0 or dg_r != 0.0:
+            eps = min(1e-3 / abs(dn) if dn else math.inf, 1e-7 / abs(dg_r) if dg_r else math.inf)
+            if dn != 0.0:
+                m1 = engine.intake_flow(em, n + eps * dn, 1.0)
+                dm_s += m_s * (m1 / engine.intake_flow(em, n, 1.0) - 1.0) / eps
+            dm_f = (self._engine_fuel(n + eps * dn, g_r + eps * dg_r) - m_fuel) / eps
+        return ((g_sox - g) * dm_s + m_s * dg_sox - (fu.a_O2 + g * (1.0 - fu.c_H2O)) * dm_f) / den
+
+    def inventories(self, x, aux: dict) -> dict:
+        """Gas inventories of the volumes at state `x` [kg].
+
+        Parameters
+        ----------
+        x : array_like
+            The 12 states.
+        aux : dict
+            :meth:`evaluate` at `x` (for the separator composition).
+
+        Returns
+        -------
+        dict
+            ``M_b`` OMM gas, ``M_box`` O2 in the OMM, ``M_ws`` separator dry gas,
+            ``M_vox`` O2 and ``M_vcd`` CO2 in the CO2 vessel's vapour space,
+            ``M_oxg`` O2 vapour in the LOX vessel's ullage; ``O2_gas`` and
+            ``CO2_gas``, the O2 and CO2 in all these volumes.
+        """
+        P, fl = self.p, self.fl
+        n, p_b, T_b, g_sox, p_c, n_c, T_sc, p_sc, p_so = (float(v) for v in x[:9])
+        M_b = mx.gas(fl, T_b, p_b, mx.dry(g_sox), "OMM").rho * P.omm.V_b
+        g_deox = aux["g_deox"]
+        M_ws = aux["M_ws"]
+        sat_v = fl.saturation_T("CO2", T_sc, "vapour", co2_vessel.BLOCK)
+        M_vox = fl.gas("O2", T_sc, p_sc - sat_v.p, co2_vessel.BLOCK).rho * P.co2_vessel.V_g
+        M_vcd = sat_v.rho * P.co2_vessel.V_g
+        M_oxg = fl.saturation_p("O2", p_so, "vapour", lox_vessel.BLOCK).rho * P.lox_vessel.V_v
+        return dict(M_b=M_b, M_box=g_sox * M_b, M_ws=M_ws, M_vox=M_vox, M_vcd=M_vcd, M_oxg=M_oxg,
+                    O2_gas=g_sox * M_b + g_deox * M_ws + M_vox,
+                    CO2_gas=(1.0 - g_sox) * M_b + (1.0 - g_deox) * M_ws + M_vcd)
 
     # -----------------------------------------------------------------------------
     def _u_o2(self, T: float, p: float) -> float:

@@ -1,0 +1,128 @@
+"""``cryothermal simulate``: run a scenario in time and write its results.
+
+::
+
+    cryothermal simulate SCENARIO.toml --out DIR
+    cryothermal simulate torque_step --out DIR          # a shipped example by name
+    cryothermal simulate --list                         # the shipped examples
+
+The results (:meth:`cryothermal.simulation.SimulationResult.write`):
+``timeseries.csv`` (SI, one column per symbol), ``units.csv``,
+``stationary.csv`` (stationary state before and after), ``events.csv``,
+``summary.json`` and ``plots/*.png``.  A run that stops early (the engine
+stalls, the plant leaves the model's domain) writes its data up to that time
+and ends with a one-line error and status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+
+def _positive(name):
+    def conv(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got '{text}'") from None
+        if not (math.isfinite(v) and v > 0):
+            raise argparse.ArgumentTypeError(f"{name} must be positive and finite, got '{text}'")
+        return v
+    return conv
+
+
+def add_parser(subparsers) -> None:
+    """Add the ``simulate`` subcommand to the CLI's subparsers."""
+    p = subparsers.add_parser("simulate", help="time-domain simulation of a scenario (TOML)",
+                              description="Run a scenario in time from its stationary initial state "
+                                          "and write the time series, plots and stationary states.")
+    p.add_argument("scenario", nargs="?", help="scenario file (TOML) or the name of a shipped example")
+    p.add_argument("--out", default=None, help="output directory (default: ./simulation-<name>)")
+    p.add_argument("--list", action="store_true", help="list the shipped example scenarios and exit")
+    p.add_argument("--method", choices=("rk4", "milne", "bdf", "lsoda", "radau"), default=None,
+                   help="integrator (default: the scenario's)")
+    p.add_argument("--duration", type=_positive("--duration"), default=None,
+                   help="simulated time [s] (default: the scenario's)")
+    p.add_argument("--dt", type=_positive("--dt"), default=None,
+                   help="time step of rk4/milne [s] (default: the scenario's)")
+    p.add_argument("--rtol", type=_positive("--rtol"), default=None,
+                   help="relative tolerance of the adaptive integrators")
+    p.add_argument("--output-interval", type=_positive("--output-interval"), default=None,
+                   help="time between rows of the time series [s]")
+    p.add_argument("--lox-valve", choices=("on_off", "average"), default=None,
+                   help="LOX valve: discrete on/off or its time average (default: the scenario's)")
+    p.add_argument("--no-plots", action="store_true", help="do not write the PNG plots")
+    p.add_argument("--progress", dest="progress", action="store_true", default=None,
+                   help="draw a progress bar (default: only on a terminal)")
+    p.add_argument("--no-progress", dest="progress", action="store_false")
+    p.set_defaults(func=cmd_simulate)
+
+
+def cmd_simulate(args) -> int:
+    from .errors import InputError
+    from .experiments import example_names, load_scenario
+    from .simulation import simulate
+    from .solvers.dynamic import SimulationStopped
+
+    if args.list:
+        from .experiments import example_path
+        for name in example_names():
+            sc = load_scenario(example_path(name))
+            print(f"{name:<14} {sc.duration:>8g} s  {sc.description or sc.name}")
+        return 0
+    if not args.scenario:
+        raise InputError("simulate needs a scenario file or example name (or --list)")
+    sc = load_scenario(args.scenario)
+    changes = {}
+    if args.duration is not None:
+        changes["duration"] = args.duration
+    if args.lox_valve is not None:
+        changes["lox_valve"] = args.lox_valve
+    solver = {}
+    if args.method is not None:
+        solver["method"] = args.method
+    if args.dt is not None:
+        solver["time_steps"] = args.dt
+    if args.rtol is not None:
+        solver["rtol"] = args.rtol
+    if args.output_interval is not None:
+        solver["output_interval"] = args.output_interval
+    if solver:
+        changes["solver"] = solver
+    if changes:
+        sc = sc.replace(**changes)
+    if sc.solver.method in ("rk4", "milne") and sc.solver.time_steps is None:
+        raise InputError(f"method '{sc.solver.method}' needs a time step: give --dt")
+    out = args.out or f"simulation-{_slug(sc.name)}"
+    res = simulate(sc, progress=args.progress)
+    files = res.write(out, plots=False if args.no_plots else None)
+    last = res.data.index[-1]
+    st = res.trajectory.stats
+    print(f"cryothermal simulate: '{sc.name}' - {res.status} at t = {last:g} s "
+          f"({st.get('method')}, {st.get('n_steps')} steps, {st.get('n_eval')} model evaluations, "
+          f"{res.wall_time:.1f} s)")
+    n_sw = sum(1 for e in res.trajectory.events if e.kind.startswith("vlox"))
+    if n_sw:
+        print(f"  LOX valve switched {n_sw} times")
+    if res.end is not None:
+        err = res.settling_error()
+        worst = max(err, key=lambda k: abs(err[k]))
+        print(f"  end state vs the stationary solution for the final inputs: largest relative "
+              f"difference {abs(err[worst]):.2e} ({worst})")
+    else:
+        print(f"  {res.end_note}")
+    if st.get("method") == "milne" and st.get("milne_error_max", 0.0) > 1e-4:
+        print(f"  warning: Milne's error estimate reached {st['milne_error_max']:.1e} (relative): the "
+              f"method is weakly unstable on the plant's damped modes; use rk4 or bdf for this run")
+    print(f"  wrote {len(files)} files to {out}")
+    if res.status != "completed":
+        raise SimulationStopped(f"{res.message}; the data up to t = {last:g} s are in {out}", float(last))
+    return 0
+
+
+def _slug(name: str) -> str:
+    keep = "".join(c if c.isalnum() else "-" for c in name.lower())
+    while "--" in keep:
+        keep = keep.replace("--", "-")
+    return keep.strip("-")[:40] or "run"

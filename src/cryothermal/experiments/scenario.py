@@ -1,0 +1,420 @@
+"""Scenarios of the time-domain simulation: what a run does, read from TOML.
+
+A scenario file (see the examples in ``cryothermal/experiments/examples``)::
+
+    [scenario]
+    name = "torque step at 2400 rpm"
+    description = "..."
+    duration = 120.0              # [s]
+    parameters = "my_case.toml"   # optional, relative to this file (default: the design case)
+
+    [inputs]                      # each a number, or a table (below)
+    n_set = 2400.0                # engine speed set point [rpm]
+    C_r = { initial = 30.0, steps = [[10.0, 33.0]] }   # load torque [N m]
+    T_e = 288.15                  # sea-water temperature [K]
+    # g_sox_set [-], p_c_set [Pa], p_so_set [Pa]: set points (default: the parameter file's)
+
+    [overrides.controllers]       # any parameter section: gains, set points, plant data
+    Kp_n = 0.012
+
+    [control]
+    f = 1.3                       # flow coefficient of the vent loop (default: [case] f)
+    vent_law = "scheduled"        # or "fixed" (see cryothermal.model)
+    lox_valve = "on_off"          # or "average"
+    lox_valve_initial = "open"    # or "shut"
+
+    [solver]
+    method = "bdf"                # rk4 | milne | bdf | lsoda | radau
+    rtol = 1e-6                   # adaptive methods
+    max_step = 60.0               # [s] adaptive methods
+    time_steps = 0.005            # [s] rk4/milne: a step, or [[t_until, step], ...]
+    output_interval = 0.5         # [s] between rows of the time series
+
+    [output]
+    plots = true
+
+Input signals, in the ``[inputs]`` table:
+
+* a number: constant;
+* ``{ initial = v0, steps = [[t, v], ...], ramps = [[t_start, t_end, v_end], ...] }``:
+  steps set the value at ``t``; a ramp goes linearly from the value at ``t_start``
+  to ``v_end`` at ``t_end``;
+* ``{ table = [[t, v], ...], interpolation = "linear" }`` (or ``"previous"``, held).
+
+Times in seconds from the start.  Loading checks every key (with a "did you
+mean"), type and range, and names the file, key, value and allowed range in
+its error (:class:`~cryothermal.errors.InputError`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+from ..parameters import Parameters, load_parameters
+from ..plant import engine
+from .signals import Signal
+
+EXAMPLES = Path(__file__).parent / "examples"
+
+#: input signals: (unit, meaning, parameter it defaults to)
+INPUTS = {
+    "n_set": ("rpm", "engine speed set point", None),
+    "C_r": ("N m", "load torque", None),
+    "T_e": ("K", "sea (cooling) water temperature", ("environment", "T_e")),
+    "g_sox_set": ("-", "set point of the O2 mass fraction at the engine inlet", ("setpoints", "g_sox")),
+    "p_c_set": ("Pa", "set point of the closed-loop pressure", ("setpoints", "p_c")),
+    "p_so_set": ("Pa", "set point of the LOX vessel pressure", ("setpoints", "p_so")),
+}
+METHODS = ("rk4", "milne", "bdf", "lsoda", "radau")
+VENT_LAWS = ("scheduled", "fixed")
+LOX_VALVES = ("on_off", "average")
+SECTIONS = {
+    "scenario": ("name", "description", "duration", "parameters"),
+    "inputs": tuple(INPUTS),
+    "overrides": None,
+    "control": ("f", "vent_law", "lox_valve", "lox_valve_initial"),
+    "solver": ("method", "rtol", "max_step", "time_steps", "output_interval"),
+    "output": ("plots",),
+}
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """How to integrate.
+
+    Attributes
+    ----------
+    method : str
+        ``"rk4"``, ``"milne"`` (fixed steps) or ``"bdf"``, ``"lsoda"``, ``"radau"`` (adaptive).
+    rtol : float
+        Relative tolerance of the adaptive methods [-].
+    max_step : float
+        Largest step of the adaptive methods [s].
+    time_steps : float or tuple or None
+        Steps of rk4/milne [s]: one step, or ``((t_until, step), ...)``.
+    output_interval : float or None
+        Time between rows of the time series [s]; None: about 500 rows.
+    """
+
+    method: str = "bdf"
+    rtol: float = 1e-6
+    max_step: float = 60.0
+    time_steps: Any = None
+    output_interval: float | None = None
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A time-domain run: inputs over time, overrides, control options, solver.
+
+    Attributes
+    ----------
+    name, description : str
+        For reports.
+    duration : float
+        Simulated time [s].
+    inputs : dict[str, Signal]
+        Input signals by name (:data:`INPUTS`); missing ones are constant at the
+        parameter set's value.
+    overrides : dict[str, dict]
+        Parameter changes, ``{section: {key: value}}``.
+    parameters : Path or None
+        Parameter file (None: the design case).
+    f : float or None
+        Flow coefficient the vent loop is set for [-] (None: the parameter set's).
+    vent_law : str
+        ``"scheduled"`` or ``"fixed"``.
+    lox_valve : str
+        ``"on_off"`` or ``"average"``.
+    lox_valve_initial : str
+        ``"open"`` or ``"shut"``.
+    solver : SolverOptions
+        Integration.
+    plots : bool
+        Whether ``write`` makes the PNG plots.
+    source : str
+        File the scenario came from ("" if built in code).
+    """
+
+    name: str
+    duration: float
+    inputs: dict = field(default_factory=dict)
+    description: str = ""
+    overrides: dict = field(default_factory=dict)
+    parameters: Path | None = None
+    f: float | None = None
+    vent_law: str = "scheduled"
+    lox_valve: str = "on_off"
+    lox_valve_initial: str = "open"
+    solver: SolverOptions = SolverOptions()
+    plots: bool = True
+    source: str = ""
+
+    def replace(self, **changes) -> Scenario:
+        """A copy with some fields changed (``solver`` may be a dict of its fields)."""
+        if isinstance(changes.get("solver"), dict):
+            changes["solver"] = dataclasses.replace(self.solver, **changes["solver"])
+        return dataclasses.replace(self, **changes)
+
+    def load_params(self) -> Parameters:
+        """The parameter set with the scenario's overrides."""
+        params = load_parameters(self.parameters)
+        if self.overrides:
+            try:
+                params = params.replace(**self.overrides)
+            except InputError as exc:
+                where = self.source or "scenario"
+                raise InputError(f"{where}: [overrides] {str(exc).replace('(replace): ', '')}") from None
+        return params
+
+    def signal(self, name: str, params: Parameters) -> Signal:
+        """The input `name` over time (constant at the parameter value if not given)."""
+        if name in self.inputs:
+            return self.inputs[name]
+        default = INPUTS[name][2]
+        if default is None:
+            raise InputError(f"{self.source or 'scenario'}: [inputs] {name} is missing")
+        return Signal.constant(getattr(getattr(params, default[0]), default[1]))
+
+    def breakpoints(self) -> list[float]:
+        """Times [s] where some input jumps or changes slope."""
+        return sorted({t for s in self.inputs.values() for t in s.breakpoints()})
+
+    def validate(self, params: Parameters | None = None) -> Parameters:
+        """Check the inputs against the parameter set; returns it (with overrides)."""
+        params = params or self.load_params()
+        where = self.source or "scenario"
+        lo, hi = engine.speed_range(params.engine_map)
+        fields = dataclasses.fields(type(params.environment))
+        T_rng = next(f.metadata["range"] for f in fields if f.name == "T_e")
+        sp_fields = {f.name: f.metadata["range"] for f in dataclasses.fields(type(params.setpoints))}
+        ranges = {"n_set": (lo, hi, "rpm"), "C_r": (0.0, math.inf, "N m"),
+                  "T_e": (T_rng[0], T_rng[1], "K"),
+                  "g_sox_set": (0.0, 1.0, "-"),
+                  "p_c_set": (sp_fields["p_c"][0], sp_fields["p_c"][1], "Pa"),
+                  "p_so_set": (sp_fields["p_so"][0], sp_fields["p_so"][1], "Pa")}
+        for name in INPUTS:
+            if name not in self.inputs and INPUTS[name][2] is None:
+                raise InputError(f"{where}: [inputs] {name} is missing ({INPUTS[name][1]} "
+                                 f"[{INPUTS[name][0]}])")
+        for name, sig in self.inputs.items():
+            a, b, unit = ranges[name]
+            for v in sig.values():
+                if not (math.isfinite(v) and a <= v <= b):
+                    u = f" {unit}" if unit != "-" else ""
+                    raise InputError(f"{where}: [inputs] {name} takes the value {v:g}{u}, out of range; "
+                                     f"allowed [{a:g}, {b:g}]{u}")
+        return params
+
+
+# ---------------------------------------------------------------------------------
+def _suggest(name: str, choices) -> str:
+    close = difflib.get_close_matches(name, list(choices), n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def _num(v, where: str, lo=None, hi=None, lo_open=False, unit="") -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise InputError(f"{where} must be a number, got {v!r}")
+    v = float(v)
+    ok = math.isfinite(v)
+    if ok and lo is not None:
+        ok = v > lo if lo_open else v >= lo
+    if ok and hi is not None:
+        ok = v <= hi
+    if not ok:
+        u = f" {unit}" if unit else ""
+        left = "(" if lo_open else "["
+        a = "-inf" if lo is None else format(lo, "g")
+        b = "inf" if hi is None else format(hi, "g")
+        rng = f"{left}{a}, {b}]"
+        raise InputError(f"{where} = {v:g}{u} is out of range; allowed {rng}{u}")
+    return v
+
+
+def _choice(v, where: str, allowed) -> str:
+    if not isinstance(v, str) or v not in allowed:
+        raise InputError(f"{where} = {v!r} is not allowed; choose one of {', '.join(allowed)}"
+                         + (_suggest(v, allowed) if isinstance(v, str) else ""))
+    return v
+
+
+def _rows(v, where: str, width: int) -> list:
+    if not isinstance(v, list) or not all(isinstance(r, list) and len(r) == width for r in v):
+        shape = "[[t, value], ...]" if width == 2 else "[[t_start, t_end, value], ...]"
+        raise InputError(f"{where} must be a list of rows {shape}, got {v!r}")
+    out = []
+    for k, r in enumerate(v):
+        row = [_num(x, f"{where}[{k}][{j}]") for j, x in enumerate(r)]
+        for j in range(width - 1):
+            _num(row[j], f"{where}[{k}] time", lo=0.0, unit="s")
+        out.append(row)
+    return out
+
+
+def _signal(name: str, v, where: str) -> Signal:
+    w = f"{where}: [inputs] {name}"
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return Signal.constant(_num(v, w))
+    if not isinstance(v, dict):
+        raise InputError(f"{w} must be a number or a table (initial/steps/ramps or table), got {v!r}")
+    keys = ("initial", "steps", "ramps", "table", "interpolation")
+    for k in v:
+        if k not in keys:
+            raise InputError(f"{w}: unknown key '{k}'{_suggest(k, keys)}; allowed {', '.join(keys)}")
+    try:
+        if "table" in v:
+            if any(k in v for k in ("initial", "steps", "ramps")):
+                raise InputError(f"{w}: 'table' cannot be combined with initial/steps/ramps")
+            interp = _choice(v.get("interpolation", "linear"), f"{w}.interpolation",
+                             ("linear", "previous"))
+            return Signal.from_table(_rows(v["table"], f"{w}.table", 2), interp)
+        if "interpolation" in v:
+            raise InputError(f"{w}: 'interpolation' goes with 'table'")
+        if "initial" not in v:
+            raise InputError(f"{w}: 'initial' (the value at t = 0) is missing")
+        return Signal.from_changes(_num(v["initial"], f"{w}.initial"),
+                                   _rows(v.get("steps", []), f"{w}.steps", 2),
+                                   _rows(v.get("ramps", []), f"{w}.ramps", 3))
+    except ValueError as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise InputError(f"{w}: {exc}") from None
+
+
+def scenario_from_dict(d: dict, source: str = "", base_dir: Path | None = None) -> Scenario:
+    """Build a :class:`Scenario` from the parsed TOML tables (see the module docstring).
+
+    Raises
+    ------
+    InputError
+        Unknown, missing, mistyped or out-of-range entries, naming source, key,
+        value and allowed range.
+    """
+    src = source or "scenario"
+    for sec in d:
+        if sec not in SECTIONS:
+            raise InputError(f"{src}: unknown section [{sec}]{_suggest(sec, SECTIONS)}")
+        if not isinstance(d[sec], dict):
+            raise InputError(f"{src}: [{sec}] must be a table")
+        keys = SECTIONS[sec]
+        if keys is None:
+            continue
+        for k in d[sec]:
+            if k not in keys:
+                raise InputError(f"{src}: unknown key '{k}' in [{sec}]{_suggest(k, keys)}")
+    sc = d.get("scenario")
+    if sc is None:
+        raise InputError(f"{src}: section [scenario] is missing")
+    if "duration" not in sc:
+        raise InputError(f"{src}: [scenario] duration (the simulated time [s]) is missing")
+    duration = _num(sc["duration"], f"{src}: [scenario] duration", lo=0.0, lo_open=True, unit="s")
+    name = sc.get("name", Path(source).stem if source else "scenario")
+    if not isinstance(name, str):
+        raise InputError(f"{src}: [scenario] name must be a string, got {name!r}")
+    desc = sc.get("description", "")
+    if not isinstance(desc, str):
+        raise InputError(f"{src}: [scenario] description must be a string, got {desc!r}")
+    params_path = None
+    if "parameters" in sc:
+        if not isinstance(sc["parameters"], str):
+            raise InputError(f"{src}: [scenario] parameters must be a file name, got {sc['parameters']!r}")
+        params_path = Path(sc["parameters"])
+        if not params_path.is_absolute() and base_dir is not None:
+            params_path = base_dir / params_path
+    inputs = {k: _signal(k, v, src) for k, v in d.get("inputs", {}).items()}
+    overrides = {}
+    for sec, tab in d.get("overrides", {}).items():
+        if not isinstance(tab, dict):
+            raise InputError(f"{src}: [overrides.{sec}] must be a table of parameter values")
+        overrides[sec] = dict(tab)
+    ctl = d.get("control", {})
+    f = None
+    if "f" in ctl:
+        f = _num(ctl["f"], f"{src}: [control] f", lo=1.0, lo_open=True)
+    vent = _choice(ctl.get("vent_law", "scheduled"), f"{src}: [control] vent_law", VENT_LAWS)
+    lox = _choice(ctl.get("lox_valve", "on_off"), f"{src}: [control] lox_valve", LOX_VALVES)
+    lox0 = _choice(ctl.get("lox_valve_initial", "open"), f"{src}: [control] lox_valve_initial",
+                   ("open", "shut"))
+    so = d.get("solver", {})
+    method = _choice(so.get("method", "bdf"), f"{src}: [solver] method", METHODS)
+    rtol = _num(so.get("rtol", 1e-6), f"{src}: [solver] rtol", lo=1e-12, hi=1e-2)
+    max_step = _num(so.get("max_step", 60.0), f"{src}: [solver] max_step", lo=0.0, lo_open=True, unit="s")
+    steps = None
+    if "time_steps" in so:
+        ts = so["time_steps"]
+        if isinstance(ts, list):
+            steps = tuple(tuple(r) for r in _rows(ts, f"{src}: [solver] time_steps", 2))
+            for k, (_, h) in enumerate(steps):
+                _num(h, f"{src}: [solver] time_steps[{k}] step", lo=0.0, lo_open=True, hi=1.0, unit="s")
+        else:
+            steps = _num(ts, f"{src}: [solver] time_steps", lo=0.0, lo_open=True, hi=1.0, unit="s")
+    if method in ("rk4", "milne") and steps is None:
+        raise InputError(f"{src}: [solver] method = '{method}' needs time_steps (a step [s] or "
+                         f"[[t_until, step], ...])")
+    out_int = None
+    if "output_interval" in so:
+        out_int = _num(so["output_interval"], f"{src}: [solver] output_interval", lo=0.0, lo_open=True,
+                       unit="s")
+    plots = d.get("output", {}).get("plots", True)
+    if not isinstance(plots, bool):
+        raise InputError(f"{src}: [output] plots must be true or false, got {plots!r}")
+    return Scenario(name=name, duration=duration, inputs=inputs, description=desc,
+                    overrides=overrides, parameters=params_path, f=f, vent_law=vent, lox_valve=lox,
+                    lox_valve_initial=lox0,
+                    solver=SolverOptions(method, rtol, max_step, steps, out_int), plots=plots,
+                    source=source)
+
+
+def example_names() -> list[str]:
+    """Names of the example scenarios shipped with the package."""
+    return sorted(p.stem for p in EXAMPLES.glob("*.toml"))
+
+
+def example_path(name: str) -> Path:
+    """Path of a shipped example scenario by name (e.g. ``"torque_step"``)."""
+    p = EXAMPLES / f"{name}.toml"
+    if not p.is_file():
+        raise InputError(f"no example scenario '{name}'{_suggest(name, example_names())}; "
+                         f"the examples are: {', '.join(example_names())}")
+    return p
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read a scenario file, or a shipped example by name.
+
+    Parameters
+    ----------
+    path : str or Path
+        TOML file, or the name of an example (:func:`example_names`).
+
+    Raises
+    ------
+    InputError
+        Missing or invalid file or entry (file, key, value and allowed range named).
+    """
+    p = Path(path)
+    if not p.exists() and p.suffix == "" and (EXAMPLES / f"{p.name}.toml").is_file():
+        p = EXAMPLES / f"{p.name}.toml"
+    try:
+        with open(p, "rb") as fh:
+            d = tomllib.load(fh)
+    except FileNotFoundError:
+        hint = (f"; the example scenarios are: {', '.join(example_names())}" if p.suffix == "" else "")
+        raise InputError(f"scenario file '{p}' not found{hint}") from None
+    except IsADirectoryError:
+        raise InputError(f"scenario file '{p}' is a directory") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"scenario file '{p}' is not valid TOML: {exc}") from None
+    return scenario_from_dict(d, str(p), p.parent)
+
+
+__all__ = ["EXAMPLES", "INPUTS", "Scenario", "SolverOptions", "example_names", "example_path",
+           "load_scenario", "scenario_from_dict"]
