@@ -47,9 +47,10 @@ Time-domain details (none of them changes a stationary point):
   an evaluation in transients, 1 at steady state) from ``warm`` (the previous
   evaluation, in time) or ``m_ox_guess``.  A closed OCV (``m_ox -> 0``) is
   regular: the OSH is computed with at least :data:`M_OX_MIN` on its cold side.
-* **LOX vessel.**  Its pressure equation uses a central difference for the
-  slope of the saturated vapour density, so that the vapour mass the on/off
-  cycle moves in and out of the ullage (about 5 g a half cycle) balances.
+* **LOX vessel.**  Its pressure equation uses the central-difference slope of
+  the saturated vapour density (:func:`cryothermal.plant.lox_vessel.saturation`),
+  so that the vapour mass the on/off cycle moves in and out of the ullage
+  (about 5 g a half cycle) balances.
 * **Vent loop VI** (P on ``p_sc``, set point ``p_sc,set = p_sat,CO2(T_sc) /
   (1 - y_iox*)``).  Two ways of fixing ``y_iox*`` and the valve bias ``x0``:
 
@@ -367,7 +368,7 @@ class CryothermalModel:
         A_O2 = m_de * g_deox - m_i * gas.g_iox
         dT_sc, dp_sc, m_lcd = co2_vessel.derivatives(fl, P.co2_vessel, T_sc, p_sc, gas, E, A_CO2, A_O2)
         m_ox_evap = lox_vessel.evaporation(Q_ev, Q_ox_s, so.h_fg)
-        dp_so = lox_vessel.pressure_derivative(m_ox_evap, m_ox, P.lox_vessel.V_v, self._drho_v_dp(p_so))
+        dp_so = lox_vessel.pressure_derivative(m_ox_evap, m_ox, P.lox_vessel.V_v, so.drho_v_dp)
         # ---- OMM ---------------------------------------------------------------------------
         h_r = ws.h_e1
         dM, dU, dMox = omm.balances(m_ox, sh.h_3, m_i, gas.g_iox, gas.h_4, m_r, g_deox, h_r,
@@ -450,18 +451,6 @@ class CryothermalModel:
         }
         a["dxdt"] = dxdt
         return a
-
-    def _drho_v_dp(self, p_so: float) -> float:
-        """Slope of the saturated O2 vapour density with pressure [kg/(m3 Pa)], central difference.
-
-        The on/off valve swings the ullage's vapour by about 5 g a half cycle; the
-        forward difference of :func:`cryothermal.plant.lox_vessel.saturation` (3e-6
-        relative) would leave that much of a defect in the vessel's mass balance.
-        """
-        d = 1e-4 * p_so
-        hi = self.fl.saturation_p("O2", p_so + d, "vapour", lox_vessel.BLOCK).rho
-        lo = self.fl.saturation_p("O2", p_so - d, "vapour", lox_vessel.BLOCK).rho
-        return (hi - lo) / (2.0 * d)
 
     def _osh_without_gas(self, T_1: float, p_1: float, g_deox: float, h_1: float, so) -> osh.OSHResult:
         """The OSH with no compressed gas (compressor stopped): no duty, the O2 leaves as it came."""

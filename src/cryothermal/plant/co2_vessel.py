@@ -97,10 +97,11 @@ def derivatives(fl: Fluids, par, T_sc: float, p_sc: float, gas: VesselGas, E: fl
         Net CO2 and O2 inflows (in - vent) [kg/s].
     """
     V = par.V_g
-    dT = 1e-4 * T_sc
+    dT = 1e-4 * T_sc  # central differences: second-order accurate slopes
     rv0 = fl.saturation_T("CO2", T_sc, "vapour", BLOCK)
-    rv1 = fl.saturation_T("CO2", T_sc + dT, "vapour", BLOCK)
-    drho_v = (rv1.rho - rv0.rho) / dT
+    rv_hi = fl.saturation_T("CO2", T_sc + dT, "vapour", BLOCK)
+    rv_lo = fl.saturation_T("CO2", T_sc - dT, "vapour", BLOCK)
+    drho_v = (rv_hi.rho - rv_lo.rho) / (2.0 * dT)
     sat_l = fl.saturation_T("CO2", T_sc, "liquid", BLOCK)
     u_v = rv0.h - rv0.p / rv0.rho
     p_O2 = p_sc - gas.p_pcd
@@ -109,10 +110,11 @@ def derivatives(fl: Fluids, par, T_sc: float, p_sc: float, gas: VesselGas, E: fl
     C = par.M_l * sat_l.cp + par.C_wall
     dTdt = (E - gas.h_l * A_CO2 - u_O2 * A_O2) / (C + (u_v - gas.h_l) * V * drho_v)
     dp = 1e-4 * p_O2
-    rho_p = fl.gas("O2", T_sc, p_O2 + dp, BLOCK).rho
-    rho_T = fl.gas("O2", T_sc + dT, p_sc - rv1.p, BLOCK).rho
-    dM_dp = V * (rho_p - o2.rho) / dp
-    dM_dT = V * (rho_T - o2.rho) / dT  # along constant p_sc (p_pcd moves with T)
+    rho_p = (fl.gas("O2", T_sc, p_O2 + dp, BLOCK).rho - fl.gas("O2", T_sc, p_O2 - dp, BLOCK).rho)
+    rho_T = (fl.gas("O2", T_sc + dT, p_sc - rv_hi.p, BLOCK).rho
+             - fl.gas("O2", T_sc - dT, p_sc - rv_lo.p, BLOCK).rho)
+    dM_dp = V * rho_p / (2.0 * dp)
+    dM_dT = V * rho_T / (2.0 * dT)  # along constant p_sc (p_pcd moves with T)
     dpdt = (A_O2 - dM_dT * dTdt) / dM_dp
     m_lcd = A_CO2 - V * drho_v * dTdt
     return dTdt, dpdt, m_lcd

@@ -48,9 +48,10 @@ def saturation(fl: Fluids, p_so: float) -> LOXState:
     """LOX vessel state at pressure `p_so` [Pa]."""
     v = fl.saturation_p("O2", p_so, "vapour", BLOCK)
     l_ = fl.saturation_p("O2", p_so, "liquid", BLOCK)
-    dp = 1e-4 * p_so
-    v1 = fl.saturation_p("O2", p_so + dp, "vapour", BLOCK)
-    return LOXState(v.T, v.h, l_.h, v.h - l_.h, (v1.rho - v.rho) / dp)
+    dp = 1e-4 * p_so  # central difference
+    v_hi = fl.saturation_p("O2", p_so + dp, "vapour", BLOCK)
+    v_lo = fl.saturation_p("O2", p_so - dp, "vapour", BLOCK)
+    return LOXState(v.T, v.h, l_.h, v.h - l_.h, (v_hi.rho - v_lo.rho) / (2.0 * dp))
 
 
 def evaporation(Q_ev: float, Q_ox_s: float, h_fg: float) -> float:

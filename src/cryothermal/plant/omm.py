@@ -45,10 +45,10 @@ def state_derivatives(fl: Fluids, p_b: float, T_b: float, g_sox: float, V_b: flo
     """dp_b/dt [Pa/s], dT_b/dt [K/s], dg_sox/dt [1/s] from the balances."""
     x0 = np.array([p_b, T_b, g_sox])
     steps = np.array([1e-4 * p_b, 1e-4 * T_b, 1e-6])
-    f0 = _inventory(fl, p_b, T_b, g_sox, V_b)
     Jm = np.empty((3, 3))
-    for k in range(3):
-        x = x0.copy()
-        x[k] += steps[k]
-        Jm[:, k] = (_inventory(fl, x[0], x[1], x[2], V_b) - f0) / steps[k]
+    for k in range(3):  # central differences
+        hi, lo = x0.copy(), x0.copy()
+        hi[k] += steps[k]
+        lo[k] -= steps[k]
+        Jm[:, k] = (_inventory(fl, *hi, V_b) - _inventory(fl, *lo, V_b)) / (2.0 * steps[k])
     return tuple(np.linalg.solve(Jm, np.array([dM, dU, dMox])))
