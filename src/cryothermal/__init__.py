@@ -18,6 +18,19 @@ from .solvers import StationaryResult, solve_stationary
 __version__ = "0.1.0"
 
 
+def simulate(scenario, **kwargs):
+    """Run a time-domain scenario (a Scenario, a TOML file or an example's name); see
+    :func:`cryothermal.simulation.simulate`."""
+    from .simulation import simulate as _simulate
+    return _simulate(scenario, **kwargs)
+
+
+def load_scenario(path):
+    """Read a scenario TOML file; see :func:`cryothermal.experiments.load_scenario`."""
+    from .experiments import load_scenario as _load
+    return _load(path)
+
+
 def solve_point(params: Parameters | None, n: float, C_r: float, f: float | None = None,
                 model: CryothermalModel | None = None) -> StationaryResult:
     """Stationary state at engine speed `n` [rpm] and load torque `C_r` [N m].
@@ -45,5 +58,5 @@ def solve_point(params: Parameters | None, n: float, C_r: float, f: float | None
 
 __all__ = ["ConvergenceError", "CryothermalError", "CryothermalModel", "InputError", "Inputs",
            "OperatingPointError", "Parameters", "PropertyDomainError", "STATES",
-           "StationaryResult", "design_case", "load_parameters", "solve_point",
-           "solve_stationary"]
+           "StationaryResult", "design_case", "load_parameters", "load_scenario", "simulate",
+           "solve_point", "solve_stationary"]
