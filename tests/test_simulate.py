@@ -13,7 +13,7 @@ import pytest
 from cryothermal.errors import InputError
 from cryothermal.experiments import Signal, example_names, load_scenario, scenario_from_dict
 from cryothermal.model import STATES
-from cryothermal.simulation import ProgressBar, unit_of
+from cryothermal.simulation import SimulationProgress, unit_of
 from cryothermal.solvers.dynamic import _refine, step_grid
 
 
@@ -114,15 +114,15 @@ class _TTY(io.StringIO):
 
 def test_progress_bar_only_on_a_terminal():
     quiet = io.StringIO()
-    bar = ProgressBar(0.0, 10.0, stream=quiet)
+    bar = SimulationProgress(10.0, stream=quiet)
     bar(5.0)
     bar.close()
     assert quiet.getvalue() == ""
     tty = _TTY()
-    bar = ProgressBar(0.0, 10.0, stream=tty)
+    bar = SimulationProgress(10.0, stream=tty)
     bar(5.0)
     bar.close()
-    assert "50%" in tty.getvalue() and tty.getvalue().endswith("\n")
+    assert "t = 5 / 10 s" in tty.getvalue() and tty.getvalue().endswith("\n")
 
 
 # ---- the command line ------------------------------------------------------------------

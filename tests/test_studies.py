@@ -10,6 +10,7 @@ import pandas as pd
 import pytest
 
 import cryothermal as ct
+from cryothermal.progress import ProgressBar
 from cryothermal.studies import claims as cl
 from cryothermal.studies import figures as figs
 from cryothermal.studies import report as rp
@@ -22,7 +23,6 @@ from cryothermal.studies.executor import (
     make_executor,
     solve_task,
 )
-from cryothermal.studies.progress import ProgressBar
 from cryothermal.studies.tables import read_table, write_table
 
 T0 = 273.15

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -36,6 +35,7 @@ from .experiments import INPUTS, Scenario, load_scenario
 from .model import STATE_UNITS, STATES, CryothermalModel, Inputs
 from .nomenclature import SYMBOLS
 from .parameters import Parameters
+from .progress import ProgressBar
 from .solvers.dynamic import QUAD_NAMES, QUADRATURES, PlantODE, SimulationStopped, Trajectory, integrate
 from .solvers.stationary import StationaryResult, solve_stationary
 
@@ -54,6 +54,16 @@ EXTRA_COLUMNS = {
 LEADING = STATES + ("n_set", "C_r", "C_m", "g_r", "P_engine", "P_useful", "P_comp", "CLF", "m_fuel",
                     "m_ox", "m_de", "f", "m_i", "m_lcd", "x_OCV", "x_VI", "V_c", "vlox", "vlox_state",
                     "T_3", "T_ex", "p_pcd", "p_sc_set", "g_iox", "g_deox", "T_e")
+
+
+class SimulationProgress(ProgressBar):
+    """The progress bar over simulated time: ``bar(t)`` moves it to time `t` [s]."""
+
+    def __init__(self, t_end: float, enabled: bool | None = None, stream=None):
+        super().__init__(t_end, "simulate", None if enabled is None else bool(enabled), stream)
+
+    def __call__(self, t: float) -> None:
+        self.set(t, f"t = {t:.5g} / {self.total:.5g} s")
 
 
 def unit_of(col: str) -> str:
@@ -165,53 +175,6 @@ def stationary_fixed_vent(model: CryothermalModel, n: float, C_r: float, y_iox_s
 
 
 # ---------------------------------------------------------------------------------
-class ProgressBar:
-    """A one-line progress bar on a terminal (does nothing when the stream is not a TTY).
-
-    Parameters
-    ----------
-    t0, t1 : float
-        Simulated time span [s].
-    stream : file, optional
-        Where to draw (standard error by default).
-    enabled : bool, optional
-        Force on or off; by default on only if `stream` is a terminal.
-    """
-
-    def __init__(self, t0: float, t1: float, stream=None, enabled: bool | None = None):
-        self.stream = stream if stream is not None else sys.stderr
-        if enabled is None:
-            isatty = getattr(self.stream, "isatty", None)
-            enabled = bool(isatty and isatty())
-        self.enabled = enabled
-        self.t0, self.t1 = t0, t1
-        self.wall0 = time.perf_counter()
-        self.last = -math.inf
-        self.drawn = False
-
-    def __call__(self, t: float) -> None:
-        if not self.enabled:
-            return
-        now = time.perf_counter()
-        if now - self.last < 0.2:
-            return
-        self.last = now
-        frac = min(max((t - self.t0) / (self.t1 - self.t0), 0.0), 1.0)
-        width = 30
-        bar = "#" * int(round(frac * width))
-        el = now - self.wall0
-        left = f", ~{el * (1 - frac) / frac:.0f} s left" if frac > 0.01 else ""
-        self.stream.write(f"\r[{bar:<{width}}] {frac:4.0%} t = {t:.5g} / {self.t1:.5g} s, "
-                          f"{el:.0f} s{left}   ")
-        self.stream.flush()
-        self.drawn = True
-
-    def close(self) -> None:
-        if self.enabled and self.drawn:
-            self.stream.write("\n")
-            self.stream.flush()
-
-
 # ---------------------------------------------------------------------------------
 @dataclass
 class SimulationResult:
@@ -627,7 +590,7 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
     base = replace(start.inputs, f_set=f if scenario.vent_law == "scheduled" else None)
     schedule = ScenarioSchedule(scenario, params, base)
     T = scenario.duration
-    bar = ProgressBar(0.0, T, enabled=progress)
+    bar = SimulationProgress(T, progress)
     ode = PlantODE(model, schedule, scenario.lox_valve, progress=bar)
     so = scenario.solver
     out_int = so.output_interval or _default_interval(T)
@@ -678,6 +641,6 @@ def _default_interval(T: float) -> float:
     return 10.0 * mag
 
 
-__all__ = ["EXTRA_COLUMNS", "PLOTS", "ProgressBar", "ScenarioSchedule", "SimulationResult",
+__all__ = ["EXTRA_COLUMNS", "PLOTS", "SimulationProgress", "ScenarioSchedule", "SimulationResult",
            "SimulationStopped", "inventory_balances", "meaning_of", "params_at", "plot_run", "simulate",
            "stationary_fixed_vent", "unit_of"]

@@ -35,6 +35,7 @@ import pandas as pd
 from ..errors import InputError
 from ..parameters import Parameters, design_case
 from ..plant import engine
+from ..progress import ProgressBar
 from . import validate as check
 from .checkpoint import Checkpoint, ResumeStats
 from .defaults import F_COUNT, F_MAX, F_MIN, SWEEP_POINTS, TORQUE_COUNT, TORQUE_MIN_FRACTION
@@ -49,7 +50,6 @@ from .executor import (
     params_key,
     solve_task,
 )
-from .progress import ProgressBar
 from .tables import build_frame
 
 DESIGN_POINTS = ("min_power", "max_power", "average_power", "rated")

@@ -1,4 +1,4 @@
-"""A small text progress bar for sweeps, drawn on stderr when it is a terminal."""
+"""A small text progress bar (sweep points, simulated time), drawn on stderr when it is a terminal."""
 
 from __future__ import annotations
 
@@ -30,7 +30,7 @@ class ProgressBar:
     width = 28
 
     def __init__(self, total: int, label: str = "", enabled: bool | str | None = None, stream=None):
-        self.total, self.label = int(total), label
+        self.total, self.label = total, label
         self.stream = sys.stderr if stream is None else stream
         self.check(enabled)
         if enabled in (None, "auto"):
@@ -48,7 +48,7 @@ class ProgressBar:
     def check(enabled) -> None:
         """Raise an InputError unless `enabled` is a bool, None, "auto", "always" or "never"."""
         if not (enabled is None or isinstance(enabled, bool) or enabled in ("auto", "always", "never")):
-            from .validate import StudyInputError
+            from .studies.validate import StudyInputError
             raise StudyInputError("progress", f"progress must be 'auto', 'always' or 'never', "
                                               f"got {enabled!r}")
 
@@ -61,13 +61,24 @@ class ProgressBar:
             self._last = now
             self._draw(now)
 
+    def set(self, done: float, detail: str = "") -> None:
+        """Move the bar to `done` (of `total`, any unit, e.g. simulated seconds); `detail`
+        replaces the ``done/total`` count in the line."""
+        self.done = done
+        self._detail = detail
+        now = time.monotonic()
+        if self.enabled and (now - self._last > 0.1 or done >= self.total):
+            self._last = now
+            self._draw(now)
+
     def _draw(self, now: float) -> None:
-        frac = self.done / self.total if self.total else 1.0
+        frac = min(max(self.done / self.total, 0.0), 1.0) if self.total else 1.0
         k = int(round(frac * self.width))
         el = now - self.t0
-        left = el / self.done * (self.total - self.done) if self.done else 0.0
+        left = el / frac * (1.0 - frac) if frac > 0 else 0.0
         fail = f"  {self.failed} failed" if self.failed else ""
-        line = (f"{self.label} [{'#' * k}{'.' * (self.width - k)}] {self.done}/{self.total}"
+        count = getattr(self, "_detail", "") or f"{self.done}/{self.total}"
+        line = (f"{self.label} [{'#' * k}{'.' * (self.width - k)}] {count}"
                 f"{fail}  {_fmt_time(el)} elapsed, {_fmt_time(left)} left")
         self.stream.write("\r" + line + "\x1b[K")
         self.stream.flush()
