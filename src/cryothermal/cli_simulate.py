@@ -102,6 +102,8 @@ def cmd_simulate(args) -> int:
     print(f"cryothermal simulate: '{sc.name}' - {res.status} at t = {last:g} s "
           f"({st.get('method')}, {st.get('n_steps')} steps, {st.get('n_eval')} model evaluations, "
           f"{res.wall_time:.1f} s)")
+    for w in st.get("warnings", []):
+        print(f"  warning: {w}")
     n_sw = sum(1 for e in res.trajectory.events if e.kind.startswith("vlox"))
     if n_sw:
         print(f"  LOX valve switched {n_sw} times")

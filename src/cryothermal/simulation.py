@@ -591,7 +591,7 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
     schedule = ScenarioSchedule(scenario, params, base)
     T = scenario.duration
     bar = SimulationProgress(T, progress)
-    ode = PlantODE(model, schedule, scenario.lox_valve, progress=bar)
+    ode = PlantODE(model, schedule, scenario.lox_valve, progress=bar, limits=scenario.limits)
     so = scenario.solver
     out_int = so.output_interval or _default_interval(T)
     kw = dict(valve0=scenario.lox_valve_initial == "open", output_interval=out_int)

@@ -33,6 +33,12 @@ A scenario file (see the examples in ``cryothermal/experiments/examples``)::
     [output]
     plots = true
 
+    [limits]                      # physical limits: "stop" (default) or "warn"
+    lox_exhausted = "stop"        # [lox_vessel] M_lox0 evaporated
+    co2_full = "stop"             # [co2_vessel] M_max of liquid CO2 stored
+    co2_freeze = "stop"           # T_sc at the CO2 triple point
+    compressor_limit = "warn"     # n_c at [compressor] n_c_max
+
 Input signals, in the ``[inputs]`` table:
 
 * a number: constant;
@@ -82,7 +88,10 @@ SECTIONS = {
     "control": ("f", "vent_law", "lox_valve", "lox_valve_initial"),
     "solver": ("method", "rtol", "max_step", "time_steps", "output_interval"),
     "output": ("plots",),
+    "limits": ("lox_exhausted", "co2_full", "co2_freeze", "compressor_limit"),
 }
+#: what a physical limit does when reached: end the run, or be reported and passed
+LIMIT_ACTIONS = ("stop", "warn")
 
 
 @dataclass(frozen=True)
@@ -139,6 +148,10 @@ class Scenario:
         Integration.
     plots : bool
         Whether ``write`` makes the PNG plots.
+    limits : dict[str, str]
+        ``"stop"`` or ``"warn"`` for each physical limit (LOX exhausted, CO2 vessel
+        full, CO2 at its triple point, compressor at its speed limit); missing
+        ones stop the run.
     source : str
         File the scenario came from ("" if built in code).
     """
@@ -155,6 +168,7 @@ class Scenario:
     lox_valve_initial: str = "open"
     solver: SolverOptions = SolverOptions()
     plots: bool = True
+    limits: dict = field(default_factory=dict)
     source: str = ""
 
     def replace(self, **changes) -> Scenario:
@@ -363,6 +377,8 @@ def scenario_from_dict(d: dict, source: str = "", base_dir: Path | None = None) 
     if "output_interval" in so:
         out_int = _num(so["output_interval"], f"{src}: [solver] output_interval", lo=0.0, lo_open=True,
                        unit="s")
+    limits = {k: _choice(v, f"{src}: [limits] {k}", LIMIT_ACTIONS)
+              for k, v in d.get("limits", {}).items()}
     plots = d.get("output", {}).get("plots", True)
     if not isinstance(plots, bool):
         raise InputError(f"{src}: [output] plots must be true or false, got {plots!r}")
@@ -370,7 +386,7 @@ def scenario_from_dict(d: dict, source: str = "", base_dir: Path | None = None) 
                     overrides=overrides, parameters=params_path, f=f, vent_law=vent, lox_valve=lox,
                     lox_valve_initial=lox0,
                     solver=SolverOptions(method, rtol, max_step, steps, out_int), plots=plots,
-                    source=source)
+                    limits=limits, source=source)
 
 
 def example_names() -> list[str]:

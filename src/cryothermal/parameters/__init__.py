@@ -141,6 +141,7 @@ class Evaporator:
 class CO2Vessel:
     V_g: float = _f(unit="m3")
     M_l: float = _f(unit="kg")
+    M_max: float = _f(unit="kg")
     C_wall: float = _f(NONNEG, "J/K")
     UA_leak: float = _f(NONNEG, "W/K")
 
@@ -148,6 +149,7 @@ class CO2Vessel:
 @dataclass(frozen=True)
 class LOXVessel:
     V_v: float = _f(unit="m3")
+    M_lox0: float = _f(NONNEG, "kg")
     UA_leak: float = _f(NONNEG, "W/K")
 
 
@@ -425,6 +427,10 @@ def _check_consistency(secs: dict, src: str) -> None:
     if not osh.D_i < osh.D_o < osh.D_s:
         raise InputError(f"{src}: [osh] needs D_i < D_o < D_s, got {osh.D_i:g} m, "
                          f"{osh.D_o:g} m, {osh.D_s:g} m")
+    cd = secs["co2_vessel"]
+    if not cd.M_l < cd.M_max:
+        raise InputError(f"{src}: [co2_vessel] needs M_l < M_max (liquid held below the capacity), "
+                         f"got M_l = {cd.M_l:g} kg, M_max = {cd.M_max:g} kg")
     env = secs["environment"]
     if env.T_e + secs["post_cooler"].dT_pc >= 330.0:
         raise InputError(f"{src}: [environment] T_e = {env.T_e:g} K leaves no cooling margin")

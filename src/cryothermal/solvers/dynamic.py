@@ -78,11 +78,19 @@ QUADRATURES = (
     ("E_comp", "P_comp", "J", "compressor electric energy since the start", "P_comp"),
 )
 QUAD_NAMES = tuple(q[0] for q in QUADRATURES)
+I_Q_EVAP = len(STATES) + QUAD_NAMES.index("M_ox_evap")
+I_Q_LCD = len(STATES) + QUAD_NAMES.index("M_lcd")
 N_STATES = len(STATES)
 I_N, I_PSO = STATES.index("n"), STATES.index("p_so")
+I_NC, I_TSC = STATES.index("n_c"), STATES.index("T_sc")
 METHODS = ("rk4", "milne", "bdf", "lsoda", "radau")
 ADAPTIVE = {"bdf": BDF, "lsoda": LSODA, "radau": Radau}
 LOX_MODES = ("on_off", "average")
+#: physical limits watched during a run: each stops it (default) or is reported and passed
+LIMITS = ("lox_exhausted", "co2_full", "co2_freeze", "compressor_limit")
+LIMIT_ACTIONS = ("stop", "warn")
+#: the stops that always end a run: the engine leaves its map
+ENGINE_STOPS = ("stall", "overspeed")
 #: first step after a valve switch, as a fraction of the last step before it (None: the
 #: integrator's own choice)
 RESTART_STEP = None
@@ -160,12 +168,17 @@ class PlantODE:
         time average (see :mod:`cryothermal.model`).
     progress : callable, optional
         Called with the time [s] of each accepted step.
+    limits : dict, optional
+        ``{limit: "stop" | "warn"}`` for the physical limits of :data:`LIMITS`
+        (default: every one stops the run).
     """
 
     def __init__(self, model: CryothermalModel, schedule, lox_valve: str = "on_off",
-                 progress: Callable[[float], None] | None = None):
+                 progress: Callable[[float], None] | None = None, limits: dict | None = None):
         if lox_valve not in LOX_MODES:
             raise ValueError(f"lox_valve = {lox_valve!r}; allowed {LOX_MODES}")
+        self.limits = {k: "stop" for k in LIMITS}
+        self.limits.update(limits or {})
         self.model = model
         self.schedule = schedule
         self.lox_valve = lox_valve
@@ -242,15 +255,33 @@ class PlantODE:
         return (p_set - 0.5 * self.band) - y[I_PSO]
 
     def stop_events(self, y) -> dict:
-        """Event functions of the stops [rpm], positive beyond each threshold.
+        """Event functions of the stops and limits, positive beyond each threshold.
 
         Returns
         -------
         dict
-            ``"stall"``: speed below the map's lowest speed less :data:`SPEED_MARGIN`;
-            ``"overspeed"``: above its highest speed plus the margin.
+            ``"stall"`` [rpm]: speed below the map's lowest speed less :data:`SPEED_MARGIN`;
+            ``"overspeed"`` [rpm]: above its highest speed plus the margin;
+            ``"lox_exhausted"`` [kg]: liquid O2 evaporated beyond the vessel's initial
+            LOX ``M_lox0``; ``"co2_full"`` [kg]: liquid CO2 beyond the vessel's capacity
+            ``M_max``; ``"co2_freeze"`` [K]: T_sc below the CO2 triple point (CO2 would
+            freeze on the evaporator coil); ``"compressor_limit"`` [rpm]: n_c above its
+            limit ``n_c_max``.
         """
-        return {"stall": self.n_stall - y[I_N], "overspeed": y[I_N] - self.n_over}
+        p = self.model.p
+        return {"stall": self.n_stall - y[I_N], "overspeed": y[I_N] - self.n_over,
+                "lox_exhausted": y[I_Q_EVAP] - p.lox_vessel.M_lox0,
+                "co2_full": p.co2_vessel.M_l + y[I_Q_LCD] - p.co2_vessel.M_max,
+                "co2_freeze": self.model.T_triple_CO2 - y[I_TSC],
+                "compressor_limit": y[I_NC] - p.compressor.n_c_max}
+
+    def watched(self, warned: set) -> tuple:
+        """The stops and limits still to watch (a warned limit is not watched again)."""
+        return ENGINE_STOPS + tuple(k for k in LIMITS if k not in warned)
+
+    def stops_run(self, kind: str) -> bool:
+        """Whether the event `kind` ends the run."""
+        return kind in ENGINE_STOPS or self.limits.get(kind, "stop") == "stop"
 
     def valve_for(self, t: float, p_so: float, valve: bool) -> bool:
         """The on/off law at LOX vessel pressure `p_so` [Pa], from state `valve`
@@ -386,6 +417,19 @@ def _segments(t0: float, t_end: float, breakpoints) -> list[tuple[float, float]]
 
 
 def _stop_message(ode: PlantODE, kind: str, t: float, y) -> str:
+    p = ode.model.p
+    if kind == "lox_exhausted":
+        return (f"the LOX is exhausted at t = {t:.6g} s: the {p.lox_vessel.M_lox0:g} kg of liquid "
+                f"O2 in the vessel at the start ([lox_vessel] M_lox0) have evaporated")
+    if kind == "co2_full":
+        return (f"the CO2 vessel is full at t = {t:.6g} s: {p.co2_vessel.M_max:g} kg of liquid CO2 "
+                f"stored ([co2_vessel] M_max, {p.co2_vessel.M_l:g} kg at the start)")
+    if kind == "co2_freeze":
+        return (f"the CO2 vessel reached the CO2 triple point at t = {t:.6g} s: T_sc = "
+                f"{y[I_TSC] - 273.15:.2f} degC; CO2 would freeze on the evaporator coil")
+    if kind == "compressor_limit":
+        return (f"the compressor reached its speed limit at t = {t:.6g} s: n_c = {y[I_NC]:.0f} rpm "
+                f"([compressor] n_c_max = {p.compressor.n_c_max:g} rpm)")
     em = ode.model.p.engine_map
     lo, hi = engine.speed_range(em)
     u = ode.schedule.at(t, left=True)
@@ -535,8 +579,11 @@ def integrate_fixed(ode: PlantODE, y0, t0: float, t_end: float, time_steps, meth
     y[:len(y0)] = y0
     valve = ode.valve_for(t0, y[I_PSO], valve0)
     rec = _Recorder(ode.lox_valve)
+    warned: set = set()  # limits already reported as warnings
+    warnings: list = []
     grids = _refine(step_grid(t0, t_end, time_steps), ode.schedule.breakpoints())
-    stats = {"method": method, "n_steps": 0, "n_restarts": 0, "milne_error_max": 0.0}
+    stats = {"method": method, "n_steps": 0, "n_restarts": 0, "milne_error_max": 0.0,
+             "warnings": warnings}
     next_out = t0 + (output_interval or 0.0)
     status, message = "completed", ""
     t = t0
@@ -585,12 +632,17 @@ def integrate_fixed(ode: PlantODE, y0, t0: float, t_end: float, time_steps, meth
                         sgn = 1.0 if valve else -1.0
                         th = _hermite_root(g0, g1, sgn * f_cur[I_PSO], sgn * f_new[I_PSO], h)
                         ev = (th, "vlox_shut" if valve else "vlox_open")
-                for kind, thr in (("stall", ode.n_stall), ("overspeed", ode.n_over)):
-                    s = 1.0 if kind == "overspeed" else -1.0
-                    g0, g1 = s * (y[I_N] - thr), s * (y_new[I_N] - thr)
+                e0, e1 = ode.stop_events(y), ode.stop_events(y_new)
+                for kind in ode.watched(warned):
+                    g0, g1 = e0[kind], e1[kind]
                     if g0 <= 0.0 < g1:
-                        th = _hermite_root(g0, g1, s * f_cur[I_N], s * f_new[I_N], h)
-                        if ev is None or th < ev[0]:
+                        th = g0 / (g0 - g1)  # linear in the step: the limits move slowly
+                        if not ode.stops_run(kind):  # a warning: recorded, the run goes on
+                            t_w = t + th * h
+                            rec.events.append(Event(t_w, kind))
+                            warned.add(kind)
+                            warnings.append(_stop_message(ode, kind, t_w, y + th * (y_new - y)))
+                        elif ev is None or th < ev[0]:
                             ev = (th, kind)
                 restart = False
                 if ev is not None:
@@ -599,7 +651,7 @@ def integrate_fixed(ode: PlantODE, y0, t0: float, t_end: float, time_steps, meth
                     y_e = _rk4_step(ode, t, y, th * h, f_cur, valve, False) if th > 0 else y
                     rec.events.append(Event(t_e, kind))
                     rec.add(t_e, y_e, valve, False, ode.evaluate(t_e, y_e, valve))
-                    if kind in ("stall", "overspeed"):
+                    if kind not in ("vlox_open", "vlox_shut"):
                         t, y = t_e, y_e
                         status, message = "stopped", _stop_message(ode, kind, t_e, y_e)
                         raise StopIteration
@@ -706,13 +758,16 @@ def integrate_adaptive(ode: PlantODE, y0, t0: float, t_end: float, method: str =
     y[:len(y0)] = y0
     valve = ode.valve_for(t0, y[I_PSO], valve0)
     rec = _Recorder(ode.lox_valve)
+    warned: set = set()  # limits already reported as warnings
+    warnings: list = []
     a0 = ode.evaluate(t0, y, valve)
     scale = ode.scales(y, a0)
     if atol is None:
         atol = rtol * scale
     rec.add(t0, y, valve, False, a0)
     jac = _JacCache(ode, scale)
-    stats = {"method": method, "n_steps": 0, "n_restarts": 0, "n_failed_evals": 0}
+    stats = {"method": method, "n_steps": 0, "n_restarts": 0, "n_failed_evals": 0,
+             "warnings": warnings}
     last_exc: list = []
     status, message = "completed", ""
     t = t0
@@ -766,12 +821,18 @@ def integrate_adaptive(ode: PlantODE, y0, t0: float, t_end: float, method: str =
                                     xtol=1e-12 * max(1.0, abs(t_new)), rtol=4 * np.finfo(float).eps)
                         found.append((te, "vlox_shut" if valve else "vlox_open"))
                     g_old = g_new
-                for kind in ("stall", "overspeed"):
-                    if ode.stop_events(y_new)[kind] > 0.0:
+                e_new = ode.stop_events(y_new)
+                for kind in ode.watched(warned):
+                    if e_new[kind] > 0.0:
                         dense = dense or solver.dense_output()
                         te = brentq(lambda s, k=kind, d=dense: ode.stop_events(d(s))[k], t_old, t_new,
                                     xtol=1e-10 * max(1.0, abs(t_new)))
-                        found.append((te, kind))
+                        if ode.stops_run(kind):
+                            found.append((te, kind))
+                        else:  # a warning: recorded, the run goes on
+                            rec.events.append(Event(te, kind))
+                            warned.add(kind)
+                            warnings.append(_stop_message(ode, kind, te, dense(te)))
                 t_stop = min(found)[0] if found else t_new
                 # output rows up to the event (or the step end)
                 if output_interval:
@@ -790,7 +851,7 @@ def integrate_adaptive(ode: PlantODE, y0, t0: float, t_end: float, method: str =
                     rec.events.append(Event(te, kind))
                     rec.add(te, ye, valve)
                     t, y = te, ye
-                    if kind in ("stall", "overspeed"):
+                    if kind not in ("vlox_open", "vlox_shut"):
                         status, message = "stopped", _stop_message(ode, kind, te, ye)
                         break
                     valve = not valve
