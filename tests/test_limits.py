@@ -3,9 +3,9 @@
 
 Each scenario makes its limit near so that it is reached within seconds of simulated time:
 a few grams of LOX, a CO2 vessel a few grams from full, a compressor speed limit just above
-the starting speed, and a CO2 vessel already close to the triple point (f = 1.10 at the
-minimum-power point, -56.4 degC) with a nearly empty vessel (small heat capacity) when the
-sea water turns colder.
+the starting speed, an O2 control valve nearly fully open when the load rises, and a CO2
+vessel already close to the triple point (f = 1.10 at the minimum-power point, -56.4 degC)
+with a nearly empty vessel (small heat capacity) when the sea water turns colder.
 """
 
 import pandas as pd
@@ -23,6 +23,9 @@ CASES = {
     "compressor_limit": ({"compressor": {"n_c_max": 2300.0}},
                          {"n_set": 2400.0, "C_r": {"initial": 30.0, "steps": [[1.0, 42.0]]}}, {},
                          30.0, "the compressor reached its speed limit at t ="),
+    "ocv_saturated": ({"valves": {"A_OCV": 6.0e-6}},
+                      {"n_set": 2400.0, "C_r": {"initial": 30.0, "steps": [[1.0, 44.0]]}}, {}, 20.0,
+                      "the O2 control valve OCV saturated at t ="),
     "co2_freeze": ({"co2_vessel": {"M_l": 1.0, "C_wall": 1000.0}},
                    {"n_set": 1500.0, "C_r": 17.3, "T_e": {"initial": 288.15, "steps": [[10.0, 278.15]]}},
                    {"f": 1.10}, 2000.0, "the CO2 vessel reached the CO2 triple point at t ="),
@@ -56,6 +59,8 @@ def test_limit_stops_the_run_and_the_data_end_there(tmp_path, kind):
         assert last["n_c"] == pytest.approx(2300.0, rel=1e-6)
     if kind == "co2_freeze":
         assert last["T_sc"] == pytest.approx(216.592, abs=1e-3)
+    if kind == "ocv_saturated":
+        assert last["x_OCV"] == pytest.approx(1.0, abs=1e-6)
 
 
 def test_a_warned_limit_is_reported_and_the_run_goes_on():

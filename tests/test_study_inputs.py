@@ -5,9 +5,9 @@ the same message).  Every case fails before any point is computed."""
 import pytest
 
 import cryothermal as ct
-from cryothermal import cli
+from cryothermal import cli, progress
 from cryothermal.studies import checkpoint as ckp
-from cryothermal.studies import progress, report, sweeps, validate
+from cryothermal.studies import report, sweeps, validate
 from cryothermal.studies.executor import ProcessExecutor, make_executor
 
 SW = ["sweep-f", "--points", "max_power", "--progress", "never"]

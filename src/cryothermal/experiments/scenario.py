@@ -38,6 +38,7 @@ A scenario file (see the examples in ``cryothermal/experiments/examples``)::
     co2_full = "stop"             # [co2_vessel] M_max of liquid CO2 stored
     co2_freeze = "stop"           # T_sc at the CO2 triple point
     compressor_limit = "warn"     # n_c at [compressor] n_c_max
+    ocv_saturated = "stop"        # the O2 control valve asked for more than fully open
 
 Input signals, in the ``[inputs]`` table:
 
@@ -88,7 +89,7 @@ SECTIONS = {
     "control": ("f", "vent_law", "lox_valve", "lox_valve_initial"),
     "solver": ("method", "rtol", "max_step", "time_steps", "output_interval"),
     "output": ("plots",),
-    "limits": ("lox_exhausted", "co2_full", "co2_freeze", "compressor_limit"),
+    "limits": ("lox_exhausted", "co2_full", "co2_freeze", "compressor_limit", "ocv_saturated"),
 }
 #: what a physical limit does when reached: end the run, or be reported and passed
 LIMIT_ACTIONS = ("stop", "warn")

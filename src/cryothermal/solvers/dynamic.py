@@ -83,11 +83,12 @@ I_Q_LCD = len(STATES) + QUAD_NAMES.index("M_lcd")
 N_STATES = len(STATES)
 I_N, I_PSO = STATES.index("n"), STATES.index("p_so")
 I_NC, I_TSC = STATES.index("n_c"), STATES.index("T_sc")
+I_GSOX, I_ZOX, I_ZF = STATES.index("g_sox"), STATES.index("z_ox"), STATES.index("z_f")
 METHODS = ("rk4", "milne", "bdf", "lsoda", "radau")
 ADAPTIVE = {"bdf": BDF, "lsoda": LSODA, "radau": Radau}
 LOX_MODES = ("on_off", "average")
 #: physical limits watched during a run: each stops it (default) or is reported and passed
-LIMITS = ("lox_exhausted", "co2_full", "co2_freeze", "compressor_limit")
+LIMITS = ("lox_exhausted", "co2_full", "co2_freeze", "compressor_limit", "ocv_saturated")
 LIMIT_ACTIONS = ("stop", "warn")
 #: the stops that always end a run: the engine leaves its map
 ENGINE_STOPS = ("stall", "overspeed")
@@ -254,7 +255,7 @@ class PlantODE:
             return y[I_PSO] - (p_set + 0.5 * self.band)
         return (p_set - 0.5 * self.band) - y[I_PSO]
 
-    def stop_events(self, y) -> dict:
+    def stop_events(self, y, t: float = 0.0) -> dict:
         """Event functions of the stops and limits, positive beyond each threshold.
 
         Returns
@@ -266,14 +267,20 @@ class PlantODE:
             LOX ``M_lox0``; ``"co2_full"`` [kg]: liquid CO2 beyond the vessel's capacity
             ``M_max``; ``"co2_freeze"`` [K]: T_sc below the CO2 triple point (CO2 would
             freeze on the evaporator coil); ``"compressor_limit"`` [rpm]: n_c above its
-            limit ``n_c_max``.
+            limit ``n_c_max``; ``"ocv_saturated"`` [-]: the O2 PID asks the OCV for more
+            than fully open (its unclipped output above 1), so the O2 supply falls short.
         """
         p = self.model.p
+        c = p.controllers
+        g_set = self.schedule.at(t).g_sox_set
+        u_ocv = (c.Kp_ox * (g_set - y[I_GSOX]) + y[I_ZOX]
+                 - c.Kd_ox * (y[I_GSOX] - y[I_ZF]) / c.Tf_ox)
         return {"stall": self.n_stall - y[I_N], "overspeed": y[I_N] - self.n_over,
                 "lox_exhausted": y[I_Q_EVAP] - p.lox_vessel.M_lox0,
                 "co2_full": p.co2_vessel.M_l + y[I_Q_LCD] - p.co2_vessel.M_max,
                 "co2_freeze": self.model.T_triple_CO2 - y[I_TSC],
-                "compressor_limit": y[I_NC] - p.compressor.n_c_max}
+                "compressor_limit": y[I_NC] - p.compressor.n_c_max,
+                "ocv_saturated": u_ocv - 1.0}
 
     def watched(self, warned: set) -> tuple:
         """The stops and limits still to watch (a warned limit is not watched again)."""
@@ -427,6 +434,10 @@ def _stop_message(ode: PlantODE, kind: str, t: float, y) -> str:
     if kind == "co2_freeze":
         return (f"the CO2 vessel reached the CO2 triple point at t = {t:.6g} s: T_sc = "
                 f"{y[I_TSC] - 273.15:.2f} degC; CO2 would freeze on the evaporator coil")
+    if kind == "ocv_saturated":
+        return (f"the O2 control valve OCV saturated at t = {t:.6g} s: the O2 loop asks for more "
+                f"than fully open ([valves] A_OCV = {p.valves.A_OCV:g} m2); g_sox = "
+                f"{y[I_GSOX]:.4f} falls below its set point")
     if kind == "compressor_limit":
         return (f"the compressor reached its speed limit at t = {t:.6g} s: n_c = {y[I_NC]:.0f} rpm "
                 f"([compressor] n_c_max = {p.compressor.n_c_max:g} rpm)")
@@ -632,7 +643,7 @@ def integrate_fixed(ode: PlantODE, y0, t0: float, t_end: float, time_steps, meth
                         sgn = 1.0 if valve else -1.0
                         th = _hermite_root(g0, g1, sgn * f_cur[I_PSO], sgn * f_new[I_PSO], h)
                         ev = (th, "vlox_shut" if valve else "vlox_open")
-                e0, e1 = ode.stop_events(y), ode.stop_events(y_new)
+                e0, e1 = ode.stop_events(y, t), ode.stop_events(y_new, t_next)
                 for kind in ode.watched(warned):
                     g0, g1 = e0[kind], e1[kind]
                     if g0 <= 0.0 < g1:
@@ -821,11 +832,11 @@ def integrate_adaptive(ode: PlantODE, y0, t0: float, t_end: float, method: str =
                                     xtol=1e-12 * max(1.0, abs(t_new)), rtol=4 * np.finfo(float).eps)
                         found.append((te, "vlox_shut" if valve else "vlox_open"))
                     g_old = g_new
-                e_new = ode.stop_events(y_new)
+                e_new = ode.stop_events(y_new, t_new)
                 for kind in ode.watched(warned):
                     if e_new[kind] > 0.0:
                         dense = dense or solver.dense_output()
-                        te = brentq(lambda s, k=kind, d=dense: ode.stop_events(d(s))[k], t_old, t_new,
+                        te = brentq(lambda s, k=kind, d=dense: ode.stop_events(d(s), s)[k], t_old, t_new,
                                     xtol=1e-10 * max(1.0, abs(t_new)))
                         if ode.stops_run(kind):
                             found.append((te, kind))
