@@ -81,3 +81,16 @@ def write_table_csv(path: str | Path, df, extra_units: dict[str, str] | None = N
     buf.write(",".join(units) + "\n")
     df.to_csv(buf, header=False, index=False, lineterminator="\n", float_format=float_format)
     return atomic_write_text(path, buf.getvalue())
+
+
+def figure_png(fig, dpi: int = 100) -> bytes:
+    """A matplotlib figure rendered to PNG bytes (to be written atomically)."""
+    import io as _io
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    if fig.canvas is None or not isinstance(fig.canvas, FigureCanvasAgg):
+        FigureCanvasAgg(fig)
+    buf = _io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    return buf.getvalue()

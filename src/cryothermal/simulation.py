@@ -32,6 +32,7 @@ from scipy.optimize import brentq
 
 from .errors import CryothermalError, OperatingPointError
 from .experiments import INPUTS, Scenario, load_scenario
+from .io import atomic_write_bytes, atomic_write_text, figure_png
 from .model import STATE_UNITS, STATES, CryothermalModel, Inputs
 from .nomenclature import SYMBOLS
 from .parameters import Parameters
@@ -319,21 +320,21 @@ class SimulationResult:
             raise CryothermalError(f"cannot create the output directory '{out}': {exc}") from None
         files = []
         ts = out / "timeseries.csv"
-        self.data.to_csv(ts, index=True, index_label="t", float_format="%.10g")
+        atomic_write_text(ts, self.data.to_csv(index=True, index_label="t", float_format="%.10g"))
         files.append(ts)
         un = out / "units.csv"
-        pd.DataFrame([{"symbol": c, "unit": unit_of(c), "meaning": meaning_of(c)}
-                      for c in ["t"] + list(self.data.columns)]).to_csv(un, index=False)
+        atomic_write_text(un, pd.DataFrame([{"symbol": c, "unit": unit_of(c), "meaning": meaning_of(c)}
+                                            for c in ["t"] + list(self.data.columns)]).to_csv(index=False))
         files.append(un)
         st = out / "stationary.csv"
-        self.stationary_table().to_csv(st, index=False, float_format="%.10g")
+        atomic_write_text(st, self.stationary_table().to_csv(index=False, float_format="%.10g"))
         files.append(st)
         ev = out / "events.csv"
-        pd.DataFrame([{"t": e.t, "kind": e.kind} for e in self.trajectory.events],
-                     columns=["t", "kind"]).to_csv(ev, index=False, float_format="%.10g")
+        atomic_write_text(ev, pd.DataFrame([{"t": e.t, "kind": e.kind} for e in self.trajectory.events],
+                                           columns=["t", "kind"]).to_csv(index=False, float_format="%.10g"))
         files.append(ev)
         sm = out / "summary.json"
-        sm.write_text(json.dumps(self.summary(), indent=1, default=float))
+        atomic_write_text(sm, json.dumps(self.summary(), indent=1, default=float))
         files.append(sm)
         if self.scenario.plots if plots is None else plots:
             files += plot_run(self, out / "plots")
@@ -450,7 +451,7 @@ def plot_run(res: SimulationResult, folder: str | Path) -> list[Path]:
         fig.subplots_adjust(left=0.08, right=0.98, bottom=0.5 / nrow / 2.9 + 0.06 / nrow,
                             top=1.0 - 0.7 / (2.9 * nrow), hspace=0.4, wspace=0.18)
         path = folder / f"{name}.png"
-        fig.savefig(path, dpi=90)
+        atomic_write_bytes(path, figure_png(fig, 90))
         files.append(path)
     return files
 

@@ -9,16 +9,14 @@ curves and counted in the caption.
 
 from __future__ import annotations
 
-import io
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from ..io import atomic_write_bytes
+from ..io import atomic_write_bytes, figure_png
 from ..nomenclature import SYMBOLS
 from .tables import counts, display, ok
 
@@ -91,10 +89,7 @@ def _new():
 
 
 def _png(fig: Figure) -> bytes:
-    FigureCanvasAgg(fig)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
-    return buf.getvalue()
+    return figure_png(fig, 100)
 
 
 def _curves(ax, df: pd.DataFrame, x: str, ys: tuple[str, ...], group: str, sort_key=None,
