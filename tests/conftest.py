@@ -1,6 +1,7 @@
 import pytest
 
 import cryothermal as ct
+from cryothermal.cli import main
 from cryothermal.studies.design_points import operating_range
 
 
@@ -40,3 +41,24 @@ def sample_points(model, design, max_point, min_point):
         C = frac * engine.C_max(model.p.engine_map, n)
         pts.append(ct.solve_stationary(model, n, C))
     return pts
+
+
+class CliResult:
+    """Exit status and output of one in-process command."""
+
+    def __init__(self, returncode, stdout, stderr):
+        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
+
+
+@pytest.fixture
+def run(capsys):
+    """Run the command line in this process (the package is imported once)."""
+    def go(*args):
+        capsys.readouterr()
+        try:
+            rc = main(list(args))
+        except SystemExit as exc:  # argparse errors
+            rc = exc.code
+        out, err = capsys.readouterr()
+        return CliResult(rc, out, err)
+    return go

@@ -7,7 +7,6 @@ from pathlib import Path
 import pytest
 
 import cryothermal as ct
-from cryothermal import cli
 from cryothermal.parameters import DESIGN_CASE, HERE
 
 MAP = (HERE / "engine_map.toml").read_text()
@@ -70,15 +69,6 @@ POINT_CASES = [
 ]
 
 
-def _cli(argv, capsys):
-    try:
-        code = cli.main(list(argv))
-    except SystemExit as exc:  # argparse
-        code = exc.code
-    err = capsys.readouterr().err
-    return code, err
-
-
 def _assert_one_clear_line(code, err, needle):
     assert code != 0
     assert "Traceback" not in err
@@ -88,9 +78,10 @@ def _assert_one_clear_line(code, err, needle):
 
 
 @pytest.mark.parametrize("name,edit,exc,needle", FILE_CASES, ids=[c[0] for c in FILE_CASES])
-def test_bad_parameter_file(tmp_path, capsys, name, edit, exc, needle):
+def test_bad_parameter_file(tmp_path, run, name, edit, exc, needle):
     f = _case(tmp_path, *edit)
-    code, err = _cli(["point", "--speed", "2000", "--torque", "20", "--params", str(f)], capsys)
+    r = run("point", "--speed", "2000", "--torque", "20", "--params", str(f))
+    code, err = r.returncode, r.stderr
     _assert_one_clear_line(code, err, needle)
     with pytest.raises(exc) as e:
         ct.load_parameters(f)
@@ -98,24 +89,27 @@ def test_bad_parameter_file(tmp_path, capsys, name, edit, exc, needle):
 
 
 @pytest.mark.parametrize("name,edit,needle", MAP_CASES, ids=[c[0] for c in MAP_CASES])
-def test_bad_engine_map(tmp_path, capsys, name, edit, needle):
+def test_bad_engine_map(tmp_path, run, name, edit, needle):
     f = _case(tmp_path, map_old=edit[0], map_new=edit[1])
-    code, err = _cli(["engine", "--params", str(f)], capsys)
+    r = run("engine", "--params", str(f))
+    code, err = r.returncode, r.stderr
     _assert_one_clear_line(code, err, needle)
     with pytest.raises(ct.InputError) as e:
         ct.load_parameters(f)
     assert str(e.value) in err
 
 
-def test_parameter_file_is_a_directory(tmp_path, capsys):
-    code, err = _cli(["point", "--params", str(tmp_path)], capsys)
+def test_parameter_file_is_a_directory(tmp_path, run):
+    r = run("point", "--params", str(tmp_path))
+    code, err = r.returncode, r.stderr
     _assert_one_clear_line(code, err, "is a directory")
 
 
 @pytest.mark.parametrize("name,args,exc,needle", POINT_CASES, ids=[c[0] for c in POINT_CASES])
-def test_bad_operating_point(capsys, model, name, args, exc, needle):
+def test_bad_operating_point(run, model, name, args, exc, needle):
     argv = ["point", "--speed", args[0], "--torque", args[1]] + (["--f", args[2]] if len(args) > 2 else [])
-    code, err = _cli(argv, capsys)
+    r = run(*argv)
+    code, err = r.returncode, r.stderr
     _assert_one_clear_line(code, err, needle)
     f = args[2] if len(args) > 2 else None
     with pytest.raises(exc) as e:
@@ -137,6 +131,7 @@ def test_copy_of_design_case_loads(tmp_path):
     (["map", "--progress", "maybe"], "invalid choice: 'maybe'"),
     ([], "the following arguments are required: command"),
 ])
-def test_argument_errors_are_one_line(capsys, argv, needle):
-    code, err = _cli(argv, capsys)
+def test_argument_errors_are_one_line(run, argv, needle):
+    r = run(*argv)
+    code, err = r.returncode, r.stderr
     _assert_one_clear_line(code, err, needle)

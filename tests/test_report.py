@@ -10,27 +10,7 @@ from html.parser import HTMLParser
 
 import pytest
 
-from cryothermal.cli import main
 from cryothermal.studies.tables import read_table
-
-
-class Result:
-    def __init__(self, returncode, stdout, stderr):
-        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
-
-
-@pytest.fixture
-def run(capsys):
-    """Run the command line in this process (the package is imported once)."""
-    def go(*args):
-        capsys.readouterr()
-        try:
-            rc = main(list(args))
-        except SystemExit as exc:  # argparse errors
-            rc = exc.code
-        out, err = capsys.readouterr()
-        return Result(rc, out, err)
-    return go
 
 
 class _Ids(HTMLParser):

@@ -11,36 +11,17 @@ import time
 
 import pandas as pd
 import pytest
+from fakes import Interrupting, Losing
 
 from cryothermal import io as cio
-from cryothermal.cli import main
 from cryothermal.parameters import HERE, load_parameters
 from cryothermal.studies import checkpoint as ckp
 from cryothermal.studies import report as rp
 from cryothermal.studies import sweeps
-from cryothermal.studies.executor import Completed, SerialExecutor, params_key
+from cryothermal.studies.executor import SerialExecutor, params_key
 from cryothermal.studies.tables import read_table, write_table
 
 F4 = [1.2, 1.3, 1.4, 1.5]
-
-
-class Result:
-    def __init__(self, returncode, stdout, stderr):
-        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
-
-
-@pytest.fixture
-def run(capsys):
-    """The command line in this process."""
-    def go(*args):
-        capsys.readouterr()
-        try:
-            rc = main(list(args))
-        except SystemExit as exc:
-            rc = exc.code
-        out, err = capsys.readouterr()
-        return Result(rc, out, err)
-    return go
 
 
 class Counting(SerialExecutor):
@@ -53,31 +34,6 @@ class Counting(SerialExecutor):
         for c in super().imap_unordered(fn, items):
             self.seen += 1
             yield c
-
-
-class Interrupting(SerialExecutor):
-    """Delivers `k` points, then the user presses Ctrl-C."""
-
-    def __init__(self, k):
-        self.k = k
-
-    def imap_unordered(self, fn, items):
-        for i, item in enumerate(items):
-            if i == self.k:
-                raise KeyboardInterrupt
-            yield Completed(i, fn(item))
-
-
-class Losing(SerialExecutor):
-    """Loses the point `lose` (as a dead worker would)."""
-
-    def __init__(self, lose):
-        self.lose = lose
-
-    def imap_unordered(self, fn, items):
-        for i, item in enumerate(items):
-            lost = i == self.lose
-            yield Completed(i, error=ConnectionError("node lost")) if lost else Completed(i, fn(item))
 
 
 def same_table(a: pd.DataFrame, b: pd.DataFrame) -> None:

@@ -8,6 +8,7 @@ from html.parser import HTMLParser
 import numpy as np
 import pandas as pd
 import pytest
+from fakes import Interrupting, Losing
 
 import cryothermal as ct
 from cryothermal.progress import ProgressBar
@@ -16,8 +17,6 @@ from cryothermal.studies import figures as figs
 from cryothermal.studies import report as rp
 from cryothermal.studies import sweeps
 from cryothermal.studies.executor import (
-    Completed,
-    Executor,
     ProcessExecutor,
     SerialExecutor,
     make_executor,
@@ -133,35 +132,8 @@ def test_a_point_outside_the_map_is_recorded_and_the_rest_completes(params):
     assert not df.attrs["interrupted"]
 
 
-class LosingExecutor(Executor):
-    """Loses one item (as a dead worker or vanished node would)."""
-
-    def __init__(self, lose):
-        self.lose = lose
-
-    def imap_unordered(self, fn, items):
-        for i, item in enumerate(items):
-            if i == self.lose:
-                yield Completed(i, error=ConnectionError("node lost"))
-            else:
-                yield Completed(i, fn(item))
-
-
-class InterruptingExecutor(Executor):
-    """Delivers `k` items, then the user presses Ctrl-C."""
-
-    def __init__(self, k):
-        self.k = k
-
-    def imap_unordered(self, fn, items):
-        for i, item in enumerate(items):
-            if i == self.k:
-                raise KeyboardInterrupt
-            yield Completed(i, fn(item))
-
-
 def test_a_point_lost_by_the_executor_is_recorded(params):
-    df = sweeps.sweep_f(params, [1.2, 1.3, 1.4], points=["max_power"], executor=LosingExecutor(1),
+    df = sweeps.sweep_f(params, [1.2, 1.3, 1.4], points=["max_power"], executor=Losing(1),
                         progress="never")
     assert list(df["status"]) == ["ok", "failed", "ok"]
     assert "node lost" in df["error"].iloc[1]
@@ -169,7 +141,7 @@ def test_a_point_lost_by_the_executor_is_recorded(params):
 
 def test_an_interrupted_run_still_writes_a_complete_table_and_report(params, tmp_path):
     res = rp.run_studies(params, variant=None, f=[1.2, 1.3, 1.4], points=["max_power"], speeds=[3000.0],
-                         torque_count=3, executor=InterruptingExecutor(4), progress="never")
+                         torque_count=3, executor=Interrupting(4), progress="never")
     assert res.interrupted
     sw, mp = res.tables["sweep_f_design"], res.tables["map_design"]
     assert list(sw["status"]) == ["ok"] * 3

@@ -5,7 +5,7 @@ the same message).  Every case fails before any point is computed."""
 import pytest
 
 import cryothermal as ct
-from cryothermal import cli, progress
+from cryothermal import progress
 from cryothermal.studies import checkpoint as ckp
 from cryothermal.studies import report, sweeps, validate
 from cryothermal.studies.executor import ProcessExecutor, make_executor
@@ -133,22 +133,15 @@ CASES = [
 ]
 
 
-def _cli(argv, capsys):
-    try:
-        code = cli.main(list(argv))
-    except SystemExit as exc:  # argparse
-        code = exc.code
-    return code, capsys.readouterr().err
-
-
 @pytest.mark.parametrize("name,argv,opt,api,needle,setup", CASES, ids=[c[0] for c in CASES])
-def test_bad_study_argument(tmp_path, capsys, monkeypatch, params, name, argv, opt, api, needle, setup):
+def test_bad_study_argument(tmp_path, run, monkeypatch, params, name, argv, opt, api, needle, setup):
     monkeypatch.chdir(tmp_path)
     if setup is not None:
         setup(monkeypatch)
     argv = argv(tmp_path) if callable(argv) else argv
     needle = needle(tmp_path) if callable(needle) else needle
-    code, err = _cli(argv, capsys)
+    r = run(*argv)
+    code, err = r.returncode, r.stderr
     assert code == 2, err
     assert "Traceback" not in err
     lines = [ln for ln in err.splitlines() if ln.strip()]
