@@ -13,6 +13,7 @@ import pytest
 
 import cryothermal as ct
 from cryothermal.experiments.scenario import scenario_from_dict
+from cryothermal.properties import default_fluids
 
 BASE_INPUTS = {"n_set": 2400.0, "C_r": 30.0}
 CASES = {
@@ -58,7 +59,7 @@ def test_limit_stops_the_run_and_the_data_end_there(tmp_path, kind):
     if kind == "compressor_limit":
         assert last["n_c"] == pytest.approx(2300.0, rel=1e-6)
     if kind == "co2_freeze":
-        assert last["T_sc"] == pytest.approx(216.592, abs=1e-3)
+        assert last["T_sc"] == pytest.approx(default_fluids().T_triple["CO2"], abs=1e-3)
     if kind == "ocv_saturated":
         assert last["x_OCV"] == pytest.approx(1.0, abs=1e-6)
 

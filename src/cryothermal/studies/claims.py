@@ -39,11 +39,12 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import pandas as pd
 
+from ..properties import default_fluids
 from .tables import counts, ok
 
 T0 = 273.15
-#: CO2 triple point temperature [K] (Span-Wagner equation of state)
-T_TRIPLE_CO2 = 216.592
+#: CO2 triple point temperature [K], from the property layer (Span-Wagner equation of state)
+T_TRIPLE_CO2 = default_fluids().T_triple["CO2"]
 R11_TOL = 1e-6
 
 
