@@ -72,13 +72,13 @@ def _suction(fl: Fluids, clearance: float, T_in: float, p_in: float, p_out: floa
     return st_in, gam, eta_vol
 
 
-def _stage(fl: Fluids, T_in: float, p_in: float, p_out: float, w: dict, eta_is: float):
-    st_in, gam, _ = _suction(fl, 0.0, T_in, p_in, p_out, w)
+def _stage(fl: Fluids, st_in, gam: float, T_in: float, p_in: float, p_out: float, w: dict,
+           eta_is: float):
+    """Outlet enthalpy and temperature of one adiabatic stage from the suction state `st_in`."""
     T_guess = T_in * (p_out / p_in) ** ((gam - 1.0) / gam)
     _, st_s = mx.T_isentropic(fl, st_in.s, p_out, w, T_guess, BLOCK)
     h_out = st_in.h + (st_s.h - st_in.h) / eta_is
-    T_out = mx.T_from_h(fl, h_out, p_out, w, T_guess, BLOCK)
-    return st_in, h_out, T_out, gam
+    return h_out, mx.T_from_h(fl, h_out, p_out, w, T_guess, BLOCK)
 
 
 def compress(fl: Fluids, par, m_de: float, p_in: float, T_in: float, p_out: float,
@@ -86,10 +86,11 @@ def compress(fl: Fluids, par, m_de: float, p_in: float, T_in: float, p_out: floa
     """Operating state of the compressor delivering `m_de` [kg/s] from `p_in` to `p_out`."""
     w = mx.dry(g_deox)
     p_mid = math.sqrt(p_in * p_out)
-    st_in, h_2, T_2, gam = _stage(fl, T_in, p_in, p_mid, w, par.eta_is)
+    st_in, gam, eta_vol = _suction(fl, par.clearance, T_in, p_in, p_out, w)
+    h_2, T_2 = _stage(fl, st_in, gam, T_in, p_in, p_mid, w, par.eta_is)
     T_ic = T_e + par.dT_ic
-    st_ic, h_out, T_out, _ = _stage(fl, T_ic, p_mid, p_out, w, par.eta_is)
-    eta_vol = _suction(fl, par.clearance, T_in, p_in, p_out, w)[2]
+    st_ic, gam_ic, _ = _suction(fl, 0.0, T_ic, p_mid, p_out, w)
+    h_out, T_out = _stage(fl, st_ic, gam_ic, T_ic, p_mid, p_out, w, par.eta_is)
     n_c = m_de / (eta_vol * st_in.rho * par.V_sw) * 60.0
     P_shaft = m_de * ((h_2 - st_in.h) + (h_out - st_ic.h)) / par.eta_mech
     omega = n_c * 2.0 * math.pi / 60.0
