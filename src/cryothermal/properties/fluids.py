@@ -21,9 +21,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol
 
-import CoolProp.CoolProp as CP
+from ..errors import InputError, PropertyDomainError
 
-from ..errors import PropertyDomainError
+#: CoolProp's module, imported by the first :class:`CoolPropFluids` (importing it takes seconds)
+CP = None
 
 #: Species the plant handles.
 SPECIES = ("O2", "CO2", "H2O")
@@ -116,6 +117,8 @@ class CoolPropFluids:
     """
 
     def __init__(self, backend: str = "HEOS"):
+        global CP
+        import CoolProp.CoolProp as CP
         self.backend = backend
         self._as = {sp: CP.AbstractState(backend, sp) for sp in SPECIES}
         # the reference is always taken from the full equation of state, so
@@ -151,6 +154,19 @@ class CoolPropFluids:
         st = self._update(fluid, CP.PT_INPUTS, p, T, where, f"T={T:.6g} K, p={p:.6g} Pa",
                           CP.iphase_gas)
         return GasState(st.hmass() - self._h0[fluid], st.smass(), st.rhomass(), st.cpmass())
+
+    def gas_slopes(self, fluid: str, T: float, p: float, where: str = "") -> tuple:
+        """Gas state and its slopes at (`T` [K], `p` [Pa]).
+
+        Returns
+        -------
+        (GasState, dh_dT [J/(kg K)], dh_dp [J/(kg Pa)], drho_dT [kg/(m3 K)], drho_dp [kg/(m3 Pa)])
+        """
+        g = self.gas(fluid, T, p, where)
+        st = self._as[fluid]
+        d = st.first_partial_deriv
+        return (g, g.cp, d(CP.iHmass, CP.iP, CP.iT), d(CP.iDmass, CP.iT, CP.iP),
+                d(CP.iDmass, CP.iP, CP.iT))
 
     def liquid(self, fluid: str, T: float, p: float, where: str = "") -> GasState:
         """Compressed-liquid state at `T` [K] and `p` [Pa]."""
@@ -209,11 +225,54 @@ class CoolPropFluids:
         return st.T()
 
 
-_DEFAULT: dict[str, CoolPropFluids] = {}
+#: the two property paths: ``"tables"`` (Hermite tables, the default) and ``"exact"`` (HEOS)
+PATHS = ("tables", "exact")
+_DEFAULT: dict[str, Fluids] = {}
+#: the path :func:`default_fluids` gives without an argument (``set_default_path`` changes it)
+_DEFAULT_PATH = ["tables"]
 
 
-def default_fluids(backend: str = "HEOS") -> CoolPropFluids:
-    """The shared :class:`CoolPropFluids` of a backend (created once per process)."""
-    if backend not in _DEFAULT:
-        _DEFAULT[backend] = CoolPropFluids(backend)
-    return _DEFAULT[backend]
+def _check_path(path: str) -> str:
+    if path not in PATHS and path not in ("HEOS",) and "&" not in path:
+        raise InputError(f"property path {path!r} is unknown; allowed: {', '.join(PATHS)}")
+    return "exact" if path == "HEOS" else path
+
+
+def make_fluids(path: str = "tables") -> Fluids:
+    """A new property backend: ``"tables"`` (:class:`.tables.TableFluids`) or ``"exact"``.
+
+    ``"exact"`` is CoolProp's HEOS (:class:`CoolPropFluids`); a CoolProp backend
+    string such as ``"BICUBIC&HEOS"`` gives that backend.
+    """
+    path = _check_path(path)
+    if path == "tables":
+        from .tables import TableFluids
+        return TableFluids()
+    return CoolPropFluids("HEOS" if path == "exact" else path)
+
+
+def set_default_path(path: str) -> None:
+    """Make ``path`` (``"tables"`` or ``"exact"``) what :func:`default_fluids` gives.
+
+    The command line's ``--properties`` calls it; worker processes forked
+    afterwards inherit it.
+    """
+    _DEFAULT_PATH[0] = _check_path(path)
+
+
+def default_path() -> str:
+    """The property path models get when none is given (``"tables"`` unless changed)."""
+    return _DEFAULT_PATH[0]
+
+
+def default_fluids(backend: str | None = None) -> Fluids:
+    """The shared backend of a property path (created once per process).
+
+    ``None`` is the current default path (:func:`set_default_path`); ``"HEOS"`` is
+    the exact path, as before.
+    """
+    path = _check_path(backend or _DEFAULT_PATH[0])
+    key = backend if backend and "&" in backend else path
+    if key not in _DEFAULT:
+        _DEFAULT[key] = make_fluids(key)
+    return _DEFAULT[key]
