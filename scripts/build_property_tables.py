@@ -35,9 +35,7 @@ sys.path.insert(0, str(ROOT / "src"))
 
 import CoolProp.CoolProp as CP  # noqa: E402
 
-from cryothermal.properties import hermite  # noqa: E402
 from cryothermal.properties.fluids import P_IDEAL, R_UNIVERSAL, SPECIES, T_REF  # noqa: E402
-from cryothermal.properties.tables import base_temperature  # noqa: E402
 
 DT, DU = 1e-3, 1e-5           # finite-difference steps [K], [-]
 
@@ -157,7 +155,29 @@ def ideal_table(fluid):
     return T0, dT, D
 
 
-def gas_table(fluid, satp, liquid=False):
+def base_line(fluid, join_u):
+    """T_b(u) of the gas grid: HEOS's saturation temperature between the ends of the
+    saturation table (its first node and ``join_u``), straight in ln p beyond.
+
+    The package computes T_b from its saturation table, which agrees with HEOS to
+    1e-11 K; that difference moves the interpolated values by < 1e-7 J/kg.
+    """
+    st = CP.AbstractState("HEOS", fluid)
+    st.update(CP.QT_INPUTS, 1.0, SPEC[fluid]["sat"][0])
+    u_lo = math.log(st.p())
+
+    def T_sat(u):
+        st.update(CP.PQ_INPUTS, math.exp(u), 1.0)
+        return st.T()
+
+    def Tb(u):
+        x = min(max(u, u_lo), join_u)
+        slope = (T_sat(x + DU) - T_sat(x - DU)) / (2 * DU)
+        return T_sat(x) + slope * (u - x)
+    return Tb
+
+
+def gas_table(fluid, liquid=False):
     """2-D gas (or liquid) table on (ln p, T - T_b)."""
     sp = SPEC[fluid]
     st = CP.AbstractState("HEOS", fluid)
@@ -169,7 +189,7 @@ def gas_table(fluid, satp, liquid=False):
         phase, q, tr = CP.iphase_liquid, 4, False
     else:
         unodes, y = sp["u"], sp["y"]
-        Tb = lambda u: base_temperature(satp, sp["join_u"], u)[0]  # noqa: E731
+        Tb = base_line(fluid, sp["join_u"])
         phase, q, tr = CP.iphase_gas, 6, True
     D = np.empty((len(unodes), len(y), 2, 2, q))
     for i, u in enumerate(unodes):
@@ -205,16 +225,15 @@ def build() -> dict[str, np.ndarray]:
             x0, dx, D = sat_table(fluid, by_T)
             out[f"{fluid}/{name}/x"] = np.array([x0, dx])
             out[f"{fluid}/{name}/D"] = D
-        satp = hermite.Grid1D(*out[f"{fluid}/satp/x"], out[f"{fluid}/satp/D"])
         ref.update(CP.QT_INPUTS, 1.0, SPEC[fluid]["join"])
         SPEC[fluid]["join_u"] = math.log(ref.p())
         out[f"{fluid}/gas/join_u"] = np.array([SPEC[fluid]["join_u"]])
         x0, dx, D = ideal_table(fluid)
         out[f"{fluid}/ideal/x"] = np.array([x0, dx])
         out[f"{fluid}/ideal/D"] = D
-        _put2(out, f"{fluid}/gas", *gas_table(fluid, satp))
+        _put2(out, f"{fluid}/gas", *gas_table(fluid))
         if fluid == "H2O":
-            _put2(out, f"{fluid}/liquid", *gas_table(fluid, satp, liquid=True))
+            _put2(out, f"{fluid}/liquid", *gas_table(fluid, liquid=True))
         print(f"{fluid}: {time.time() - t0:.1f} s", file=sys.stderr)
     return out
 

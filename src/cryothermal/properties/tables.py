@@ -33,87 +33,68 @@ from importlib import resources
 import numpy as np
 
 from ..errors import PropertyDomainError
-from .fluids import P_IDEAL, R_UNIVERSAL, SPECIES, GasState, SatState
-from .hermite import Grid1D, Grid2D, basis
+from . import kernels as K
+from .fluids import R_UNIVERSAL, SPECIES, GasState, SatState
 
 #: the shipped table file
 TABLE_FILE = "fluid_tables.npz"
-#: ln of the pressure of the ideal-gas entropy table
-U_IDEAL = math.log(P_IDEAL)
 
 
-def base_temperature(satp: Grid1D, join_u: float, u: float) -> tuple[float, float]:
-    """Base temperature ``T_b(u)`` [K] of the gas grid and its slope dT_b/du [K].
 
-    The saturation temperature of the table ``satp`` between its first node and
-    ``join_u``, continued as a straight line in ``u = ln p`` on either side (C1).
-    """
-    if u < satp.x0:
-        T0, s0 = satp.eval(satp.x0, slope=True)[:, 0]
-        return T0 + s0 * (u - satp.x0), s0
-    if u > join_u:
-        T0, s0 = satp.eval(join_u, slope=True)[:, 0]
-        return T0 + s0 * (u - join_u), s0
-    T0, s0 = satp.eval(u, slope=True)[:, 0]
-    return T0, s0
+def _cells1(D: np.ndarray) -> np.ndarray:
+    """Cells (n - 1, 4, q) of a 1-D table D[i, k, q]: left value, left slope, right ..."""
+    return np.concatenate([D[:-1], D[1:]], axis=1)
 
 
-class _Fluid:
-    """The tables of one species."""
-
-    def __init__(self, z, sp: str):
-        self.M, self.T_triple, self.T_crit, self.p_crit = (float(v) for v in z[f"{sp}/const"])
-        self.R = R_UNIVERSAL / 1000.0 / self.M
-        self.ideal = Grid1D(*z[f"{sp}/ideal/x"], z[f"{sp}/ideal/D"])
-        self.satT = Grid1D(*z[f"{sp}/satT/x"], z[f"{sp}/satT/D"])
-        self.satp = Grid1D(*z[f"{sp}/satp/x"], z[f"{sp}/satp/D"])
-        self.join_u = float(z[f"{sp}/gas/join_u"][0])
-        self.gas = self._grid2(z, f"{sp}/gas")
-        self.liquid = self._grid2(z, f"{sp}/liquid") if f"{sp}/liquid/D_values" in z else None
-
-    @staticmethod
-    def _grid2(z, key: str) -> Grid2D:
-        # values are stored in float64, slopes in float32 (their rounding moves a value by
-        # less than 1e-10 of it; the interpolant stays C1 since the cells share them)
-        D = z[f"{key}/D_slopes"].astype(float)
-        D[:, :, 0, 0] = z[f"{key}/D_values"]
-        return Grid2D(z[f"{key}/u"], z[f"{key}/y"], D)
-
-    def coords(self, T: float, p: float) -> tuple[float, float, float]:
-        """Grid coordinates (u, y) of (T, p) and dT_b/du."""
-        u = math.log(p)
-        Tb, sb = base_temperature(self.satp, self.join_u, u)
-        return u, T - Tb, sb
-
-    def thermo(self, grid: Grid2D, T: float, p: float, u: float, y: float):
-        """GasState from the departure table `grid` and the ideal-gas table, or None."""
-        if not (grid.contains(u, y) and self.ideal.contains(T)):
-            return None
-        dh, ds, lz, dcp = grid.eval(u, y)[:4].tolist()
-        h0, s0, cp0 = self.ideal.eval(T).tolist()
-        if dh != dh or dcp != dcp:
-            return None
-        return GasState(h0 + dh, s0 + ds - self.R * (u - U_IDEAL), p * math.exp(lz) / (self.R * T),
-                        cp0 + dcp)
-
-    def slopes(self, T: float, p: float):
-        """Gas state and dh/dT, dh/dp, drho/dT, drho/dp (see TableFluids.gas_slopes), or None."""
-        u, y, sb = self.coords(T, p)
-        if not (self.gas.contains(u, y) and self.ideal.contains(T)):
-            return None
-        (dh, ds, lz, dcp), (hu, _, lzu, _), (hy, _, lzy, _) = self.gas.eval(u, y, True)[:, :4].tolist()
-        (h0, s0, cp0), (h0T, _, _) = self.ideal.eval(T, True).tolist()
-        if _nan((dh, dcp, hu, hy)):
-            return None
-        rho = p * math.exp(lz) / (self.R * T)
-        g = GasState(h0 + dh, s0 + ds - self.R * (u - U_IDEAL), rho, cp0 + dcp)
-        # d/dT at fixed p is d/dy; d/dp at fixed T is (d/du - T_b' d/dy) / p
-        return (g, h0T + hy, (hu - sb * hy) / p, rho * (lzy - 1.0 / T),
-                rho * (1.0 + lzu - sb * lzy) / p)
+def _cells2(z, key: str) -> np.ndarray:
+    """Cells (nu - 1, ny - 1, 16, q) of a 2-D table, node numbers ordered (a, ku, b, ky)."""
+    # values are stored in float64, slopes in float32 (their rounding moves a value by less
+    # than 1e-10 of it; the interpolant stays C1 since neighbouring cells share them)
+    D = z[f"{key}/D_slopes"].astype(float)
+    D[:, :, 0, 0] = z[f"{key}/D_values"]
+    nu, ny, q = D.shape[0], D.shape[1], D.shape[-1]
+    c = np.stack([D[:-1, :-1], D[:-1, 1:], D[1:, :-1], D[1:, 1:]], axis=2)
+    c = c.reshape(nu - 1, ny - 1, 2, 2, 2, 2, q).transpose(0, 1, 2, 4, 3, 5, 6)
+    return c.reshape(nu - 1, ny - 1, 16, q)
 
 
-def _nan(values) -> bool:
-    return any(v != v for v in values)
+def pack(z, sp: str) -> np.ndarray:
+    """The flat buffer of one species' tables for :mod:`.kernels` (layout there)."""
+    head = np.zeros(K.HEADER)
+    parts = [head]
+    size = [K.HEADER]
+
+    def put(a):
+        parts.append(np.ravel(a).astype(float))
+        size[0] += parts[-1].size
+        return size[0] - parts[-1].size
+
+    for h, key in ((K.H_SATP, "satp"), (K.H_SATT, "satT"), (K.H_IDEAL, "ideal")):
+        x0, dx = z[f"{sp}/{key}/x"]
+        D = z[f"{sp}/{key}/D"]
+        head[h:h + 4] = D.shape[0], x0, dx, 0
+        head[h + 3] = put(_cells1(D))
+    head[K.H_JOIN] = z[f"{sp}/gas/join_u"][0]
+    head[K.H_R] = R_UNIVERSAL / 1000.0 / z[f"{sp}/const"][0]
+    for h, key in ((K.H_GAS, "gas"), (K.H_LIQ, "liquid")):
+        if f"{sp}/{key}/D_values" not in z:
+            continue
+        u, y = z[f"{sp}/{key}/u"], z[f"{sp}/{key}/y"]
+        cells = _cells2(z, f"{sp}/{key}")
+        head[h:h + 2] = len(u), len(y)
+        head[h + 2] = put(u)
+        head[h + 3] = put(y)
+        head[h + 4] = put(cells)
+        head[h + 5] = cells.shape[-1]
+    return np.concatenate(parts)
+
+
+def load_tables(path: str | None = None) -> dict:
+    """The table file's arrays (the shipped one by default)."""
+    if path is None:
+        with resources.files(__package__).joinpath("data", TABLE_FILE).open("rb") as fh:
+            return dict(np.load(fh))
+    return dict(np.load(path))
 
 
 class TableFluids:
@@ -126,27 +107,31 @@ class TableFluids:
         back to CoolProp's HEOS.
     path : str, optional
         Another table file (e.g. one just built by the script).
+
+    Attributes
+    ----------
+    buffers : dict
+        The flat table buffer of each species (for compiled plant code).
+    fallbacks : Counter
+        Calls answered by HEOS because they were outside the tables, by (fluid, kind).
     """
 
     backend = "tables"
 
     def __init__(self, strict: bool = False, path: str | None = None):
         self.strict = strict
-        if path is None:
-            with resources.files(__package__).joinpath("data", TABLE_FILE).open("rb") as fh:
-                z = dict(np.load(fh))
-        else:
-            z = dict(np.load(path))
-        self._t = {sp: _Fluid(z, sp) for sp in SPECIES}
-        self.M = {sp: t.M for sp, t in self._t.items()}
-        self.T_triple = {sp: t.T_triple for sp, t in self._t.items()}
-        self.T_crit = {sp: t.T_crit for sp, t in self._t.items()}
-        self.p_crit = {sp: t.p_crit for sp, t in self._t.items()}
+        z = load_tables(path)
+        self.buffers = {sp: pack(z, sp) for sp in SPECIES}
+        const = {sp: [float(v) for v in z[f"{sp}/const"]] for sp in SPECIES}
+        self.M = {sp: c[0] for sp, c in const.items()}
+        self.T_triple = {sp: c[1] for sp, c in const.items()}
+        self.T_crit = {sp: c[2] for sp, c in const.items()}
+        self.p_crit = {sp: c[3] for sp, c in const.items()}
         self.fallbacks: Counter = Counter()
         self._exact = None
 
-    # -- outside the tables ------------------------------------------------------
     def _outside(self, kind: str, fluid: str, state: str, where: str):
+        """The exact path for a call outside the tables (or PropertyDomainError when strict)."""
         if self.strict:
             raise PropertyDomainError(fluid, state, where or "property tables",
                                       f"outside the {kind} table")
@@ -159,11 +144,9 @@ class TableFluids:
     # -- single phase ------------------------------------------------------------
     def gas(self, fluid: str, T: float, p: float, where: str = "") -> GasState:
         """Gas state at `T` [K] and `p` [Pa] (see :meth:`.fluids.CoolPropFluids.gas`)."""
-        t = self._t[fluid]
-        u, y, _ = t.coords(T, p) if p > 0.0 else (0.0, -1e300, 0.0)
-        g = t.thermo(t.gas, T, p, u, y)
-        if g is not None:
-            return g
+        h, s, rho, cp, st = K.gas(self.buffers[fluid], T, p)
+        if st == 0:
+            return GasState(h, s, rho, cp)
         return self._outside("gas", fluid, f"T={T:.6g} K, p={p:.6g} Pa", where).gas(
             fluid, T, p, where)
 
@@ -175,83 +158,69 @@ class TableFluids:
         (GasState, dh_dT [J/(kg K)], dh_dp [J/(kg Pa)], drho_dT [kg/(m3 K)], drho_dp [kg/(m3 Pa)])
             Analytic derivatives of the interpolant (continuous).
         """
-        r = self._t[fluid].slopes(T, p) if p > 0.0 else None
-        if r is not None:
-            return r
+        h, s, rho, cp, hT, hp, rT, rp, st = K.gas_slopes(self.buffers[fluid], T, p)
+        if st == 0:
+            return GasState(h, s, rho, cp), hT, hp, rT, rp
         return self._outside("gas", fluid, f"T={T:.6g} K, p={p:.6g} Pa", where).gas_slopes(
             fluid, T, p, where)
 
     def liquid(self, fluid: str, T: float, p: float, where: str = "") -> GasState:
         """Compressed-liquid state at `T` [K] and `p` [Pa]."""
-        t = self._t[fluid]
-        g = t.thermo(t.liquid, T, p, math.log(p), T) if t.liquid and p > 0.0 else None
-        if g is not None:
-            return g
+        h, s, rho, cp, st = K.liquid(self.buffers[fluid], T, p)
+        if st == 0:
+            return GasState(h, s, rho, cp)
         return self._outside("liquid", fluid, f"T={T:.6g} K, p={p:.6g} Pa (liquid)",
                              where).liquid(fluid, T, p, where)
 
     def transport(self, fluid: str, T: float, p: float, where: str = "") -> tuple[float, float]:
         """Dynamic viscosity [Pa s] and thermal conductivity [W/(m K)] of the gas."""
-        t = self._t[fluid]
-        u, y, _ = t.coords(T, p) if p > 0.0 else (0.0, -1e300, 0.0)
-        if t.gas.contains(u, y):
-            mu, k = t.gas.eval(u, y)[4:].tolist()
-            if not (mu != mu or k != k):
-                return mu, k
+        mu, k, st = K.transport(self.buffers[fluid], T, p)
+        if st == 0:
+            return mu, k
         return self._outside("transport", fluid, f"T={T:.6g} K, p={p:.6g} Pa",
                              where).transport(fluid, T, p, where)
 
     # -- saturation --------------------------------------------------------------
     def saturation_T(self, fluid: str, T: float, phase: str, where: str = "") -> SatState:
         """Saturated ``phase`` (``"liquid"`` or ``"vapour"``) at temperature `T` [K]."""
-        g = self._t[fluid].satT
-        if g.contains(T):
-            lp, hl, hv, rl, rv, cl, cv = g.eval(T).tolist()
-            if phase == "liquid":
-                return SatState(T, math.exp(lp), hl, math.exp(rl), cl)
-            return SatState(T, math.exp(lp), hv, math.exp(rv), cv)
+        lp, h, rho, cp, st = K.saturation(self.buffers[fluid], K.H_SATT, T, phase == "liquid")
+        if st == 0:
+            return SatState(T, math.exp(lp), h, rho, cp)
         return self._outside("saturation", fluid, f"saturated {phase} at T={T:.6g} K",
                              where).saturation_T(fluid, T, phase, where)
 
     def saturation_p(self, fluid: str, p: float, phase: str, where: str = "") -> SatState:
         """Saturated ``phase`` (``"liquid"`` or ``"vapour"``) at pressure `p` [Pa]."""
-        g = self._t[fluid].satp
-        u = math.log(p) if p > 0.0 else -1e300
-        if g.contains(u):
-            T, hl, hv, rl, rv, cl, cv = g.eval(u).tolist()
-            if phase == "liquid":
-                return SatState(T, p, hl, math.exp(rl), cl)
-            return SatState(T, p, hv, math.exp(rv), cv)
+        if p > 0.0:
+            T, h, rho, cp, st = K.saturation(self.buffers[fluid], K.H_SATP, math.log(p),
+                                             phase == "liquid")
+            if st == 0:
+                return SatState(T, p, h, rho, cp)
         return self._outside("saturation", fluid, f"saturated {phase} at p={p:.6g} Pa",
                              where).saturation_p(fluid, p, phase, where)
 
     def p_sat(self, fluid: str, T: float, where: str = "") -> float:
         """Saturation pressure [Pa] at `T` [K]."""
-        g = self._t[fluid].satT
-        if g.contains(T):
-            i, t = g.cell(T)
-            return math.exp(float(np.dot(basis(t, g.dx)[0], g._cells[i, :, 0])))
+        lp = K.sat_first(self.buffers[fluid], K.H_SATT, T)
+        if lp == lp:
+            return math.exp(lp)
         return self._outside("saturation", fluid, f"saturation at T={T:.6g} K", where).p_sat(
             fluid, T, where)
 
     def T_sat(self, fluid: str, p: float, where: str = "") -> float:
         """Saturation temperature [K] at `p` [Pa]."""
-        g = self._t[fluid].satp
-        u = math.log(p) if p > 0.0 else -1e300
-        if g.contains(u):
-            i, t = g.cell(u)
-            return float(np.dot(basis(t, g.dx)[0], g._cells[i, :, 0]))
+        T = K.sat_first(self.buffers[fluid], K.H_SATP, math.log(p)) if p > 0.0 else math.nan
+        if T == T:
+            return T
         return self._outside("saturation", fluid, f"saturation at p={p:.6g} Pa", where).T_sat(
             fluid, p, where)
 
     def h_gas_from_h(self, fluid: str, h: float, p: float, where: str = "") -> float:
         """Temperature [K] of the gas with enthalpy `h` [J/kg] at `p` [Pa] (Newton on cp)."""
-        T = 298.15 + h / self.gas(fluid, 298.15, p, where).cp
-        for _ in range(50):
-            st = self.gas(fluid, T, p, where)
-            dT = (h - st.h) / st.cp
-            T += dT
-            if abs(dT) < 1e-12 * T:
-                return T
-        raise PropertyDomainError(fluid, f"h={h:.6g} J/kg, p={p:.6g} Pa", where or "tables",
-                                  "temperature from enthalpy did not converge")
+        buf = self.buffers[fluid]
+        T0 = 298.15 + h / K.gas(buf, 298.15, p)[3] if p > 0.0 else math.nan
+        T, st = K.T_from_h(buf, h, p, T0) if T0 == T0 else (T0, 1)
+        if st == 0:
+            return T
+        return self._outside("gas", fluid, f"h={h:.6g} J/kg, p={p:.6g} Pa", where).h_gas_from_h(
+            fluid, h, p, where)
