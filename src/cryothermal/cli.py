@@ -117,11 +117,19 @@ def build_parser() -> argparse.ArgumentParser:
                 raise
             continue
         mod.add_parser(sub)
+    # the property path, on every command (one place; main() applies it before the command runs)
+    for cmd in sub.choices.values():
+        cmd.add_argument("--properties", choices=("tables", "exact"), default=None,
+                         help="property path: tables (default; Hermite tables of CoolProp's HEOS) "
+                              "or exact (HEOS at every call, about 3x slower)")
     return ap
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    if getattr(args, "properties", None):
+        from .properties.fluids import set_default_path
+        set_default_path(args.properties)
     try:
         return args.func(args)
     except CryothermalError as exc:

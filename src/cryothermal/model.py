@@ -196,13 +196,14 @@ class CryothermalModel:
     ----------
     params : Parameters
         Parameter set.
-    fluids : Fluids, optional
-        Property backend (CoolProp HEOS by default).
+    fluids : Fluids or str, optional
+        Property backend, or the name of a property path: ``"tables"`` (the
+        default: Hermite tables of CoolProp's HEOS) or ``"exact"`` (HEOS itself).
     """
 
-    def __init__(self, params: Parameters, fluids: Fluids | None = None):
+    def __init__(self, params: Parameters, fluids: Fluids | str | None = None):
         self.p = params
-        self.fl = fluids if fluids is not None else default_fluids()
+        self.fl = default_fluids(fluids) if fluids is None or isinstance(fluids, str) else fluids
         f = params.fuel
         # LHV from the HHV and the water enthalpy of vaporisation at 25 degC
         # (reference: ideal gas at 25 degC, so h_fg = -h_liquid)

@@ -18,6 +18,7 @@ fixed composition are used).
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -228,8 +229,11 @@ class CoolPropFluids:
 #: the two property paths: ``"tables"`` (Hermite tables, the default) and ``"exact"`` (HEOS)
 PATHS = ("tables", "exact")
 _DEFAULT: dict[str, Fluids] = {}
+#: environment variable naming the default path (read at import; set by ``set_default_path``,
+#: so spawned worker processes follow the parent)
+PATH_VARIABLE = "CRYOTHERMAL_PROPERTIES"
 #: the path :func:`default_fluids` gives without an argument (``set_default_path`` changes it)
-_DEFAULT_PATH = ["tables"]
+_DEFAULT_PATH = [os.environ.get(PATH_VARIABLE) or "tables"]
 
 
 def _check_path(path: str) -> str:
@@ -258,6 +262,7 @@ def set_default_path(path: str) -> None:
     afterwards inherit it.
     """
     _DEFAULT_PATH[0] = _check_path(path)
+    os.environ[PATH_VARIABLE] = _DEFAULT_PATH[0]
 
 
 def default_path() -> str:
@@ -271,7 +276,7 @@ def default_fluids(backend: str | None = None) -> Fluids:
     ``None`` is the current default path (:func:`set_default_path`); ``"HEOS"`` is
     the exact path, as before.
     """
-    path = _check_path(backend or _DEFAULT_PATH[0])
+    path = _check_path(backend or _check_path(_DEFAULT_PATH[0]))
     key = backend if backend and "&" in backend else path
     if key not in _DEFAULT:
         _DEFAULT[key] = make_fluids(key)

@@ -148,7 +148,9 @@ _MAX_MODELS = 8
 def model_for(params: Parameters, key: str | None = None):
     """The process-wide model of a parameter set, built on first use."""
     from ..model import CryothermalModel
-    key = params_key(params) if key is None else key
+    from ..properties import default_path
+    # one model per parameter set and property path (--properties may change the path)
+    key = (params_key(params) if key is None else key, default_path())
     m = _MODELS.get(key)
     if m is None:
         if len(_MODELS) >= _MAX_MODELS:

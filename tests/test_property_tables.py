@@ -1,0 +1,181 @@
+"""The tabulated property path against the exact one (CoolProp HEOS).
+
+Limits from the speed issue, fixed before looking at the tables: |dh| <= 0.1 J/kg,
+rho and cp within 1e-5 relative on the states the model asks for and across the CO2
+dew line; every output of a stationary point within 1e-6 relative on both paths, the
+same points failing for the same reason; a short simulation's end state within 1e-6.
+"""
+
+import math
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import cryothermal as ct
+from cryothermal.errors import PropertyDomainError
+from cryothermal.model import STATES
+from cryothermal.properties import fluids as F
+from cryothermal.properties.tables import TableFluids
+from cryothermal.studies import sweeps
+from cryothermal.studies.executor import SerialExecutor
+
+DH, REL = 0.1, 1e-5          # property limits [J/kg], [-]
+OUT_REL = 1e-6               # stationary outputs and simulated end state [-]
+
+
+class Recorder:
+    """The exact path, recording every call the model makes."""
+
+    def __init__(self, exact):
+        self.b, self.calls = exact, []
+        for name in ("M", "T_triple", "T_crit", "p_crit"):
+            setattr(self, name, getattr(exact, name))
+
+    def __getattr__(self, name):
+        fn = getattr(self.b, name)
+
+        def call(*a, **k):
+            self.calls.append((name, a))
+            return fn(*a, **k)
+        return call
+
+
+@pytest.fixture(scope="module")
+def exact():
+    return F.default_fluids("exact")
+
+
+@pytest.fixture(scope="module")
+def tables():
+    return TableFluids(strict=True)
+
+
+@pytest.fixture(scope="module")
+def recorded(exact, params, design):
+    """Every property call of the three design points (exact path)."""
+    rec = Recorder(exact)
+    m = ct.CryothermalModel(params, rec)
+    for k in ("max_power", "min_power", "average_power"):
+        ct.solve_stationary(m, design[k]["n"], design[k]["C_r"])
+    return rec.calls
+
+
+def _gas_errors(a, b):
+    return abs(a.h - b.h), abs(a.rho / b.rho - 1), abs(a.cp / b.cp - 1)
+
+
+def test_recorded_states_within_limits(recorded, exact, tables):
+    kinds = set()
+    worst = np.zeros(3)
+    for name, args in recorded:
+        kinds.add(name)
+        a, b = getattr(tables, name)(*args), getattr(exact, name)(*args)
+        if name in ("gas", "liquid", "saturation_T", "saturation_p"):
+            worst = np.maximum(worst, _gas_errors(a, b))
+        elif name == "transport":
+            assert a == pytest.approx(b, rel=REL), args
+        else:                                         # p_sat, T_sat, h_gas_from_h
+            assert a == pytest.approx(b, rel=1e-9), args
+    assert {"gas", "transport", "saturation_T", "T_sat"} <= kinds
+    assert worst[0] <= DH and worst[1] <= REL and worst[2] <= REL, worst
+
+
+@pytest.mark.parametrize("fluid, p_lo, p_hi", [("CO2", 5.2e5, 4.8e6), ("O2", 1.0e5, 1.0e6)])
+def test_across_the_dew_line(exact, tables, fluid, p_lo, p_hi):
+    """dT from the dew line 0, 0.01, 0.1, 1 K over the pressures the plant meets."""
+    worst = np.zeros(3)
+    for p in np.geomspace(p_lo, p_hi, 25):
+        T_dew = exact.T_sat(fluid, p)
+        assert tables.T_sat(fluid, p) == pytest.approx(T_dew, abs=1e-9)
+        for dT in (0.0, 0.01, 0.1, 1.0):
+            worst = np.maximum(worst, _gas_errors(tables.gas(fluid, T_dew + dT, p),
+                                                  exact.gas(fluid, T_dew + dT, p)))
+    assert worst[0] <= DH and worst[1] <= REL and worst[2] <= REL, worst
+
+
+def test_slopes_analytic_and_continuous(exact, tables):
+    """Slopes match HEOS's, and are continuous across a cell boundary (C1)."""
+    for fluid, T, p in [("CO2", 240.0, 1.2e6), ("O2", 120.0, 1.5e5), ("O2", 400.0, 3e4)]:
+        a, b = tables.gas_slopes(fluid, T, p), exact.gas_slopes(fluid, T, p)
+        for x, y in zip(a[1:], b[1:]):
+            assert x == pytest.approx(y, rel=1e-4)
+    # a grid node of CO2 at 1.2 MPa: y = T - T_sat = 1 K (nodes every 0.25 K there)
+    T_node = tables.T_sat("CO2", 1.2e6) + 1.0
+    lo = tables.gas_slopes("CO2", T_node - 1e-7, 1.2e6)
+    hi = tables.gas_slopes("CO2", T_node + 1e-7, 1.2e6)
+    for x, y in zip(lo[1:], hi[1:]):
+        assert x == pytest.approx(y, rel=1e-6)
+
+
+def test_outside_the_tables(exact):
+    strict, lenient = TableFluids(strict=True), TableFluids()
+    with pytest.raises(PropertyDomainError, match=r"CO2.*T=1500 K.*compressor"):
+        strict.gas("CO2", 1500.0, 1e5, "compressor")
+    assert lenient.gas("CO2", 1500.0, 1e5) == exact.gas("CO2", 1500.0, 1e5)
+    assert lenient.fallbacks[("CO2", "gas")] == 1
+
+
+def test_tables_load_without_coolprop():
+    code = ("import sys, cryothermal as ct; m = ct.CryothermalModel(ct.design_case()); "
+            "m.fl.gas('O2', 300.0, 1e5); print('CoolProp' in sys.modules, type(m.fl).__name__)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "TableFluids"]
+
+
+def _same(a: dict, b: dict, where: str):
+    for k, v in a.items():
+        if isinstance(v, float) and math.isfinite(v):
+            assert b[k] == pytest.approx(v, rel=OUT_REL, abs=1e-12), f"{where}: {k}"
+
+
+def _reason(msg) -> str:
+    return re.sub(r"[-+0-9.e]+", "#", str(msg))
+
+
+def _study(path):
+    F.set_default_path(path)
+    try:
+        ex = SerialExecutor()
+        sw = sweeps.sweep_f(f=[1.15, 1.3, 1.6], executor=ex)
+        mp = sweeps.operating_map(speeds=[1800.0, 3000.0], torque_count=2, executor=ex)
+    finally:
+        F.set_default_path("tables")
+    return sw, mp
+
+
+def test_studies_agree_on_both_paths():
+    """A small f sweep and map: same outputs within 1e-6, same failures for the same reason."""
+    for fe, ft in zip(_study("exact"), _study("tables")):
+        assert list(fe["status"]) == list(ft["status"])
+        for (_, re_), (_, rt) in zip(fe.iterrows(), ft.iterrows()):
+            if re_["status"] != "ok":
+                assert _reason(re_["error"]) == _reason(rt["error"])
+                continue
+            cols = [c for c in fe.columns if fe[c].dtype.kind == "f" and c != "seconds"]
+            _same({c: float(re_[c]) for c in cols}, {c: float(rt[c]) for c in cols},
+                  f"{re_['study']} {re_['point']}")
+
+
+def test_design_points_agree(params, design, exact):
+    m_e, m_t = ct.CryothermalModel(params, exact), ct.CryothermalModel(params, "tables")
+    for k in ("max_power", "min_power", "average_power"):
+        a = ct.solve_stationary(m_e, design[k]["n"], design[k]["C_r"])
+        b = ct.solve_stationary(m_t, design[k]["n"], design[k]["C_r"])
+        _same(a.values, b.values, k)
+
+
+def test_short_simulation_agrees(exact):
+    from cryothermal.experiments import Scenario, Signal, SolverOptions
+    from cryothermal.simulation import simulate
+    sc = Scenario(name="step", duration=8.0,
+                  inputs={"n_set": Signal.constant(2400.0),
+                          "C_r": Signal.from_changes(30.0, steps=[(1.0, 33.0)])},
+                  lox_valve="average", solver=SolverOptions(method="bdf", rtol=1e-8))
+    e = simulate(sc, model=ct.CryothermalModel(ct.design_case(), exact))
+    t = simulate(sc, model=ct.CryothermalModel(ct.design_case(), "tables"))
+    xe, xt = e.data.iloc[-1], t.data.iloc[-1]
+    for s in STATES:
+        assert xt[s] == pytest.approx(xe[s], rel=OUT_REL, abs=1e-9), s
