@@ -1,0 +1,157 @@
+"""Exact property path (CoolProp HEOS) against the fast one (tables), side by side.
+
+Run: ``python benchmarks/bench_speed.py [--repeat N] [--mission-hours H] [--only NAME ...]``.
+Prints one row per case: the exact path's time, the tables', their ratio and the
+goal for the fast path.  All measured in this one run; the machine is shared, so
+compare the ratios.  Wall-clock times; the stationary points and evaluations are
+medians of ``--repeat`` runs on a warm model.
+
+Cases: a stationary point at each design point, one right-hand-side evaluation,
+``cryothermal report`` (design case and variant, all cores), one simulated hour after
+a torque step and a mission profile of ``--mission-hours`` (average LOX valve,
+BDF), and the start of the command line (``cryothermal --version``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import cryothermal as ct
+from cryothermal.experiments import Scenario, Signal
+from cryothermal.simulation import simulate
+from cryothermal.studies.design_points import operating_range
+
+PATHS = ("exact", "tables")
+#: goals of the fast path [s]
+GOALS = {"point": 10e-3, "evaluation": 50e-6, "report": 6.0, "hour": 0.5, "mission": 15.0,
+         "version": 0.5}
+
+
+def _median(fn, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def bench_points(path: str, repeat: int) -> dict[str, float]:
+    params = ct.design_case()
+    model = ct.CryothermalModel(params, path)
+    d = operating_range(params)
+    out = {}
+    for key in ("max_power", "min_power", "average_power"):
+        n, C = d[key]["n"], d[key]["C_r"]
+        ct.solve_stationary(model, n, C)  # warm-up (numba kernels loaded from their cache)
+        out[f"point {key}"] = _median(lambda n=n, C=C: ct.solve_stationary(model, n, C), repeat)
+    r = ct.solve_stationary(model, d["max_power"]["n"], d["max_power"]["C_r"])
+    out["evaluation"] = _median(lambda: model.rhs(0.0, r.x, r.inputs), 10 * repeat)
+    return out
+
+
+def _cli(args: list[str]) -> float:
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "cryothermal", *args], check=True, env=env,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return time.perf_counter() - t0
+
+
+def bench_report(path: str) -> float:
+    with tempfile.TemporaryDirectory() as tmp:
+        return _cli(["report", "--out", tmp, "--properties", path, "--progress", "never"])
+
+
+def _run(path: str, sc: Scenario) -> float:
+    model = ct.CryothermalModel(ct.design_case(), path)
+    t0 = time.perf_counter()
+    res = simulate(sc, model=model, progress=False)
+    dt = time.perf_counter() - t0
+    if res.status != "ok":
+        print(f"  ({path}: {sc.name} ended early: {res.message})", file=sys.stderr)
+    return dt
+
+
+def torque_step_hour() -> Scenario:
+    """One hour after a torque step 30 -> 33 N m at 2400 rpm."""
+    return Scenario(name="hour", duration=3600.0,
+                    inputs={"n_set": Signal.constant(2400.0),
+                            "C_r": Signal.from_changes(30.0, steps=[(10.0, 33.0)])},
+                    lox_valve="average")
+
+
+def mission(hours: float) -> Scenario:
+    """A daily cycle of the paper's powers (Table 1): 12 h at 2.5 kW, 8 h at 7.5 kW, 4 h at
+    12 kW useful (the design points of the shipped auv_profile), one-minute ramps.
+
+    Limits are warnings: the shipped LOX and CO2 vessels are sized for less than 240 h.
+    """
+    levels = [(0.0, 1500.0, 17.30), (12.0, 2250.0, 34.60), (20.0, 3000.0, 41.50)]
+    n_ramps, C_ramps = [], []
+    for day in range(int(hours // 24.0) + 1):
+        for h, n, C in levels:
+            t = (day * 24.0 + h) * 3600.0
+            if 0.0 < t < hours * 3600.0 - 60.0:
+                n_ramps.append((t, t + 60.0, n))
+                C_ramps.append((t, t + 60.0, C))
+    limits = dict.fromkeys(("lox_exhausted", "co2_full", "co2_freeze", "compressor_limit",
+                            "ocv_saturated"), "warn")
+    return Scenario(name="mission", duration=hours * 3600.0,
+                    inputs={"n_set": Signal.from_changes(1500.0, ramps=n_ramps),
+                            "C_r": Signal.from_changes(17.30, ramps=C_ramps)},
+                    lox_valve="average", limits=limits)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--mission-hours", type=float, default=240.0)
+    ap.add_argument("--paths", nargs="*", default=list(PATHS), choices=PATHS,
+                    help="property paths to time (a ratio needs both)")
+    ap.add_argument("--only", nargs="*", default=None,
+                    help="some of: point evaluation report hour mission version")
+    a = ap.parse_args()
+    want = set(a.only or GOALS)
+    rows: dict[str, dict[str, float]] = {}
+    for path in a.paths:
+        if want & {"point", "evaluation"}:
+            for k, v in bench_points(path, a.repeat).items():
+                rows.setdefault(k, {})[path] = v
+        if "report" in want:
+            rows.setdefault("report (design + variant)", {})[path] = bench_report(path)
+        if "hour" in want:
+            rows.setdefault("1 h after a torque step", {})[path] = _run(path, torque_step_hour())
+        if "mission" in want:
+            rows.setdefault(f"{a.mission_hours:g} h mission", {})[path] = _run(
+                path, mission(a.mission_hours))
+    if "version" in want:
+        rows["cryothermal --version"] = {p: _cli(["--version"]) for p in a.paths}
+    goal_of = {"point": "point", "evaluation": "evaluation", "report": "report",
+               "1 h": "hour", "mission": "mission", "cryothermal": "version"}
+    print(f"{'case':<28} {'exact':>10} {'tables':>10} {'ratio':>7} {'goal':>9}")
+    for name, t in rows.items():
+        goal = next((GOALS[g] for k, g in goal_of.items() if name.startswith(k) or k in name), None)
+        e, f = t.get("exact"), t.get("tables")
+        ratio = f"{e / f:6.1f}x" if e and f else ""
+        print(f"{name:<28} {_fmt(e):>10} {_fmt(f):>10} {ratio:>7} {_fmt(goal):>9}")
+
+
+def _fmt(s: float | None) -> str:
+    if s is None:
+        return ""
+    if s < 1e-3:
+        return f"{s * 1e6:.0f} us"
+    if s < 1.0:
+        return f"{s * 1e3:.1f} ms"
+    return f"{s:.2f} s"
+
+
+if __name__ == "__main__":
+    main()
