@@ -74,7 +74,7 @@ def _run(path: str, sc: Scenario) -> float:
     t0 = time.perf_counter()
     res = simulate(sc, model=model, progress=False)
     dt = time.perf_counter() - t0
-    if res.status != "ok":
+    if res.status != "completed":
         print(f"  ({path}: {sc.name} ended early: {res.message})", file=sys.stderr)
     return dt
 

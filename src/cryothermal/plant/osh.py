@@ -44,6 +44,7 @@ from scipy.optimize import brentq
 from ..errors import OperatingPointError
 from ..properties import Fluids
 from ..properties import mixtures as mx
+from ..properties.kernels import njit
 
 BLOCK = "OSH"
 
@@ -226,24 +227,9 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     def profile(T_out: float, grid):
         """Hot/cold temperature profile and required area for a hot outlet T_out."""
         Th, H, h_hot = grid
-        H_out = float(np.interp(T_out, Th, H))
-        sel = Th > T_out
-        Th_s = np.concatenate([[T_out], Th[sel]])
-        H_s = np.concatenate([[H_out], H[sel]])
-        hh_s = np.concatenate([[np.interp(T_out, Th, h_hot)], h_hot[sel]])
-        q = m_h * (H_s - H_out)  # heat released between outlet and each node [W]
-        h_cold_node = h_c_in + q / m_c
-        if h_cold_node[-1] > hc[-1]:
-            return Th_s, None, math.inf, q
-        Tc_s = np.interp(h_cold_node, hc, Tc_grid)
-        dT = Th_s - Tc_s
-        if np.any(dT <= 0.0):
-            return Th_s, Tc_s, math.inf, q
-        hcold_s = np.interp(Tc_s, Tc_grid, h_cold)
-        U = 1.0 / (1.0 / hh_s + R_wall + geo.D_i / (geo.D_o * hcold_s))
-        integrand = 1.0 / (U * dT)
-        A_req = float(np.sum(0.5 * (integrand[1:] + integrand[:-1]) * np.diff(q)))
-        return Th_s, Tc_s, A_req, q
+        Th_s, Tc_s, A_req, q = _profile(T_out, Th, H, h_hot, hc, Tc_grid, h_cold, m_h, m_c,
+                                        h_c_in, R_wall, geo.D_i / geo.D_o)
+        return Th_s, (Tc_s if len(Tc_s) else None), A_req, q
 
     def resid(T_out: float, grid) -> float:
         A_req = profile(T_out, grid)[2]
@@ -279,6 +265,36 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     T_wall = Th_s - U * dT / hh_s
     return OSHResult(Q, T_3, h_3, T_cs, out.h, out.x_liq, T_dew, Th_s, Tc_s, float(dT.min()),
                      float(T_wall.min()), Q / _lmtd_like(dT, q))
+
+
+@njit(cache=True)
+def _profile(T_out, Th, H, h_hot, hc, Tc_grid, h_cold, m_h, m_c, h_c_in, R_wall, Di_Do):
+    """Temperature profiles and area required for a hot outlet `T_out` (compiled).
+
+    The hot nodes above `T_out` with `T_out` itself; the cold temperatures from the
+    energy balance of each section; the area ``integral dQ / (U (T_h - T_c))`` by the
+    trapezoidal rule [m2].  Returns (T_hot, T_cold, A_req, q); ``A_req`` is inf and
+    ``T_cold`` empty when the O2 would have to leave above the hot inlet, inf when the
+    streams would cross.
+    """
+    H_out = np.interp(T_out, Th, H)
+    sel = Th > T_out
+    Th_s = np.concatenate((np.array([T_out]), Th[sel]))
+    H_s = np.concatenate((np.array([H_out]), H[sel]))
+    hh_s = np.concatenate((np.array([np.interp(T_out, Th, h_hot)]), h_hot[sel]))
+    q = m_h * (H_s - H_out)  # heat released between outlet and each node [W]
+    h_cold_node = h_c_in + q / m_c
+    if h_cold_node[-1] > hc[-1]:
+        return Th_s, np.empty(0), math.inf, q
+    Tc_s = np.interp(h_cold_node, hc, Tc_grid)
+    dT = Th_s - Tc_s
+    if np.any(dT <= 0.0):
+        return Th_s, Tc_s, math.inf, q
+    hcold_s = np.interp(Tc_s, Tc_grid, h_cold)
+    U = 1.0 / (1.0 / hh_s + R_wall + Di_Do / hcold_s)
+    integrand = 1.0 / (U * dT)
+    A_req = np.sum(0.5 * (integrand[1:] + integrand[:-1]) * (q[1:] - q[:-1]))
+    return Th_s, Tc_s, A_req, q
 
 
 def _lmtd_like(dT: np.ndarray, q: np.ndarray) -> float:
