@@ -42,7 +42,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ..errors import OperatingPointError
-from ..properties import Fluids
+from ..properties import Fluids, fluids
 from ..properties import mixtures as mx
 from ..properties.kernels import njit
 
@@ -177,18 +177,12 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     # cold side: O2 vapour at p_so from T_so to T_1 (fixed grid, smooth properties)
     Tc_grid = np.linspace(T_so, T_1, N + 1)
     Tc_grid[0] = T_so * (1 + 1e-9) + 1e-6
-    hc = np.empty_like(Tc_grid)
-    mu_c = np.empty_like(Tc_grid)
-    k_c = np.empty_like(Tc_grid)
-    cp_c = np.empty_like(Tc_grid)
-    for j, T in enumerate(Tc_grid):
-        st = fl.gas("O2", T, p_so, BLOCK)
-        hc[j], cp_c[j] = st.h, st.cp
+    hc, _, _, cp_c = fluids.gas_array(fl, "O2", Tc_grid, p_so, BLOCK)
     # transport properties are smooth in T: evaluated at every third node, interpolated
     sub = _subset(len(Tc_grid))
-    tr = np.array([fl.transport("O2", Tc_grid[j], p_so, BLOCK) for j in sub])
-    mu_c[:] = np.interp(Tc_grid, Tc_grid[sub], tr[:, 0])
-    k_c[:] = np.interp(Tc_grid, Tc_grid[sub], tr[:, 1])
+    mu_s, k_s = fluids.transport_array(fl, "O2", Tc_grid[sub], p_so, BLOCK)
+    mu_c = np.interp(Tc_grid, Tc_grid[sub], mu_s)
+    k_c = np.interp(Tc_grid, Tc_grid[sub], k_s)
     hc[0] = h_c_in
     A_c = math.pi / 4.0 * (geo.D_s**2 - geo.D_o**2)
     Dh_c = geo.D_s - geo.D_o
@@ -208,15 +202,12 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
         else:
             Th = np.linspace(T_a, T_1, n + 1)
             j_dew = 0
-        states = [mx.condensing_stream(fl, T, p_1, g_ox, T_dew, BLOCK) for T in Th]
-        H = np.array([s.h for s in states])
-        cp_g = np.array([s.cp_gas for s in states])
-        m_gas = np.array([s.m_gas for s in states])
+        st = mx.condensing_streams(fl, Th, p_1, g_ox, T_dew, BLOCK)
+        H, cp_g, m_gas = st.h, st.cp_gas, st.m_gas
         sub = np.union1d(_subset(len(Th)), [j_dew])
-        tr = np.array([mx.transport(fl, states[j].T, p_1, mx.dry(states[j].g_ox_gas), BLOCK)
-                       for j in sub])
-        mu_h = np.interp(Th, Th[sub], tr[:, 0])
-        k_h = np.interp(Th, Th[sub], tr[:, 1])
+        mu_s, k_s = mx.transport_array(fl, Th[sub], p_1, st.g_ox_gas[sub], BLOCK)
+        mu_h = np.interp(Th, Th[sub], mu_s)
+        k_h = np.interp(Th, Th[sub], k_s)
         Re_h = m_h / geo.n_tubes * m_gas * geo.D_i / (A_i * mu_h)
         h_gas = _nu(Re_h, cp_g * mu_h / k_h) * k_h / geo.D_i
         dHdT = np.gradient(H, Th)

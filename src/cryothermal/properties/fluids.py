@@ -22,6 +22,8 @@ import os
 from dataclasses import dataclass
 from typing import Protocol
 
+import numpy as np
+
 from ..errors import InputError, PropertyDomainError
 
 #: CoolProp's module, imported by the first :class:`CoolPropFluids` (importing it takes seconds)
@@ -224,6 +226,41 @@ class CoolPropFluids:
         st = self._update(fluid, CP.HmassP_INPUTS, h + self._h0[fluid], p, where,
                           f"h={h:.6g} J/kg, p={p:.6g} Pa")
         return st.T()
+
+
+def _row(st) -> tuple:
+    """(h, s, rho, cp) of a GasState, (p, h, rho, cp) of a SatState."""
+    if isinstance(st, SatState):
+        return st.p, st.h, st.rho, st.cp
+    return st.h, st.s, st.rho, st.cp
+
+
+def gas_array(fl: Fluids, fluid: str, T, p, where: str = "") -> np.ndarray:
+    """h, s, rho, cp (rows, arrays) of the gas at each (T[i] [K], p[i] [Pa]).
+
+    One compiled call on the tables; one call per state on a backend without
+    ``gas_array``.
+    """
+    if hasattr(fl, "gas_array"):
+        return fl.gas_array(fluid, T, p, where)
+    T, p = np.broadcast_arrays(np.asarray(T, float), np.asarray(p, float))
+    return np.array([_row(fl.gas(fluid, a, b, where)) for a, b in zip(T, p)]).reshape(-1, 4).T
+
+
+def transport_array(fl: Fluids, fluid: str, T, p, where: str = "") -> np.ndarray:
+    """mu [Pa s], k [W/(m K)] (rows) of the gas at each (T[i], p[i]); see :func:`gas_array`."""
+    if hasattr(fl, "transport_array"):
+        return fl.transport_array(fluid, T, p, where)
+    T, p = np.broadcast_arrays(np.asarray(T, float), np.asarray(p, float))
+    return np.array([fl.transport(fluid, a, b, where) for a, b in zip(T, p)]).reshape(-1, 2).T
+
+
+def saturation_T_array(fl: Fluids, fluid: str, T, phase: str, where: str = "") -> np.ndarray:
+    """p, h, rho, cp (rows) of the saturated ``phase`` at each T[i] [K]; see :func:`gas_array`."""
+    if hasattr(fl, "saturation_T_array"):
+        return fl.saturation_T_array(fluid, T, phase, where)
+    return np.array([_row(fl.saturation_T(fluid, a, phase, where))
+                     for a in np.asarray(T, float)]).reshape(-1, 4).T
 
 
 #: the two property paths: ``"tables"`` (Hermite tables, the default) and ``"exact"`` (HEOS)

@@ -247,3 +247,40 @@ def T_from_h(buf, hm, p, T):
         if abs(dT) < 1e-12 * T:
             return T, 0
     return T, 2
+
+
+# -- many states at once (the OSH's grids): one call, a loop in machine code ----------
+@njit(cache=True)
+def gas_many(buf, T, p):
+    """:func:`gas` at each (T[i], p[i]): rows (h, s, rho, cp) and a status per row."""
+    n = len(T)
+    res = np.empty((n, 4))
+    st = np.zeros(n, np.int64)
+    out = np.empty(8)
+    for i in range(n):
+        st[i] = gas_state(buf, T[i], p[i], out)
+        res[i, :] = out[:4]
+    return res, st
+
+
+@njit(cache=True)
+def transport_many(buf, T, p):
+    """:func:`transport` at each (T[i], p[i]): rows (mu, k) and a status per row."""
+    n = len(T)
+    res = np.empty((n, 2))
+    st = np.zeros(n, np.int64)
+    for i in range(n):
+        res[i, 0], res[i, 1], st[i] = transport(buf, T[i], p[i])
+    return res, st
+
+
+@njit(cache=True)
+def saturation_many(buf, T, liquid):
+    """Saturated liquid or vapour at each T[i] (T table): rows (p, h, rho, cp), status."""
+    n = len(T)
+    res = np.empty((n, 4))
+    st = np.zeros(n, np.int64)
+    for i in range(n):
+        lp, res[i, 1], res[i, 2], res[i, 3], st[i] = saturation(buf, H_SATT, T[i], liquid)
+        res[i, 0] = math.exp(lp)
+    return res, st

@@ -24,6 +24,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
+from . import fluids as F
 from .fluids import R_UNIVERSAL, Fluids, GasState
 
 
@@ -197,22 +200,84 @@ def condensing_stream(fl: Fluids, T: float, p: float, g_ox: float, T_dew: float,
     equilibrium with liquid CO2: its CO2 partial pressure is the saturation
     pressure at `T`, O2 takes the rest of `p`.
     """
-    if T >= T_dew:
-        st = gas(fl, T, p, dry(g_ox), where)
-        p_CO2 = (1.0 - mass_to_mole_ox(fl, g_ox)) * p
-        return CondensingState(T, st.h, 0.0, g_ox, p_CO2, st.cp, 1.0)
-    sat_v = fl.saturation_T("CO2", T, "vapour", where)
-    sat_l = fl.saturation_T("CO2", T, "liquid", where)
-    p_O2 = p - sat_v.p
-    if p_O2 <= 0.0:
-        raise ArithmeticError(f"{where}: CO2 saturation pressure above the total pressure")
-    # kg CO2 vapour per kg O2 in the gas, from the partial pressures
-    r = sat_v.p / p_O2 * fl.M["CO2"] / fl.M["O2"]
-    m_O2 = g_ox
-    m_v = min(r * m_O2, 1.0 - g_ox)
-    x_liq = 1.0 - g_ox - m_v
-    o2 = fl.gas("O2", T, p_O2, where)
-    h = m_O2 * o2.h + m_v * sat_v.h + x_liq * sat_l.h
-    m_gas = m_O2 + m_v
-    cp_gas = (m_O2 * o2.cp + m_v * sat_v.cp) / m_gas
-    return CondensingState(T, h, x_liq, m_O2 / m_gas, sat_v.p, cp_gas, m_gas)
+    s = condensing_streams(fl, np.array([T]), p, g_ox, T_dew, where)
+    return CondensingState(T, float(s.h[0]), float(s.x_liq[0]), float(s.g_ox_gas[0]),
+                           float(s.p_CO2[0]), float(s.cp_gas[0]), float(s.m_gas[0]))
+
+
+# -- the same on many temperatures at once (the OSH's grids) -------------------------
+def transport_array(fl: Fluids, T: np.ndarray, p: float, g_ox: np.ndarray,
+                    where: str = "") -> tuple[np.ndarray, np.ndarray]:
+    """Viscosity [Pa s] and conductivity [W/(m K)] of dry O2/CO2 gases at `T` [K], `p` [Pa]
+    with O2 mass fractions `g_ox` (arrays): :func:`transport` element by element."""
+    T = np.asarray(T, float)
+    g_ox = np.broadcast_to(np.asarray(g_ox, float), T.shape)
+    if not np.all((g_ox > 0.0) & (g_ox < 1.0)):     # a pure gas somewhere: one by one
+        tr = [transport(fl, a, p, dry(g), where) for a, g in zip(T, g_ox)]
+        return np.array([t[0] for t in tr]), np.array([t[1] for t in tr])
+    n = {"O2": g_ox / fl.M["O2"], "CO2": (1.0 - g_ox) / fl.M["CO2"]}
+    tot = n["O2"] + n["CO2"]
+    y = {sp: ni / tot for sp, ni in n.items()}
+    mu, k = {}, {}
+    for s in y:
+        mu[s], k[s] = F.transport_array(fl, s, T, y[s] * p, where)
+    mu_mix = k_mix = 0.0
+    for i in y:
+        den = 0.0
+        for j in y:
+            phi = (1.0 + np.sqrt(mu[i] / mu[j]) * (fl.M[j] / fl.M[i]) ** 0.25) ** 2 / math.sqrt(
+                8.0 * (1.0 + fl.M[i] / fl.M[j]))
+            den += y[j] * phi
+        mu_mix += y[i] * mu[i] / den
+        k_mix += y[i] * k[i] / den
+    return mu_mix, k_mix
+
+
+@dataclass(frozen=True)
+class CondensingStates:
+    """:class:`CondensingState` on an array of temperatures (each attribute an array)."""
+
+    T: np.ndarray
+    h: np.ndarray
+    x_liq: np.ndarray
+    g_ox_gas: np.ndarray
+    p_CO2: np.ndarray
+    cp_gas: np.ndarray
+    m_gas: np.ndarray
+
+
+def condensing_streams(fl: Fluids, T: np.ndarray, p: float, g_ox: float, T_dew: float,
+                       where: str = "") -> CondensingStates:
+    """:func:`condensing_stream` at each temperature of `T` [K] (same equations, vectorised)."""
+    T = np.asarray(T, float)
+    h, x_liq, g_gas = np.empty_like(T), np.zeros_like(T), np.full_like(T, g_ox)
+    p_CO2, cp_gas, m_gas = np.empty_like(T), np.empty_like(T), np.ones_like(T)
+    dry_ = T >= T_dew
+    if dry_.any():
+        Td = T[dry_]
+        w = dry(g_ox)
+        y = mole_fractions(fl, w)
+        hd = cpd = 0.0
+        for sp, yi in y.items():
+            hs, _, _, cps = F.gas_array(fl, sp, Td, yi * p, where)
+            hd = hd + w[sp] * hs
+            cpd = cpd + w[sp] * cps
+        h[dry_], cp_gas[dry_] = hd, cpd
+        p_CO2[dry_] = (1.0 - mass_to_mole_ox(fl, g_ox)) * p
+    wet = ~dry_
+    if wet.any():
+        Tw = T[wet]
+        p_v, h_v, _, cp_v = F.saturation_T_array(fl, "CO2", Tw, "vapour", where)
+        h_l = F.saturation_T_array(fl, "CO2", Tw, "liquid", where)[1]
+        p_O2 = p - p_v
+        if np.any(p_O2 <= 0.0):
+            raise ArithmeticError(f"{where}: CO2 saturation pressure above the total pressure")
+        r = p_v / p_O2 * fl.M["CO2"] / fl.M["O2"]
+        m_v = np.minimum(r * g_ox, 1.0 - g_ox)
+        xl = 1.0 - g_ox - m_v
+        h_o2, _, _, cp_o2 = F.gas_array(fl, "O2", Tw, p_O2, where)
+        mg = g_ox + m_v
+        h[wet] = g_ox * h_o2 + m_v * h_v + xl * h_l
+        x_liq[wet], m_gas[wet], g_gas[wet], p_CO2[wet] = xl, mg, g_ox / mg, p_v
+        cp_gas[wet] = (g_ox * cp_o2 + m_v * cp_v) / mg
+    return CondensingStates(T, h, x_liq, g_gas, p_CO2, cp_gas, m_gas)

@@ -34,7 +34,7 @@ import numpy as np
 
 from ..errors import PropertyDomainError
 from . import kernels as K
-from .fluids import R_UNIVERSAL, SPECIES, GasState, SatState
+from .fluids import R_UNIVERSAL, SPECIES, GasState, SatState, _row
 
 #: the shipped table file
 TABLE_FILE = "fluid_tables.npz"
@@ -95,6 +95,12 @@ def load_tables(path: str | None = None) -> dict:
         with resources.files(__package__).joinpath("data", TABLE_FILE).open("rb") as fh:
             return dict(np.load(fh))
     return dict(np.load(path))
+
+
+def _pair(T, p) -> tuple[np.ndarray, np.ndarray]:
+    """Contiguous float arrays of `T` and `p` (a scalar `p` repeated)."""
+    T = np.array(T, dtype=float, ndmin=1)
+    return T, np.array(np.broadcast_to(np.asarray(p, float), T.shape))
 
 
 class TableFluids:
@@ -179,6 +185,33 @@ class TableFluids:
             return mu, k
         return self._outside("transport", fluid, f"T={T:.6g} K, p={p:.6g} Pa",
                              where).transport(fluid, T, p, where)
+
+    # -- many states at once ---------------------------------------------------------
+    def _many(self, res, st, scalar):
+        """Rows outside the tables answered one by one by `scalar(i)` (exact path or error)."""
+        for i in np.flatnonzero(st):
+            res[i] = scalar(i)
+        return res.T
+
+    def gas_array(self, fluid: str, T: np.ndarray, p: np.ndarray, where: str = "") -> np.ndarray:
+        """h, s, rho, cp (rows) of the gas at each (T[i] [K], p[i] [Pa])."""
+        T, p = _pair(T, p)
+        res, st = K.gas_many(self.buffers[fluid], T, p)
+        return self._many(res, st, lambda i: _row(self.gas(fluid, T[i], p[i], where)))
+
+    def transport_array(self, fluid: str, T: np.ndarray, p: np.ndarray,
+                        where: str = "") -> np.ndarray:
+        """mu [Pa s], k [W/(m K)] (rows) of the gas at each (T[i], p[i])."""
+        T, p = _pair(T, p)
+        res, st = K.transport_many(self.buffers[fluid], T, p)
+        return self._many(res, st, lambda i: self.transport(fluid, T[i], p[i], where))
+
+    def saturation_T_array(self, fluid: str, T: np.ndarray, phase: str,
+                           where: str = "") -> np.ndarray:
+        """p, h, rho, cp (rows) of the saturated ``phase`` at each T[i] [K]."""
+        T = np.ascontiguousarray(T, dtype=float)
+        res, st = K.saturation_many(self.buffers[fluid], T, phase == "liquid")
+        return self._many(res, st, lambda i: _row(self.saturation_T(fluid, T[i], phase, where)))
 
     # -- saturation --------------------------------------------------------------
     def saturation_T(self, fluid: str, T: float, phase: str, where: str = "") -> SatState:
