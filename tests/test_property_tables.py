@@ -139,7 +139,8 @@ def _study(path):
     F.set_default_path(path)
     try:
         ex = SerialExecutor()
-        sw = sweeps.sweep_f(f=[1.15, 1.3, 1.6], executor=ex)
+        # f = 1.9 is beyond the compressor motor at full load: a point that fails
+        sw = sweeps.sweep_f(f=[1.15, 1.3, 1.6, 1.9], executor=ex)
         mp = sweeps.operating_map(speeds=[1800.0, 3000.0], torque_count=2, executor=ex)
     finally:
         F.set_default_path("tables")
@@ -148,8 +149,10 @@ def _study(path):
 
 def test_studies_agree_on_both_paths():
     """A small f sweep and map: same outputs within 1e-6, same failures for the same reason."""
+    failed = 0
     for fe, ft in zip(_study("exact"), _study("tables")):
         assert list(fe["status"]) == list(ft["status"])
+        failed += int((fe["status"] != "ok").sum())
         for (_, re_), (_, rt) in zip(fe.iterrows(), ft.iterrows()):
             if re_["status"] != "ok":
                 assert _reason(re_["error"]) == _reason(rt["error"])
@@ -157,6 +160,7 @@ def test_studies_agree_on_both_paths():
             cols = [c for c in fe.columns if fe[c].dtype.kind == "f" and c != "seconds"]
             _same({c: float(re_[c]) for c in cols}, {c: float(rt[c]) for c in cols},
                   f"{re_['study']} {re_['point']}")
+    assert failed > 0          # the comparison of failures was exercised
 
 
 def test_design_points_agree(params, design, exact):
