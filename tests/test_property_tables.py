@@ -110,6 +110,15 @@ def test_slopes_analytic_and_continuous(exact, tables):
         assert x == pytest.approx(y, rel=1e-6)
 
 
+@pytest.mark.parametrize("fluid, p", [("O2", 1.5e5), ("CO2", 1.3e6)])
+def test_saturation_slopes(exact, tables, fluid, p):
+    """Slopes along the saturation line (the LOX and CO2 vessels' inventories) match HEOS."""
+    for phase in ("liquid", "vapour"):
+        a, b = tables.saturation_p_slopes(fluid, p, phase), exact.saturation_p_slopes(fluid, p, phase)
+        for x, y in zip(a[1:], b[1:]):
+            assert x == pytest.approx(y, rel=1e-5)
+
+
 def test_outside_the_tables(exact):
     strict, lenient = TableFluids(strict=True), TableFluids()
     with pytest.raises(PropertyDomainError, match=r"CO2.*T=1500 K.*compressor"):

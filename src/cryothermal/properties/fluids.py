@@ -213,6 +213,14 @@ class CoolPropFluids:
         st = self._update(fluid, CP.PQ_INPUTS, p, q, where, f"saturated {phase} at p={p:.6g} Pa")
         return self._sat(st, fluid)
 
+    def saturation_p_slopes(self, fluid: str, p: float, phase: str, where: str = "") -> tuple:
+        """Saturated ``phase`` at `p` [Pa] and dT/dp [K/Pa], dh/dp [J/(kg Pa)], drho/dp
+        [kg/(m3 Pa)] along the saturation line (CoolProp's saturation derivatives)."""
+        sat = self.saturation_p(fluid, p, phase, where)
+        st = self._as[fluid]
+        d = st.first_saturation_deriv
+        return sat, d(CP.iT, CP.iP), d(CP.iHmass, CP.iP), d(CP.iDmass, CP.iP)
+
     def p_sat(self, fluid: str, T: float, where: str = "") -> float:
         """Saturation pressure [Pa] at `T` [K]."""
         return self._update(fluid, CP.QT_INPUTS, 1.0, T, where, f"saturation at T={T:.6g} K").p()

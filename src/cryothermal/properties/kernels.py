@@ -284,3 +284,16 @@ def saturation_many(buf, T, liquid):
         lp, res[i, 1], res[i, 2], res[i, 3], st[i] = saturation(buf, H_SATT, T[i], liquid)
         res[i, 0] = math.exp(lp)
     return res, st
+
+
+@njit(cache=True)
+def saturation_slopes(buf, u, liquid):
+    """d/dp [per Pa] of T, h, rho of the saturated liquid or vapour at ``u = ln p``, status."""
+    h = H_SATP
+    if _cell1(buf, h, u)[0] < 0:
+        return 0.0, 0.0, 0.0, 1
+    k = 0 if liquid else 1
+    p = math.exp(u)
+    rho = math.exp(eval1(buf, h, Q_SAT, u, 3 + k, False))
+    return (eval1(buf, h, Q_SAT, u, 0, True) / p, eval1(buf, h, Q_SAT, u, 1 + k, True) / p,
+            rho * eval1(buf, h, Q_SAT, u, 3 + k, True) / p, 0)

@@ -232,6 +232,17 @@ class TableFluids:
         return self._outside("saturation", fluid, f"saturated {phase} at p={p:.6g} Pa",
                              where).saturation_p(fluid, p, phase, where)
 
+    def saturation_p_slopes(self, fluid: str, p: float, phase: str, where: str = "") -> tuple:
+        """Saturated ``phase`` at `p` [Pa] and the slopes dT/dp [K/Pa], dh/dp [J/(kg Pa)],
+        drho/dp [kg/(m3 Pa)] along the saturation line (analytic, continuous)."""
+        sat = self.saturation_p(fluid, p, phase, where)
+        dT, dh, drho, st = K.saturation_slopes(self.buffers[fluid], math.log(p),
+                                               phase == "liquid")
+        if st == 0:
+            return sat, dT, dh, drho
+        return self._outside("saturation", fluid, f"saturated {phase} at p={p:.6g} Pa",
+                             where).saturation_p_slopes(fluid, p, phase, where)
+
     def p_sat(self, fluid: str, T: float, where: str = "") -> float:
         """Saturation pressure [Pa] at `T` [K]."""
         lp = K.sat_first(self.buffers[fluid], K.H_SATT, T)
