@@ -123,16 +123,16 @@ def main() -> None:
     for path in a.paths:
         if want & {"point", "evaluation"}:
             for k, v in bench_points(path, a.repeat).items():
-                rows.setdefault(k, {})[path] = v
+                _record(rows, k, path, v)
         if "report" in want:
-            rows.setdefault("report (design + variant)", {})[path] = bench_report(path)
+            _record(rows, "report (design + variant)", path, bench_report(path))
         if "hour" in want:
-            rows.setdefault("1 h after a torque step", {})[path] = _run(path, torque_step_hour())
+            _record(rows, "1 h after a torque step", path, _run(path, torque_step_hour()))
         if "mission" in want:
-            rows.setdefault(f"{a.mission_hours:g} h mission", {})[path] = _run(
-                path, mission(a.mission_hours))
+            _record(rows, f"{a.mission_hours:g} h mission", path, _run(path, mission(a.mission_hours)))
     if "version" in want:
-        rows["cryothermal --version"] = {p: _cli(["--version"]) for p in a.paths}
+        for p in a.paths:
+            _record(rows, "cryothermal --version", p, _cli(["--version"]))
     goal_of = {"point": "point", "evaluation": "evaluation", "report": "report",
                "1 h": "hour", "mission": "mission", "cryothermal": "version"}
     print(f"{'case':<28} {'exact':>10} {'tables':>10} {'ratio':>7} {'goal':>9}")
@@ -141,6 +141,12 @@ def main() -> None:
         e, f = t.get("exact"), t.get("tables")
         ratio = f"{e / f:6.1f}x" if e and f else ""
         print(f"{name:<28} {_fmt(e):>10} {_fmt(f):>10} {ratio:>7} {_fmt(goal):>9}")
+
+
+def _record(rows: dict, name: str, path: str, t: float) -> None:
+    """Keep a time and print it on stderr at once (a long run shows its progress)."""
+    rows.setdefault(name, {})[path] = t
+    print(f"  {name} [{path}]: {_fmt(t)}", file=sys.stderr, flush=True)
 
 
 def _fmt(s: float | None) -> str:
