@@ -10,9 +10,71 @@ from __future__ import annotations
 import os
 import stat
 import tempfile
+import tomllib
 from pathlib import Path
 
+from .errors import InputError
 from .nomenclature import unit_of
+
+#: Largest user file read [bytes]: parameter, engine-map and scenario files are a few kB;
+#: anything this large is not one of them, and reading it whole would only cost memory.
+MAX_INPUT_BYTES = 4 * 2**20
+
+
+def _decode_text(data: bytes, what: str, path: Path) -> str:
+    """The text of a user file, or an InputError saying what the bytes are instead."""
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise InputError(f"{what} '{path}' is UTF-16 text; save it as UTF-8")
+    if b"\x00" in data:
+        raise InputError(f"{what} '{path}' is a binary file, not TOML text")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise InputError(f"{what} '{path}' is not UTF-8 text (byte 0x{data[exc.start]:02x} on line "
+                         f"{line}); save it as UTF-8") from None
+    return text.removeprefix("\ufeff")
+
+
+def read_toml(path: str | Path, what: str) -> dict:
+    """Read a user's TOML file: the one reader of every parameter, engine-map and scenario file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    what : str
+        What the file is, for the messages (``"parameter file"``, ``"scenario file"``).
+
+    Raises
+    ------
+    InputError
+        One sentence naming the file and what is wrong with it: missing, a folder,
+        unreadable, too large, binary, not UTF-8, not TOML, nested too deeply.
+    """
+    path = Path(path)
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read(MAX_INPUT_BYTES + 1)
+    except FileNotFoundError:
+        raise InputError(f"{what} '{path}' not found") from None
+    except IsADirectoryError:
+        raise InputError(f"{what} '{path}' is a directory") from None
+    except PermissionError:
+        raise InputError(f"{what} '{path}' cannot be read: permission denied") from None
+    except OSError as exc:
+        raise InputError(f"{what} '{path}' cannot be read: {exc.strerror or exc}") from None
+    if len(data) > MAX_INPUT_BYTES:
+        raise InputError(f"{what} '{path}' is larger than {MAX_INPUT_BYTES // 2**20} MiB; "
+                         f"such a file holds a few kB of TOML")
+    text = _decode_text(data, what, path)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{what} '{path}' is not valid TOML: {exc}") from None
+    except RecursionError:
+        raise InputError(f"{what} '{path}' nests arrays or tables too deeply to be a "
+                         f"{what}") from None
 
 
 def _file_mode(path: Path) -> int:

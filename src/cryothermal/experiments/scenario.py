@@ -58,12 +58,12 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from ..io import read_toml
 from ..parameters import Parameters, load_parameters
 from ..plant import engine
 from .signals import Signal
@@ -238,7 +238,11 @@ def _suggest(name: str, choices) -> str:
 def _num(v, where: str, lo=None, hi=None, lo_open=False, unit="") -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise InputError(f"{where} must be a number, got {v!r}")
-    v = float(v)
+    try:
+        v = float(v)
+    except OverflowError:
+        raise InputError(f"{where} is a {len(str(abs(v)))}-digit integer, too large for any "
+                         f"value of a scenario") from None
     ok = math.isfinite(v)
     if ok and lo is not None:
         ok = v > lo if lo_open else v >= lo
@@ -420,16 +424,10 @@ def load_scenario(path: str | Path) -> Scenario:
     p = Path(path)
     if not p.exists() and p.suffix == "" and (EXAMPLES / f"{p.name}.toml").is_file():
         p = EXAMPLES / f"{p.name}.toml"
-    try:
-        with open(p, "rb") as fh:
-            d = tomllib.load(fh)
-    except FileNotFoundError:
+    if not p.exists():
         hint = (f"; the example scenarios are: {', '.join(example_names())}" if p.suffix == "" else "")
-        raise InputError(f"scenario file '{p}' not found{hint}") from None
-    except IsADirectoryError:
-        raise InputError(f"scenario file '{p}' is a directory") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"scenario file '{p}' is not valid TOML: {exc}") from None
+        raise InputError(f"scenario file '{p}' not found{hint}")
+    d = read_toml(p, "scenario file")
     return scenario_from_dict(d, str(p), p.parent)
 
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -21,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..io import read_toml
 
 HERE = Path(__file__).parent
 DESIGN_CASE = HERE / "design_case.toml"
@@ -288,6 +288,24 @@ def _range_text(rng) -> str:
     return f"{left}{lo:g}, {'inf' if hi is None else format(hi, 'g')}{right}"
 
 
+def _finite_number(v: int | float, where: str, integer: bool) -> int | float:
+    """`v` as a float (or an int when `integer`), refusing what no parameter can be.
+
+    TOML integers are unbounded and floats may be ``inf``/``nan``; neither may
+    reach ``int()`` or the range check unguarded.
+    """
+    try:
+        x = float(v)
+    except OverflowError:
+        raise InputError(f"{where} is a {len(str(abs(v)))}-digit integer, too large for any "
+                         f"value of this model") from None
+    if integer:
+        if not math.isfinite(x) or x != int(x):
+            raise InputError(f"{where} must be an integer, got {v!r}")
+        return int(x)
+    return x
+
+
 def _check_range(value: float, rng, where: str, unit: str) -> None:
     lo, hi, kind = rng
     ok = math.isfinite(value)
@@ -324,27 +342,14 @@ def _build_section(cls, sec: str, data: dict, src: str):
             v = _parse_quantity(v, fdef.metadata.get("unit", ""), where)
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise InputError(f"{where} must be a number, got {v!r}")
-        if fdef.type in (int, "int"):
-            if float(v) != int(v):
-                raise InputError(f"{where} must be an integer, got {v!r}")
-            v = int(v)
-        else:
-            v = float(v)
+        v = _finite_number(v, where, integer=fdef.type in (int, "int"))
         _check_range(v, rng, where, fdef.metadata.get("unit", ""))
         values[name] = v
     return cls(**values)
 
 
 def _read_toml(path: Path) -> dict:
-    try:
-        with open(path, "rb") as fh:
-            return tomllib.load(fh)
-    except FileNotFoundError:
-        raise InputError(f"parameter file '{path}' not found") from None
-    except IsADirectoryError:
-        raise InputError(f"parameter file '{path}' is a directory") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"parameter file '{path}' is not valid TOML: {exc}") from None
+    return read_toml(path, "parameter file")
 
 
 def load_engine_map(path: Path) -> EngineMap:
@@ -366,8 +371,13 @@ def load_engine_map(path: Path) -> EngineMap:
         V_d, derate, x_cool = float(geo["V_d"]), float(cc["derate"]), float(cc["x_cool"])
     except KeyError as exc:
         raise InputError(f"{src}: engine map lacks key {exc}") from None
-    except (TypeError, ValueError) as exc:
+    except (TypeError, ValueError, OverflowError) as exc:
         raise InputError(f"{src}: engine map has a non-numeric entry ({exc})") from None
+    for name, arr in (("[air] n", n), ("[air] C_max", C), ("[air] load", load), ("[air] bsfc", bsfc),
+                      ("[air] eta_v", eta_v), ("[geometry] V_d", V_d), ("[closed_cycle] derate", derate),
+                      ("[closed_cycle] x_cool", x_cool)):
+        if not np.all(np.isfinite(arr)):
+            raise InputError(f"{src}: {name} must hold finite numbers, got {np.ravel(arr).tolist()}")
     if n.ndim != 1 or len(n) < 2 or np.any(np.diff(n) <= 0):
         raise InputError(f"{src}: [air] n must be at least 2 increasing speeds")
     for name, arr in (("C_max", C), ("eta_v", eta_v)):
