@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 
 def _positive(name):
@@ -59,6 +60,11 @@ def add_parser(subparsers) -> None:
     p.set_defaults(func=cmd_simulate)
 
 
+#: the option that sets each scenario entry (for messages)
+OPTION_NAMES = {"method": "--method", "rtol": "--rtol", "time_steps": "--dt", "duration": "--duration",
+                "output_interval": "--output-interval", "max_step": "max_step"}
+
+
 def cmd_simulate(args) -> int:
     from .errors import InputError
     from .experiments import example_names, load_scenario
@@ -91,9 +97,9 @@ def cmd_simulate(args) -> int:
     if solver:
         changes["solver"] = solver
     if changes:
-        sc = sc.replace(**changes)
-    if sc.solver.method in ("rk4", "milne") and sc.solver.time_steps is None:
-        raise InputError(f"method '{sc.solver.method}' needs a time step: give --dt")
+        sc = sc.replace(labels=OPTION_NAMES, **changes)
+    for w in sc.late_changes():
+        print(f"cryothermal: warning: {w}", file=sys.stderr)
     out = args.out or f"simulation-{_slug(sc.name)}"
     res = simulate(sc, progress=args.progress)
     files = res.write(out, plots=False if args.no_plots else None)

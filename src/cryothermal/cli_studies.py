@@ -54,9 +54,11 @@ def _params(path):
 
 
 def _executor(args):
-    from .studies.executor import WORKERS, make_executor
+    from .studies.executor import MAX_WORKERS, WORKERS, make_executor
     from .studies.validate import count
-    return make_executor(None if args.workers is None else count("workers", args.workers, WORKERS, 1))
+    if args.workers is None:
+        return make_executor(None)
+    return make_executor(count("workers", args.workers, WORKERS, 1, MAX_WORKERS))
 
 
 def _variant(args) -> dict | None:
@@ -148,7 +150,22 @@ def _finish(df_or_dfs, out: Path | None, what: str) -> int:
         print("cryothermal: interrupted; the tables hold the points computed so far "
               f"(the others have status 'interrupted'){hint}", file=sys.stderr)
         return EXIT_INTERRUPTED
+    lost = sum(_lost_points(d) for d in dfs)
+    if lost:
+        print(f"cryothermal: error: {lost} points failed for a reason outside the model (lost by "
+              f"the executor or an unexpected error; see the 'error' column); run the same command "
+              f"with --resume to compute them again", file=sys.stderr)
+        return 1
     return 0
+
+
+def _lost_points(df) -> int:
+    """Rows that failed for a reason that is not the model's (a worker lost, a bug)."""
+    from .errors import model_error_names
+    if "error_type" not in df.columns:
+        return 0
+    failed = df[df["status"] == "failed"]
+    return int((~failed["error_type"].isin(model_error_names())).sum())
 
 
 def _write_study(df, out: Path, stem: str, figure_specs, case: str) -> None:

@@ -75,3 +75,13 @@ def as_number(name: str, value, unit: str = "") -> float:
         u = f" {unit}" if unit else ""
         raise InputError(f"{name} must be finite, got {value!r}{u}")
     return v
+
+
+def model_error_names() -> set[str]:
+    """Names of every error type raised on purpose (a failure of the model, not of the run)."""
+    out, todo = set(), [CryothermalError]
+    while todo:
+        cls = todo.pop()
+        out.add(cls.__name__)
+        todo.extend(cls.__subclasses__())
+    return out

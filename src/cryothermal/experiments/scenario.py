@@ -172,11 +172,39 @@ class Scenario:
     limits: dict = field(default_factory=dict)
     source: str = ""
 
-    def replace(self, **changes) -> Scenario:
-        """A copy with some fields changed (``solver`` may be a dict of its fields)."""
-        if isinstance(changes.get("solver"), dict):
-            changes["solver"] = dataclasses.replace(self.solver, **changes["solver"])
+    def replace(self, labels: dict | None = None, **changes) -> Scenario:
+        """A copy with some fields changed, checked as a scenario file is.
+
+        ``solver`` may be a dict of some of its fields; the solver options and the
+        duration are checked by :func:`solver_options`.  `labels` names the entries
+        in messages (e.g. ``{"rtol": "--rtol"}``; default ``"[solver] rtol"``).
+        """
+        if "duration" in changes:
+            changes["duration"] = _num(changes["duration"], (labels or {}).get("duration", "duration"),
+                                       lo=0.0, lo_open=True, unit="s")
+        if "solver" in changes or "duration" in changes:
+            so = dataclasses.asdict(self.solver)
+            new = changes.get("solver", {})
+            so.update(dataclasses.asdict(new) if isinstance(new, SolverOptions) else new)
+            names = labels or {}
+            changes["solver"] = solver_options(so, changes.get("duration", self.duration),
+                                               lambda k: names.get(k, f"[solver] {k}"))
         return dataclasses.replace(self, **changes)
+
+    def late_changes(self) -> list[str]:
+        """A sentence for each input whose steps, ramps or table rows come after the end.
+
+        They are accepted (a scenario may be cut short with a shorter duration) but
+        not simulated, which the user should be told.
+        """
+        out = []
+        for name, sig in self.inputs.items():
+            late = [t for t in sig.breakpoints() if t > self.duration]
+            if late:
+                shown = ", ".join(f"{t:g}" for t in late[:4]) + (", ..." if len(late) > 4 else "")
+                out.append(f"[inputs] {name} changes at t = {shown} s, after the end of the run "
+                           f"(duration {self.duration:g} s): not simulated")
+        return out
 
     def load_params(self) -> Parameters:
         """The parameter set with the scenario's overrides."""
@@ -308,6 +336,50 @@ def _signal(name: str, v, where: str) -> Signal:
         raise InputError(f"{w}: {exc}") from None
 
 
+#: most rows a time series may have: a row holds about 300 numbers (2.4 kB), so 2e6 rows
+#: are about 5 GB of memory and of CSV; a longer run wants a longer output interval
+MAX_OUTPUT_ROWS = 2_000_000
+
+
+def solver_options(so: dict, duration: float, label=lambda k: f"[solver] {k}") -> SolverOptions:
+    """Checked :class:`SolverOptions` from a table of solver entries.
+
+    The one check of the solver options, for a scenario file and for the options
+    given on top of it (command line, :meth:`Scenario.replace`).
+
+    Parameters
+    ----------
+    so : dict
+        Entries ``method, rtol, max_step, time_steps, output_interval`` (missing: defaults).
+    duration : float
+        Simulated time [s] (bounds the number of output rows).
+    label : callable
+        What an entry is called in a message (``"case.toml: [solver] rtol"``, ``"--rtol"``).
+    """
+    method = _choice(so.get("method", "bdf"), label("method"), METHODS)
+    rtol = _num(so.get("rtol", 1e-6), label("rtol"), lo=1e-12, hi=1e-2)
+    max_step = _num(so.get("max_step", 60.0), label("max_step"), lo=0.0, lo_open=True, unit="s")
+    steps = so.get("time_steps")
+    if isinstance(steps, (list, tuple)):
+        steps = tuple(tuple(r) for r in _rows(list(steps), label("time_steps"), 2))
+        for k, (_, h) in enumerate(steps):
+            _num(h, f"{label('time_steps')}[{k}] step", lo=0.0, lo_open=True, hi=1.0, unit="s")
+    elif steps is not None:
+        steps = _num(steps, label("time_steps"), lo=0.0, lo_open=True, hi=1.0, unit="s")
+    if method in ("rk4", "milne") and steps is None:
+        raise InputError(f"{label('method')} = '{method}' needs {label('time_steps').rsplit(' ', 1)[-1]} "
+                         f"(a step [s], or [[t_until, step], ...] in a scenario file)")
+    out_int = so.get("output_interval")
+    if out_int is not None:
+        lowest = duration / MAX_OUTPUT_ROWS
+        out_int = _num(out_int, label("output_interval"), lo=0.0, lo_open=True, unit="s")
+        if out_int < lowest:
+            raise InputError(f"{label('output_interval')} = {out_int:g} s would write "
+                             f"{duration / out_int:.3g} rows over {duration:g} s; at most "
+                             f"{MAX_OUTPUT_ROWS:.0e} rows: allowed >= {lowest:.3g} s")
+    return SolverOptions(method, rtol, max_step, steps, out_int)
+
+
 def scenario_from_dict(d: dict, source: str = "", base_dir: Path | None = None) -> Scenario:
     """Build a :class:`Scenario` from the parsed TOML tables (see the module docstring).
 
@@ -362,26 +434,7 @@ def scenario_from_dict(d: dict, source: str = "", base_dir: Path | None = None) 
     lox = _choice(ctl.get("lox_valve", "on_off"), f"{src}: [control] lox_valve", LOX_VALVES)
     lox0 = _choice(ctl.get("lox_valve_initial", "open"), f"{src}: [control] lox_valve_initial",
                    ("open", "shut"))
-    so = d.get("solver", {})
-    method = _choice(so.get("method", "bdf"), f"{src}: [solver] method", METHODS)
-    rtol = _num(so.get("rtol", 1e-6), f"{src}: [solver] rtol", lo=1e-12, hi=1e-2)
-    max_step = _num(so.get("max_step", 60.0), f"{src}: [solver] max_step", lo=0.0, lo_open=True, unit="s")
-    steps = None
-    if "time_steps" in so:
-        ts = so["time_steps"]
-        if isinstance(ts, list):
-            steps = tuple(tuple(r) for r in _rows(ts, f"{src}: [solver] time_steps", 2))
-            for k, (_, h) in enumerate(steps):
-                _num(h, f"{src}: [solver] time_steps[{k}] step", lo=0.0, lo_open=True, hi=1.0, unit="s")
-        else:
-            steps = _num(ts, f"{src}: [solver] time_steps", lo=0.0, lo_open=True, hi=1.0, unit="s")
-    if method in ("rk4", "milne") and steps is None:
-        raise InputError(f"{src}: [solver] method = '{method}' needs time_steps (a step [s] or "
-                         f"[[t_until, step], ...])")
-    out_int = None
-    if "output_interval" in so:
-        out_int = _num(so["output_interval"], f"{src}: [solver] output_interval", lo=0.0, lo_open=True,
-                       unit="s")
+    solver = solver_options(d.get("solver", {}), duration, lambda k: f"{src}: [solver] {k}")
     limits = {k: _choice(v, f"{src}: [limits] {k}", LIMIT_ACTIONS)
               for k, v in d.get("limits", {}).items()}
     plots = d.get("output", {}).get("plots", True)
@@ -390,7 +443,7 @@ def scenario_from_dict(d: dict, source: str = "", base_dir: Path | None = None) 
     return Scenario(name=name, duration=duration, inputs=inputs, description=desc,
                     overrides=overrides, parameters=params_path, f=f, vent_law=vent, lox_valve=lox,
                     lox_valve_initial=lox0,
-                    solver=SolverOptions(method, rtol, max_step, steps, out_int), plots=plots,
+                    solver=solver, plots=plots,
                     limits=limits, source=source)
 
 

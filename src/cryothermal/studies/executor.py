@@ -36,8 +36,10 @@ import os
 import signal
 import threading
 import time
+from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -49,6 +51,17 @@ from .validate import StudyInputError, count
 
 #: what the number of workers is called in messages
 WORKERS = "number of worker processes"
+#: most worker processes of a local pool: each holds a model and the property library
+#: (about 150 MB) and more processes than a few per core only add switching
+MAX_WORKERS = max(8, 4 * (os.cpu_count() or 1))
+
+#: how often a point may be lost with a dead worker and be computed again
+MAX_LOSSES = 2
+
+
+class WorkerLost(RuntimeError):
+    """A point whose worker process died every time it was computed."""
+
 
 #: status of a point: solved, failed (with its reason), not computed (run interrupted)
 OK, FAILED, INTERRUPTED = "ok", "failed", "interrupted"
@@ -247,7 +260,7 @@ class ProcessExecutor(Executor):
     """
 
     def __init__(self, workers: int | None = None, start_method: str | None = None):
-        n = (os.cpu_count() or 1) if workers is None else count("workers", workers, WORKERS, 1)
+        n = (os.cpu_count() or 1) if workers is None else count("workers", workers, WORKERS, 1, MAX_WORKERS)
         methods = mp.get_all_start_methods()
         if start_method is None:
             start_method = "fork" if "fork" in methods else "spawn"
@@ -264,29 +277,71 @@ class ProcessExecutor(Executor):
             for key, params in {t.params_key: t.params for t in tasks}.items():
                 model_for(params, key)
 
-    def _ensure_pool(self) -> ProcessPoolExecutor:
+    def _ensure_pool(self, n_items: int) -> ProcessPoolExecutor:
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(self.workers, mp_context=mp.get_context(self.start_method),
+            # never more processes than points: 1000 workers for 4 points would only fork
+            size = max(1, min(self.workers, n_items))
+            self._pool = ProcessPoolExecutor(size, mp_context=mp.get_context(self.start_method),
                                              initializer=_worker_init, initargs=(os.getpid(),))
         return self._pool
 
+    def _drop_pool(self) -> None:
+        # a pool whose worker died is broken for good: every later submit fails
+        if self._pool is not None:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
+
     def imap_unordered(self, fn, items):
+        """As :meth:`Executor.imap_unordered`; survives the death of a worker.
+
+        A worker killed from outside (the out-of-memory killer, a signal) breaks
+        the whole pool and fails every point it held.  The pool is then rebuilt
+        and those points computed again; a point lost more than
+        :data:`MAX_LOSSES` times is reported as lost (it may be what kills the
+        worker), the others complete.
+        """
         items = list(items)
-        pool = self._ensure_pool()
+        queue = deque(range(len(items)))
+        losses = [0] * len(items)
         # keep a bounded number of submitted items, so an interrupt leaves little queued work
         pending: dict = {}
-        nxt = 0
         limit = 2 * self.workers
         try:
-            while nxt < len(items) or pending:
-                while nxt < len(items) and len(pending) < limit:
-                    pending[pool.submit(fn, items[nxt])] = nxt
-                    nxt += 1
+            while queue or pending:
+                pool = self._ensure_pool(len(items))
+                while queue and len(pending) < limit:
+                    i = queue.popleft()
+                    try:
+                        pending[pool.submit(fn, items[i])] = i
+                    except BrokenProcessPool:
+                        queue.appendleft(i)
+                        break
+                if not pending:
+                    # the new pool broke before it took a point: it cannot be started at all
+                    self._drop_pool()
+                    raise BrokenProcessPool("the worker processes cannot be started")
                 done, _ = wait(list(pending), return_when=FIRST_COMPLETED)
+                broken = False
                 for fut in done:
                     i = pending.pop(fut)
                     exc = fut.exception()
-                    yield Completed(i, None, exc) if exc is not None else Completed(i, fut.result())
+                    if isinstance(exc, BrokenProcessPool):
+                        broken = True
+                        losses[i] += 1
+                        if losses[i] > MAX_LOSSES:
+                            yield Completed(i, None, WorkerLost(
+                                f"its worker process died {losses[i]} times while computing it"))
+                        else:
+                            queue.append(i)
+                    else:
+                        yield Completed(i, None, exc) if exc is not None else Completed(i, fut.result())
+                if broken:
+                    # the other points of the broken pool are lost with it: compute them again
+                    for i in pending.values():
+                        losses[i] += 1
+                        queue.append(i)
+                    pending.clear()
+                    self._drop_pool()
         finally:
             for fut in pending:
                 fut.cancel()
@@ -320,7 +375,7 @@ def make_executor(spec: Executor | str | int | None = None) -> Executor:
             raise StudyInputError("executor", f"executor '{spec}' is not known; allowed: 'process', "
                                               f"'process:N', 'serial', a number of workers or an "
                                               f"Executor instance") from None
-    n = count("executor", spec, WORKERS, 1)
+    n = count("executor", spec, WORKERS, 1, MAX_WORKERS)
     return SerialExecutor() if n == 1 else ProcessExecutor(n)
 
 

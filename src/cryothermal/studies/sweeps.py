@@ -178,7 +178,7 @@ def plan_sweep_f(params: Parameters, f: Sequence[float] | None = None, *,
             tasks.append(PointTask(len(tasks), params, key, p["n"], p["C_r"], v,
                                    {"case": case, "study": "sweep_f", "point": p["point"],
                                     "C_max": cmax}))
-    return tasks
+    return check.study_size(tasks, ("f", "f_count", "points"))
 
 
 def min_useful_torque(params: Parameters, n: float) -> float:
@@ -227,7 +227,7 @@ def plan_map(params: Parameters, speeds: Sequence[float] | None = None, *,
         for C in levels:
             tasks.append(PointTask(len(tasks), params, key, n, C, f,
                                    {"case": case, "study": "map", "point": f"{n:g} rpm", "C_max": cmax}))
-    return tasks
+    return check.study_size(tasks, ("speeds", "speed_count", "torque_count"))
 
 
 # ----------------------------------------------------------------------------- running

@@ -68,8 +68,15 @@ def number(argument: str, value, what: str, *, lo: float | None = None, hi: floa
     return v
 
 
-def count(argument: str, value, what: str, lo: int) -> int:
-    """`value` as a whole number >= `lo`, else :class:`StudyInputError`."""
+#: most values one list or count of a grid may hold, and most points one study may plan:
+#: a point takes 5-60 ms of CPU and its row about 2 kB, so 20,000 points are minutes to hours
+#: of work and some 40 MB of results; beyond that a study is surely a typing mistake
+MAX_ITEMS = 1000
+MAX_POINTS = 20_000
+
+
+def count(argument: str, value, what: str, lo: int, hi: int = MAX_ITEMS) -> int:
+    """`value` as a whole number in [`lo`, `hi`], else :class:`StudyInputError`."""
     v = None
     if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
         v = int(value)
@@ -82,8 +89,8 @@ def count(argument: str, value, what: str, lo: int) -> int:
         v = int(value)
     if v is None:
         raise StudyInputError(argument, f"{what} must be a whole number, got {value!r}")
-    if v < lo:
-        raise StudyInputError(argument, f"{what} {v} is out of range; allowed >= {lo}")
+    if v < lo or v > hi:
+        raise StudyInputError(argument, f"{what} {v} is out of range; allowed [{lo}, {hi}]")
     return v
 
 
@@ -91,10 +98,23 @@ def items(argument: str, values, what: str) -> list:
     """`values` as a non-empty list (a single number or text is not a list)."""
     if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):
         raise StudyInputError(argument, f"the {what} must be a list, got {values!r}")
-    out = list(values)
+    out = []
+    for v in values:
+        out.append(v)
+        if len(out) > MAX_ITEMS:
+            raise StudyInputError(argument, f"the list of {what} has more than {MAX_ITEMS} entries; "
+                                            f"allowed at most {MAX_ITEMS}")
     if not out:
         raise StudyInputError(argument, f"the list of {what} is empty; give at least one")
     return out
+
+
+def study_size(tasks: list, argument: str | tuple[str, ...] = "grid") -> list:
+    """`tasks` if a study of that many points is sane, else :class:`StudyInputError` before any work."""
+    if len(tasks) > MAX_POINTS:
+        raise StudyInputError(argument, f"the study would compute {len(tasks)} points; allowed at most "
+                                        f"{MAX_POINTS} (give fewer values)")
+    return tasks
 
 
 def flag(argument: str, value) -> bool:
@@ -146,5 +166,5 @@ def option(argument: str | tuple[str, ...]) -> str:
     return " and ".join(opts)
 
 
-__all__ = ["OPTIONS", "StudyInputError", "checkpoint_file", "count", "flag", "items", "number",
-           "option", "output_dir"]
+__all__ = ["MAX_ITEMS", "MAX_POINTS", "OPTIONS", "StudyInputError", "checkpoint_file", "count", "flag",
+           "items", "number", "option", "output_dir", "study_size"]
