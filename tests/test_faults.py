@@ -131,3 +131,114 @@ def test_exit_status_says_a_point_was_lost(run, tmp_path, monkeypatch):
     assert "1 points failed for a reason outside the model" in r.stderr
     df = read_table(tmp_path / "m" / "map.csv")
     assert (df["status"] == "ok").sum() == 2 and len(df) == 3
+
+
+def test_tampered_checkpoint_records_are_recomputed(params, tmp_path):
+    """Torn, edited and mistyped records are not reused: computed again and counted."""
+    import json
+
+    from cryothermal.studies.checkpoint import CHECKSUM, _checksum
+    cp = tmp_path / "sw.jsonl"
+    grid = dict(f=[1.2, 1.25, 1.3, 1.35, 1.4, 1.45], points=["max_power"], executor="serial")
+    first = sweeps.sweep_f(params, checkpoint=cp, **grid)
+    head, *recs = cp.read_text().splitlines()
+    recs = [json.loads(r) for r in recs]
+    assert len(recs) == 6 and all(CHECKSUM in r for r in recs)
+    recs[0]["n"] = "abc"                                  # mistyped, checksum recomputed to match
+    recs[1]["C_r"] = None
+    recs[2]["values"] = list(recs[2]["values"].values())
+    recs[3]["values"] = {}                                # "ok" with nothing in it
+    for r in recs[:4]:
+        r.pop(CHECKSUM)
+        r[CHECKSUM] = _checksum(r)
+    recs[4]["values"]["p_sc"] *= 1.5                      # edited, checksum left as it was
+    lines = [head] + [json.dumps(r) for r in recs]
+    lines[-1] = lines[-1][: len(lines[-1]) // 2]          # torn last line
+    cp.write_text("\n".join(lines) + "\n")
+    again = sweeps.sweep_f(params, checkpoint=cp, resume=True, **grid)
+    st = sweeps.resume_stats(again)
+    assert (st.reused, st.computed, st.invalid, st.skipped_lines) == (0, 6, 5, 1), st
+    assert "5 records of the checkpoint were torn, altered or mistyped" in st.summary()
+    cols = ["p_sc", "T_sc", "CLF"]
+    assert (again[cols].to_numpy() == first[cols].to_numpy()).all()
+
+
+def _mount_tmpfs(path: Path, options: str) -> bool:
+    """Mount a small tmpfs on `path` (needs root in a mount namespace that allows it)."""
+    path.mkdir(parents=True, exist_ok=True)
+    r = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(path)],
+                       capture_output=True, text=True)
+    return r.returncode == 0
+
+
+def _umount(path: Path) -> None:
+    subprocess.run(["umount", "-l", str(path)], capture_output=True)
+
+
+def _fail_writes(monkeypatch, errno_code: int, when) -> None:
+    """Make the atomic writes of files for which `when(path)` holds fail with `errno_code`."""
+    import cryothermal.io as cio
+    real = cio.os.fsync
+
+    def fsync(fd):
+        path = os.readlink(f"/proc/self/fd/{fd}")
+        if when(path):
+            raise OSError(errno_code, os.strerror(errno_code))
+        return real(fd)
+    monkeypatch.setattr(cio.os, "fsync", fsync)
+
+
+def _check_disk_error(r, part):
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert lines[-1].startswith("cryothermal: error: ") and part in lines[-1], r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_full_disk_one_line_and_nothing_lost(run, tmp_path, monkeypatch):
+    """A disk that fills while the figures are written: one line, exit 2, the tables kept."""
+    import errno
+    disk = tmp_path / "disk"
+    mounted = _mount_tmpfs(disk, "size=160k")
+    try:
+        if not mounted:  # no tmpfs here: the same failure, simulated at the write
+            _fail_writes(monkeypatch, errno.ENOSPC, lambda p: "/figures/" in p and "fig13" in p)
+        out = disk / "m"
+        r = run("map", "--speed-count", "2", "--torque-count", "3", "--out", str(out), "--progress", "never")
+        _check_disk_error(r, f"no space left on {out / 'figures'}")
+        df = read_table(out / "map.csv")               # what was written before is whole
+        assert len(df) == 6 and (df["status"] == "ok").all()
+        assert not [p for p in out.rglob(".*.tmp")]    # no torn temporary file left
+    finally:
+        if mounted:
+            _umount(disk)
+
+
+def test_read_only_output_one_line(run, tmp_path, monkeypatch):
+    import errno
+    disk = tmp_path / "ro"
+    mounted = _mount_tmpfs(disk, "size=64k,ro")
+    try:
+        if not mounted:
+            _fail_writes(monkeypatch, errno.EROFS, lambda p: str(disk) in p)
+            disk.mkdir(exist_ok=True)
+        r = run("map", "--speeds", "3000", "--torque-count", "2", "--out", str(disk / "m"))
+        assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+        assert "--out:" in r.stderr and "read-only" in r.stderr.lower(), r.stderr
+    finally:
+        if mounted:
+            _umount(disk)
+
+
+def test_second_run_into_a_locked_folder_is_refused(run, tmp_path):
+    from cryothermal.io import FolderLock
+    out = tmp_path / "m"
+    out.mkdir()
+    with FolderLock(out):
+        r = run("map", "--speeds", "3000", "--torque-count", "2", "--out", str(out))
+        assert r.returncode == 2, r.stderr
+        assert f"is in use by another cryothermal run (process {os.getpid()})" in r.stderr
+        r = run("simulate", "torque_step", "--out", str(out))
+        assert r.returncode == 2 and "in use by another cryothermal run" in r.stderr
+    r = run("map", "--speeds", "3000", "--torque-count", "2", "--out", str(out), "--progress", "never")
+    assert r.returncode == 0, r.stderr                 # free again once the first run ended

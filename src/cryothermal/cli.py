@@ -127,6 +127,10 @@ def main(argv: list[str] | None = None) -> int:
     except CryothermalError as exc:
         print(f"cryothermal: error: {exc}", file=sys.stderr)
         return EXIT_USER
+    except OSError as exc:
+        from .io import os_error_message
+        print(f"cryothermal: error: {os_error_message(exc)}", file=sys.stderr)
+        return EXIT_USER
     except KeyboardInterrupt:
         print("cryothermal: interrupted", file=sys.stderr)
         return 130

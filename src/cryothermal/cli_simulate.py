@@ -68,8 +68,10 @@ OPTION_NAMES = {"method": "--method", "rtol": "--rtol", "time_steps": "--dt", "d
 def cmd_simulate(args) -> int:
     from .errors import InputError
     from .experiments import example_names, load_scenario
+    from .io import FolderLock
     from .simulation import simulate
     from .solvers.dynamic import SimulationStopped
+    from .studies.validate import output_dir
 
     if args.list:
         from .experiments import example_path
@@ -100,9 +102,18 @@ def cmd_simulate(args) -> int:
         sc = sc.replace(labels=OPTION_NAMES, **changes)
     for w in sc.late_changes():
         print(f"cryothermal: warning: {w}", file=sys.stderr)
-    out = args.out or f"simulation-{_slug(sc.name)}"
-    res = simulate(sc, progress=args.progress)
-    files = res.write(out, plots=False if args.no_plots else None)
+    out = f"simulation-{_slug(sc.name)}" if args.out is None else args.out
+    try:
+        # the folder is checked (and taken) before the run, not after it
+        output_dir(out, "out")
+        lock = FolderLock(out)
+    except InputError as exc:
+        raise InputError(f"--out: {exc}") from None
+    try:
+        res = simulate(sc, progress=args.progress)
+        files = res.write(out, plots=False if args.no_plots else None)
+    finally:
+        lock.release()
     last = res.data.index[-1]
     st = res.trajectory.stats
     print(f"cryothermal simulate: '{sc.name}' - {res.status} at t = {last:g} s "

@@ -38,6 +38,10 @@ def _options(cmd):
             return cmd(args)
         except StudyInputError as exc:
             raise InputError(f"{option(exc.argument)}: {exc}") from None
+        finally:
+            lock = getattr(args, "folder_lock", None)
+            if lock is not None:
+                lock.release()
     return run
 
 
@@ -91,9 +95,12 @@ def _grid_map(args) -> dict:
 
 def _output(args, stem: str) -> tuple[Path | None, dict]:
     """The output folder (checked, created) and the checkpoint options of the study."""
+    from .io import FolderLock
     from .studies.checkpoint import path_for
     from .studies.validate import output_dir
     out = None if args.out is None else output_dir(args.out, "out")
+    if out is not None:
+        args.folder_lock = FolderLock(out)  # released when the command ends (see _options)
     resume = bool(args.resume or args.retry_failed)
     return out, dict(checkpoint=None if out is None else path_for(out, stem), resume=resume,
                      retry_failed=bool(args.retry_failed))

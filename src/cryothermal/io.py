@@ -103,11 +103,14 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
             os.fsync(fh.fileno())
         os.chmod(tmp, _file_mode(path))
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         try:
             os.unlink(tmp)
         except FileNotFoundError:
             pass
+        if isinstance(exc, OSError) and exc.filename is None:
+            # name the file being written (a failed write() names none)
+            raise OSError(exc.errno, exc.strerror, str(path)) from None
         raise
     return path
 
@@ -156,3 +159,73 @@ def figure_png(fig, dpi: int = 100) -> bytes:
     buf = _io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)
     return buf.getvalue()
+
+
+#: the file in an output folder that says which run writes there
+LOCK_NAME = ".cryothermal.lock"
+
+
+class FolderLock:
+    """An exclusive lock on an output folder, held until :meth:`release` (or the process ends).
+
+    Two runs writing into one folder would checkpoint every point twice and
+    overwrite each other's tables; the second one is refused instead, naming the
+    process of the first.  The lock is an advisory ``flock`` on
+    ``DIR/.cryothermal.lock``, released by the system when its process dies, so a
+    killed run never leaves a stale lock.
+
+    Raises
+    ------
+    InputError
+        The folder is locked by another run.
+    """
+
+    def __init__(self, folder: str | Path):
+        import fcntl
+
+        self.path = Path(folder) / LOCK_NAME
+        self._fd: int | None = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            other = os.pread(self._fd, 64, 0).decode("ascii", "replace").strip() or "unknown"
+            os.close(self._fd)
+            self._fd = None
+            raise InputError(f"the output folder '{folder}' is in use by another cryothermal run "
+                             f"(process {other}); wait for it to end or choose another folder") from None
+        os.ftruncate(self._fd, 0)
+        os.pwrite(self._fd, f"{os.getpid()}\n".encode("ascii"), 0)
+
+    def release(self) -> None:
+        """Let other runs write into the folder."""
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
+
+    def __enter__(self) -> FolderLock:
+        return self
+
+    def __exit__(self, *exc) -> bool:
+        self.release()
+        return False
+
+
+def os_error_message(exc: OSError) -> str:
+    """One sentence for a failure of the file system (a full disk, a read-only folder).
+
+    What was already written stays: every output is written atomically, so
+    the old version of the file that failed is untouched.
+    """
+    import errno
+
+    where = exc.filename if exc.filename is not None else "the output"
+    folder = Path(where).parent if exc.filename is not None else Path(".")
+    if exc.errno in (errno.ENOSPC, errno.EDQUOT):
+        text = f"no space left on {folder} (writing '{where}')"
+    elif exc.errno == errno.EROFS:
+        text = f"{folder} is on a read-only file system (writing '{where}')"
+    elif exc.errno in (errno.EACCES, errno.EPERM):
+        text = f"permission denied writing '{where}'"
+    else:
+        text = f"cannot write '{where}': {exc.strerror or exc}"
+    return text + "; the files written before are kept"

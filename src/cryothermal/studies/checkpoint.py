@@ -24,11 +24,17 @@ rest:
   unexpected error is not in the checkpoint and is computed again;
 * a point of the checkpoint computed with other parameters (or by another
   version) is not reused; :class:`ResumeStats` counts them as ``stale``.
+
+Every record carries a checksum (SHA-256 of its other fields) and is checked
+field by field on reading; a torn, edited or mistyped record is not reused
+but computed again, and :class:`ResumeStats` counts it as ``invalid``.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
+import math
 import os
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
@@ -40,7 +46,9 @@ from .executor import FAILED, OK, PointResult, PointTask
 from .validate import StudyInputError, checkpoint_file, flag
 
 FORMAT = "cryothermal study checkpoint"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+#: the field of a record that holds the checksum of the others
+CHECKSUM = "sha256"
 SUFFIX = ".checkpoint.jsonl"
 
 
@@ -75,7 +83,8 @@ class ResumeStats:
     ``computed`` of those finished; ``stale`` points were in the checkpoint
     with other parameters or another version and were recomputed;
     ``retried`` failed points were recomputed (``retry_failed``);
-    ``skipped_lines`` lines of the file could not be read.
+    ``skipped_lines`` lines of the file could not be read; ``invalid``
+    records were read but failed their checksum or their field checks.
     """
 
     path: str = ""
@@ -89,6 +98,7 @@ class ResumeStats:
     stale: int = 0
     retried: int = 0
     skipped_lines: int = 0
+    invalid: int = 0
     write_error: str = ""
 
     def as_dict(self) -> dict:
@@ -115,23 +125,55 @@ class ResumeStats:
                      f"(or another version of cryothermal) and are not reused")
         if self.skipped_lines:
             text += f"; {self.skipped_lines} unreadable lines of the checkpoint skipped"
+        if self.invalid:
+            text += (f"; {self.invalid} records of the checkpoint were torn, altered or mistyped "
+                     f"(checksum or fields) and their points computed again")
         return text
+
+
+def _checksum(rec: dict) -> str:
+    body = {k: v for k, v in rec.items() if k != CHECKSUM}
+    return hashlib.sha256(json.dumps(body, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
 
 
 def _record(task: PointTask, key: str, result: PointResult) -> dict:
     case, study, point, n, C_r, f = identity(task)
-    return {"case": case, "study": study, "point": point, "n": n, "C_r": C_r, "f": f,
-            "params": key, "version": __version__, "status": result.status, "error": result.error,
-            "error_type": result.error_type, "seconds": result.seconds, "values": result.values}
+    rec = {"case": case, "study": study, "point": point, "n": n, "C_r": C_r, "f": f,
+           "params": key, "version": __version__, "status": result.status, "error": result.error,
+           "error_type": result.error_type, "seconds": result.seconds, "values": result.values}
+    rec[CHECKSUM] = _checksum(rec)
+    return rec
 
 
-def read(path: str | Path) -> tuple[list[dict], int]:
-    """The point records of a checkpoint file and the number of lines that could not be read."""
-    records, skipped = [], 0
+def _finite(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def valid(rec: dict) -> bool:
+    """Whether a point record is whole and well typed, and its checksum matches."""
+    if rec.get(CHECKSUM) != _checksum(rec):
+        return False
+    if not all(isinstance(rec.get(k), str) for k in ("case", "study", "point", "params", "error",
+                                                        "error_type")):
+        return False
+    if not all(_finite(rec.get(k)) for k in ("n", "C_r", "f", "seconds")):
+        return False
+    values = rec.get("values")
+    if rec.get("status") == OK:
+        # a solved point has its values, every one a number (NaN is written as null by nobody)
+        return (isinstance(values, dict) and len(values) > 0
+                and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values.values()))
+    return rec.get("status") == FAILED and values is None
+
+
+def read(path: str | Path) -> tuple[list[dict], int, int]:
+    """The valid point records of a checkpoint file, the lines that could not be read, and the
+    records that were read but are not valid (:func:`valid`)."""
+    records, skipped, invalid = [], 0, 0
     try:
         text = Path(path).read_text(encoding="utf-8", errors="replace")
     except FileNotFoundError:
-        return [], 0
+        return [], 0, 0
     except OSError as exc:
         raise StudyInputError("checkpoint", f"cannot read the checkpoint '{path}': "
                                             f"{exc.strerror or exc}") from None
@@ -140,18 +182,18 @@ def read(path: str | Path) -> tuple[list[dict], int]:
             continue
         try:
             rec = json.loads(line)
-        except ValueError:
+        except (ValueError, RecursionError):
             skipped += 1
             continue
         if not isinstance(rec, dict):
             skipped += 1
         elif rec.get("format") == FORMAT:
             continue
-        elif {"case", "study", "point", "n", "C_r", "f", "params", "status"} <= rec.keys():
+        elif valid(rec):
             records.append(rec)
         else:
-            skipped += 1
-    return records, skipped
+            invalid += 1
+    return records, skipped, invalid
 
 
 def _rec_identity(rec: dict) -> tuple:
@@ -194,7 +236,7 @@ class Checkpoint:
         kept: dict[tuple, dict] = {}
         if self.resume:
             st.found = self.path.exists()
-            records, st.skipped_lines = read(self.path)
+            records, st.skipped_lines, st.invalid = read(self.path)
             by_id: dict[tuple, set] = {}
             for rec in records:
                 full = (_rec_identity(rec), rec["params"], rec.get("version"))
@@ -242,4 +284,4 @@ class Checkpoint:
             self.stats.write_error = f"cannot append to the checkpoint '{self.path}': {exc.strerror or exc}"
 
 
-__all__ = ["Checkpoint", "ResumeStats", "SUFFIX", "identity", "is_final", "path_for", "read"]
+__all__ = ["Checkpoint", "ResumeStats", "SUFFIX", "identity", "is_final", "path_for", "read", "valid"]
