@@ -14,7 +14,6 @@ import tomllib
 from pathlib import Path
 
 from .errors import InputError
-from .nomenclature import unit_of
 
 #: Largest user file read [bytes]: parameter, engine-map and scenario files are a few kB;
 #: anything this large is not one of them, and reading it whole would only cost memory.
@@ -120,32 +119,18 @@ def atomic_write_text(path: str | Path, text: str) -> Path:
     return atomic_write_bytes(path, text.encode("utf-8"))
 
 
-def units_row(columns, extra: dict[str, str] | None = None) -> list[str]:
-    """SI unit of each column (from the nomenclature, then `extra`; '-' if dimensionless)."""
-    extra = extra or {}
-    return [extra.get(c) or unit_of(c) or "-" for c in columns]
+def write_table_csv(path: str | Path, df, *, index: bool = False, index_label: str | None = None,
+                    float_format: str | None = "%.10g") -> Path:
+    """Write a DataFrame as CSV (atomically): one header row of symbols, then numbers only.
 
-
-def write_table_csv(path: str | Path, df, extra_units: dict[str, str] | None = None, *,
-                    units: list[str] | None = None, float_format: str | None = None) -> Path:
-    """Write a DataFrame as CSV (atomically): a header of symbols, then a row of SI units, then the data.
-
-    `units` gives the units row explicitly (one entry per column); otherwise it
-    comes from :func:`units_row`.  `float_format` (e.g. ``"%.10g"``) formats the
-    numbers; by default they are written in full precision.
+    The one writer of every table of the package (studies, time series).  The
+    units are not in the file but in ``units.csv`` beside it, so that a plain
+    ``pandas.read_csv(path)`` reads every numeric column as numbers.
+    `float_format` (``"%.10g"`` by default: ten significant digits) formats
+    the numbers; None writes them in full precision.
     """
-    import io as _io
-
-    buf = _io.StringIO()
-    cols = list(df.columns)
-    if units is None:
-        units = units_row(cols, extra_units)
-    elif len(units) != len(cols):
-        raise ValueError(f"{len(units)} units for {len(cols)} columns")
-    buf.write(",".join(cols) + "\n")
-    buf.write(",".join(units) + "\n")
-    df.to_csv(buf, header=False, index=False, lineterminator="\n", float_format=float_format)
-    return atomic_write_text(path, buf.getvalue())
+    text = df.to_csv(index=index, index_label=index_label, lineterminator="\n", float_format=float_format)
+    return atomic_write_text(path, text)
 
 
 def figure_png(fig, dpi: int = 100) -> bytes:
@@ -171,8 +156,8 @@ class FolderLock:
     Two runs writing into one folder would checkpoint every point twice and
     overwrite each other's tables; the second one is refused instead, naming the
     process of the first.  The lock is an advisory ``flock`` on
-    ``DIR/.cryothermal.lock``, released by the system when its process dies, so a
-    killed run never leaves a stale lock.
+    ``DIR/.cryothermal.lock`` (removed when the run ends), released by the system
+    when its process dies, so a killed run never leaves a stale lock.
 
     Raises
     ------
@@ -181,24 +166,46 @@ class FolderLock:
     """
 
     def __init__(self, folder: str | Path):
-        import fcntl
-
         self.path = Path(folder) / LOCK_NAME
-        self._fd: int | None = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
-        try:
-            fcntl.flock(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            other = os.pread(self._fd, 64, 0).decode("ascii", "replace").strip() or "unknown"
-            os.close(self._fd)
-            self._fd = None
-            raise InputError(f"the output folder '{folder}' is in use by another cryothermal run "
-                             f"(process {other}); wait for it to end or choose another folder") from None
+        self._fd: int | None = None
+        for _ in range(10):
+            fd = self._try(folder)
+            # the holder before us may have removed the file after we opened it: then our
+            # lock is on a file nobody else sees, and we take the lock again on the new one
+            try:
+                same = os.fstat(fd).st_ino == os.stat(self.path).st_ino
+            except FileNotFoundError:
+                same = False
+            if same:
+                self._fd = fd
+                break
+            os.close(fd)
+        else:
+            raise InputError(f"the output folder '{folder}' is in use by other cryothermal runs "
+                             f"starting at the same time; run again")
         os.ftruncate(self._fd, 0)
         os.pwrite(self._fd, f"{os.getpid()}\n".encode("ascii"), 0)
 
+    def _try(self, folder) -> int:
+        import fcntl
+
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            other = os.pread(fd, 64, 0).decode("ascii", "replace").strip() or "unknown"
+            os.close(fd)
+            raise InputError(f"the output folder '{folder}' is in use by another cryothermal run "
+                             f"(process {other}); wait for it to end or choose another folder") from None
+        return fd
+
     def release(self) -> None:
-        """Let other runs write into the folder."""
+        """Let other runs write into the folder (the lock file is removed)."""
         if self._fd is not None:
+            try:
+                os.unlink(self.path)
+            except OSError:
+                pass
             os.close(self._fd)
             self._fd = None
 

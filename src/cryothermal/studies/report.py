@@ -20,8 +20,9 @@ writes into a directory:
                               ``cryothermal report``), to resume an interrupted run
 ============================  ==================================================
 
-The study tables have the symbols as their header row and the SI units as
-their second row (:func:`cryothermal.studies.tables.read_table` reads them).
+The study tables have the symbols as their one header row and numbers below
+it (plain ``pandas.read_csv`` reads them); their SI units are in ``units.csv``
+(:func:`cryothermal.studies.tables.read_table` reads both).
 A run that was interrupted, or in which points failed, still writes every
 file for what was computed; the report says what is missing.  Every file is
 written atomically, and a run resumed with ``resume=True`` (``--resume``)

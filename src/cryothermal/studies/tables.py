@@ -8,14 +8,16 @@ then every symbol of :data:`cryothermal.nomenclature.SYMBOLS` the solver
 returned, in SI units (speeds in rpm).  A failed or interrupted point keeps
 its labels and grid values; its other columns are empty (NaN).
 
-On disk (:func:`write_table`) a table is a CSV file whose first row holds the
-symbols and whose second row their units; :func:`read_table` reads it back.
+On disk (:func:`write_table`) a table is a CSV file whose one header row holds
+the symbols and whose other rows hold numbers (and the text labels), so a plain
+``pandas.read_csv`` reads it; the units of every column are in ``units.csv``
+beside it (:func:`write_units`: symbol, SI unit, display unit, meaning).
+:func:`read_table` reads both.  In memory the units are in ``df.attrs["units"]``.
 Every file is written atomically (:mod:`cryothermal.io`).
 """
 
 from __future__ import annotations
 
-import csv
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -86,6 +88,7 @@ def build_frame(tasks: Sequence[PointTask], results: Sequence[PointResult | None
     if "error_type" in df.columns:
         df["error_type"] = df["error_type"].fillna("")
     df.attrs["interrupted"] = any(r is None for r in results)
+    df.attrs["units"] = {c: unit(c) for c in df.columns}
     return df
 
 
@@ -105,27 +108,35 @@ def counts(df: pd.DataFrame | None) -> dict:
 
 
 def write_table(df: pd.DataFrame, path: str | Path) -> Path:
-    """CSV with the symbols as the header row and their SI units as the second row.
+    """CSV with the symbols as its one header row (units in ``units.csv``, :func:`write_units`).
 
     Written atomically (:func:`cryothermal.io.write_table_csv`): an interruption
     leaves the old file or the new one, never half of it.
     """
-    return write_table_csv(path, df, units=[unit(c) for c in df.columns], float_format="%.10g")
+    return write_table_csv(path, df)
 
 
-def read_table(path: str | Path) -> pd.DataFrame:
-    """A table written by :func:`write_table`; its units go to ``df.attrs["units"]``."""
+LABELS = ("case", "study", "point", "status", "error", "error_type")
+
+
+def read_table(path: str | Path, units: str | Path | None = None) -> pd.DataFrame:
+    """A table written by :func:`write_table`, its units in ``df.attrs["units"]``.
+
+    The units come from `units` (a file written by :func:`write_units`), by
+    default ``units.csv`` in the table's folder; without that file, from the
+    nomenclature.
+    """
     path = Path(path)
-    with path.open(newline="") as fh:
-        r = csv.reader(fh)
-        header = next(r)
-        units = next(r)
-    labels = [c for c in ("case", "study", "point", "status", "error", "error_type") if c in header]
-    df = pd.read_csv(path, skiprows=[1], dtype={c: str for c in labels})
+    df = pd.read_csv(path, dtype={c: str for c in LABELS})
     for c in ("error", "error_type"):
         if c in df.columns:
             df[c] = df[c].fillna("")
-    df.attrs["units"] = dict(zip(header, units))
+    known = {}
+    units_path = Path(units) if units is not None else path.parent / "units.csv"
+    if units_path.is_file():
+        u = pd.read_csv(units_path, dtype=str, keep_default_na=False)
+        known = dict(zip(u["symbol"], u["unit"]))
+    df.attrs["units"] = {c: known.get(c, unit(c)) for c in df.columns}
     return df
 
 
@@ -147,5 +158,5 @@ def display(df: pd.DataFrame, column: str) -> np.ndarray:
     return v * s.scale + s.offset if s else v
 
 
-__all__ = ["EXTRA_COLUMNS", "build_frame", "counts", "display", "meaning", "ok", "read_table",
+__all__ = ["EXTRA_COLUMNS", "LABELS", "build_frame", "counts", "display", "meaning", "ok", "read_table",
            "unit", "write_table", "write_units"]
