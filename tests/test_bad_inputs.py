@@ -40,7 +40,7 @@ FILE_CASES = [
     ("LOX pressure above the O2 critical point", ("p_so = 1.5e5", "p_so = 60e5"), ct.InputError, "p_so = 6e+06 Pa is out of range"),
     ("sea water frozen", ("T_e = 288.15", "T_e = \"-5 degC\""), ct.InputError, "T_e = 268.15 K is out of range"),
     ("sea water too hot", ("T_e = 288.15", "T_e = 330.0"), ct.InputError, "T_e = 330 K is out of range"),
-    ("unknown unit", ("p_c = 1.05e5", "p_c = \"15 psi\""), ct.InputError, "unit 'psi', which is not allowed here"),
+    ("unknown unit", ("p_c = 1.05e5", "p_c = \"15 psu\""), ct.InputError, "unit 'psu', which is not allowed here"),
     ("degC for a temperature difference", ("dT_pc = 5.0", "dT_pc = \"5 degC\""), ct.InputError, "allowed units: K"),
     ("invalid TOML", ("[omm]", "[omm"), ct.InputError, "is not valid TOML"),
     ("section not a table", ("[omm]\n", "omm = 3\n[omm_x]\n"), ct.InputError, "unknown section [omm_x]"),

@@ -27,7 +27,8 @@ def test_design_case_loads(params):
     ("V_b = 4.0e-3", "V_b = -1.0", "V_b = -1 m3 is out of range"),
     ("V_b = 4.0e-3", "V_bb = 4.0e-3", "did you mean 'V_b'"),
     ("g_sox = 0.23", "g_sox = \"high\"", "must be a number"),
-    ("p_c = 1.05e5", "p_c = \"15.2 psi\"", "unit 'psi', which is not allowed here; allowed units: Pa"),
+    ("p_c = 1.05e5", "p_c = \"15.2 kg\"", "unit 'kg', which is not allowed here; allowed units: Pa"),
+    ("p_c = 1.05e5", "p_c = \"15.2 furlongs\"", "unit 'furlongs', which is not allowed here"),
     ("dT_ws = 5.0", "dT_ws = \"5 degC\"", "allowed units: K"),
     ("T_e = 288.15", "T_e = \"-5 degC\"", "T_e = 268.15 K is out of range"),
 ])
@@ -48,6 +49,18 @@ def test_values_with_units(tmp_path):
     assert p.setpoints.p_c == 1.05e5
     assert p.environment.T_e == 288.15
     assert abs(p.omm.V_b - 4e-3) < 1e-15
+
+
+@pytest.mark.parametrize("old, new, attr, si", [
+    ("p_c = 1.05e5", "p_c = \"15.2 psi\"", ("setpoints", "p_c"), 15.2 * 6894.757293168361),
+    ("T_e = 288.15", "T_e = \"59 degF\"", ("environment", "T_e"), 288.15),
+    ("dT_ws = 5.0", "dT_ws = \"5 delta_degC\"", ("separator", "dT_ws"), 5.0),
+    ("g_sox = 0.23", "g_sox = \"23 percent\"", ("setpoints", "g_sox"), 0.23),
+])
+def test_any_unit_of_the_right_kind(tmp_path, old, new, attr, si):
+    """pint converts any unit of the field's dimension, offset temperatures included."""
+    p = ct.load_parameters(_variant(tmp_path, old, new))
+    assert getattr(getattr(p, attr[0]), attr[1]) == pytest.approx(si, rel=1e-12)
 
 
 def test_replace_checks_ranges(params):

@@ -13,6 +13,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -236,42 +237,79 @@ _SECTION_TYPES = {
 }
 
 
-#: units a value may be written in, as a string "<number> <unit>", per SI unit:
-#: factor (and offset) to SI.  A plain number is SI.
-UNITS: dict[str, dict[str, tuple[float, float]]] = {
-    "Pa": {"Pa": (1.0, 0.0), "kPa": (1e3, 0.0), "MPa": (1e6, 0.0), "bar": (1e5, 0.0),
-           "mbar": (1e2, 0.0)},
-    "K": {"K": (1.0, 0.0), "degC": (1.0, 273.15), "°C": (1.0, 273.15)},
-    "K diff": {"K": (1.0, 0.0)},
-    "m": {"m": (1.0, 0.0), "cm": (1e-2, 0.0), "mm": (1e-3, 0.0)},
-    "m2": {"m2": (1.0, 0.0), "cm2": (1e-4, 0.0), "mm2": (1e-6, 0.0)},
-    "m3": {"m3": (1.0, 0.0), "L": (1e-3, 0.0), "dm3": (1e-3, 0.0), "cm3": (1e-6, 0.0)},
-    "W": {"W": (1.0, 0.0), "kW": (1e3, 0.0)},
-    "J": {"J": (1.0, 0.0), "kJ": (1e3, 0.0), "MJ": (1e6, 0.0), "kWh": (3.6e6, 0.0)},
-    "J/kg": {"J/kg": (1.0, 0.0), "kJ/kg": (1e3, 0.0), "MJ/kg": (1e6, 0.0)},
-    "J/K": {"J/K": (1.0, 0.0), "kJ/K": (1e3, 0.0)},
-    "kg": {"kg": (1.0, 0.0), "g": (1e-3, 0.0)},
-    "rpm": {"rpm": (1.0, 0.0)},
+#: examples of the units a value may be written in, as a string "<number> <unit>", per SI
+#: unit of the field: any unit of the same dimension that pint knows is accepted (``"15.2 psi"``,
+#: ``"59 degF"``, ``"23 percent"``); these are the ones an error message suggests.  A plain
+#: number is SI.  Temperature differences ("K diff") take K (or delta_degC) only, so that a
+#: difference is never shifted by 273.15 K.
+UNITS: dict[str, tuple[str, ...]] = {
+    "Pa": ("Pa", "kPa", "MPa", "bar", "mbar"),
+    "K": ("K", "degC", "°C"),
+    "K diff": ("K", "delta_degC"),
+    "m": ("m", "cm", "mm"),
+    "m2": ("m2", "cm2", "mm2"),
+    "m3": ("m3", "L", "dm3", "cm3"),
+    "W": ("W", "kW"),
+    "J": ("J", "kJ", "MJ", "kWh"),
+    "J/kg": ("J/kg", "kJ/kg", "MJ/kg"),
+    "J/K": ("J/K", "kJ/K"),
+    "kg": ("kg", "g"),
+    "rpm": ("rpm",),
+    "-": ("percent",),
 }
+
+_REGISTRY = None
+
+
+def _units():
+    """pint's unit registry, built on first use (importing pint costs about 0.4 s)."""
+    global _REGISTRY
+    if _REGISTRY is None:
+        import pint
+        _REGISTRY = pint.UnitRegistry()
+    return _REGISTRY
+
+
+def _pint_text(unit: str) -> str:
+    """Our unit notation (``"W/(m2 K)"``, ``"kg m2"``) as pint reads it (``"W/(m**2 * K)"``)."""
+    t = re.sub(r"(?<=[A-Za-z])(\d+)", r"**\1", unit.strip())
+    return re.sub(r"(?<=[\w)])\s+(?=[\w(])", " * ", t)
 
 
 def _parse_quantity(text: str, unit: str, where: str) -> float:
-    """SI value of a string ``"<number> <unit>"`` for a field whose SI unit is `unit`."""
+    """SI value of a string ``"<number> <unit>"`` for a field whose SI unit is `unit`.
+
+    The unit is read by pint: any unit of the field's dimension is converted
+    (offset temperatures included); one of another dimension, or one pint does
+    not know, is refused naming the units allowed.
+    """
     parts = text.strip().split(None, 1)
     try:
         number = float(parts[0])
     except (ValueError, IndexError):
         raise InputError(f"{where} must be a number or '<number> <unit>', got {text!r}") from None
-    allowed = UNITS.get(unit, {unit: (1.0, 0.0)} if unit and unit != "-" else {})
     if len(parts) == 1:
         return number
     u = parts[1].strip()
-    if u not in allowed:
-        names = ", ".join(allowed) or "none (dimensionless)"
+    si = "-" if unit in ("", "-") else unit
+    examples = UNITS.get(si, (si,))
+    if si == "K diff":
+        ok = u in examples
+        allowed = f"{', '.join(examples)} (a temperature difference)"
+    else:
+        allowed = f"{', '.join(examples)} or another unit of the same kind"
+        ok = True
+    try:
+        ureg = _units()
+        q = ureg.Quantity(number, _pint_text(u))
+        target = "dimensionless" if si == "-" else _pint_text("K" if si == "K diff" else si)
+        value = float(q.to(target).magnitude)
+    except Exception:  # noqa: BLE001 (pint's undefined-unit, dimensionality and parse errors alike)
+        ok = False
+    if not ok:
         raise InputError(f"{where} = {text!r} has unit '{u}', which is not allowed here; "
-                         f"allowed units: {names}")
-    k, off = allowed[u]
-    return number * k + off
+                         f"allowed units: {allowed}")
+    return value
 
 
 def _suggest(name: str, choices) -> str:
