@@ -1,0 +1,215 @@
+"""Before/after check of a refactoring: the same outputs from two versions of the code.
+
+Computes, with the full CoolProp HEOS equations of state (so that the check
+keeps its meaning whatever property backend is the default):
+
+* the stationary points of the three design points (min, average and maximum
+  power) and of a few more map points: every value of ``r.values`` and the 12
+  states ``r.x``;
+* a point that fails: its error type and message;
+* short runs of every shipped example scenario (and of the fixed-step
+  integrators and the fixed vent law): every column of the time series, the
+  events, the status and message, the stationary states before and after.
+
+Usage::
+
+    python scripts/compare_refactor.py --rev main        # that revision against the working tree
+    python scripts/compare_refactor.py --emit out.json   # this checkout's outputs only
+    python scripts/compare_refactor.py --store tests/data/reference_outputs.json
+                                        # the lean reference of tests/test_reference_outputs.py
+
+The working tree's ``src`` is compared with ``git archive REV src`` unpacked in
+a temporary folder; both are computed in child processes.  The largest
+relative difference, ``|a - b| / max(|a|, |b|)``, is printed for each group
+and overall; strings (messages, events) must be equal.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+#: extra map points: (name, n [rpm], C_r [N m], f or None)
+MAP_POINTS = (("map_2400_30", 2400.0, 30.0, None), ("map_2000_25_f1.15", 2000.0, 25.0, 1.15),
+              ("map_2700_38_f1.5", 2700.0, 38.0, 1.5))
+#: a point that fails (the compressor would take more than the separator delivers)
+FAILING = (("fail_f6", 3000.0, 43.2, 6.0), ("fail_torque", 3000.0, 80.0, None))
+#: short runs: (name, example, changes of the scenario, solver overrides)
+RUNS = (
+    ("torque_step", "torque_step", {"duration": 6.0}, {}),
+    ("speed_step", "speed_step", {"duration": 6.0}, {}),
+    ("overload", "overload", {}, {}),
+    ("auv_profile", "auv_profile", {"duration": 3.0}, {"output_interval": 0.5}),
+    ("torque_step_fixed_vent", "torque_step", {"duration": 6.0, "vent_law": "fixed"}, {}),
+    ("overload_rk4", "overload", {"duration": 2.5},
+     {"method": "rk4", "time_steps": 0.01, "output_interval": 0.05}),
+    ("speed_step_milne", "speed_step", {"duration": 0.5},
+     {"method": "milne", "time_steps": 0.01, "output_interval": 0.05}),
+)
+
+
+def _num(v):
+    """A JSON-safe number (NaN and infinities as strings)."""
+    v = float(v)
+    return v if math.isfinite(v) else repr(v)
+
+
+def _flat_values(values: dict) -> dict:
+    out = {}
+    for k, v in values.items():
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            out[k] = _num(v)
+        elif hasattr(v, "dtype") and getattr(v, "ndim", 1) == 0:
+            out[k] = _num(v)
+    return out
+
+
+def compute() -> dict:
+    """Every output of the check for the code on ``sys.path``."""
+    import cryothermal as ct
+    from cryothermal.properties import CoolPropFluids
+    from cryothermal.studies.design_points import operating_range
+
+    params = ct.design_case()
+    model = ct.CryothermalModel(params, CoolPropFluids("HEOS"))
+    out: dict = {"points": {}, "failures": {}, "runs": {}}
+    rng = operating_range(params)
+    pts = [(k, rng[k]["n"], rng[k]["C_r"], None) for k in ("min_power", "average_power", "max_power")]
+    for name, n, C_r, f in pts + list(MAP_POINTS):
+        r = ct.solve_stationary(model, n, C_r, f)
+        out["points"][name] = {"values": _flat_values(r.values), "x": [_num(v) for v in r.x]}
+    for name, n, C_r, f in FAILING:
+        try:
+            ct.solve_stationary(model, n, C_r, f)
+            out["failures"][name] = "no error"
+        except Exception as exc:  # noqa: BLE001 - the type is what is compared
+            out["failures"][name] = f"{type(exc).__name__}: {exc}"
+    for name, example, changes, solver in RUNS:
+        sc = ct.load_scenario(example).replace(**changes)
+        if solver:
+            sc = sc.replace(solver=solver)
+        res = ct.simulate(sc, model=model, progress=False)
+        cols = {"t": [_num(v) for v in res.data.index]}
+        for c in res.data.columns:
+            cols[c] = [_num(v) for v in res.data[c]]
+        out["runs"][name] = {
+            "columns": cols, "status": res.status, "message": res.message,
+            "events": [[_num(e.t), e.kind] for e in res.trajectory.events],
+            "start": _flat_values(res.start.values),
+            "end": _flat_values(res.end.values) if res.end is not None else res.end_note,
+        }
+    return out
+
+
+#: the lean reference the regression test keeps (tests/data/reference_outputs.json)
+STORED_VALUES = ("P_engine", "P_comp", "P_useful", "CLF", "m_fuel", "m_ox", "m_de", "m_i", "m_r",
+                 "T_ex", "T_3", "Q_osh", "Q_ev", "V_c", "x_OCV", "x_VI", "vlox", "f")
+STORED_RUN = ("torque_step", 6.0)
+
+
+def store(path: Path) -> None:
+    """Write the lean reference of the regression test from this checkout's outputs."""
+    import cryothermal as ct
+    from cryothermal.properties import CoolPropFluids
+    from cryothermal.studies.design_points import operating_range
+
+    params = ct.design_case()
+    model = ct.CryothermalModel(params, CoolPropFluids("HEOS"))
+    rng = operating_range(params)
+    points = {}
+    for k in ("min_power", "average_power", "max_power"):
+        r = ct.solve_stationary(model, rng[k]["n"], rng[k]["C_r"])
+        points[k] = {"n": rng[k]["n"], "C_r": rng[k]["C_r"], "x": [float(v) for v in r.x],
+                     "values": {s: float(r[s]) for s in STORED_VALUES}}
+    example, T = STORED_RUN
+    res = ct.simulate(ct.load_scenario(example).replace(duration=T), model=model, progress=False)
+    last = res.trajectory.y[-1]
+    run = {"example": example, "duration": T, "status": res.status, "t_end": float(res.data.index[-1]),
+           "y_end": [float(v) for v in last], "events": [e.kind for e in res.trajectory.events]}
+    path.write_text(json.dumps({"points": points, "run": run}, indent=1) + "\n")
+
+
+def _rel(a, b) -> float:
+    if isinstance(a, str) or isinstance(b, str):
+        return 0.0 if a == b else math.inf
+    if a == b:
+        return 0.0
+    return abs(a - b) / max(abs(a), abs(b))
+
+
+def compare(ref: dict, new: dict, path: str = "") -> list[tuple[float, str]]:
+    """(relative difference, where) of every leaf; a missing leaf counts as infinite."""
+    diffs = []
+    if isinstance(ref, dict) and isinstance(new, dict):
+        for k in ref:
+            if k not in new:
+                diffs.append((math.inf, f"{path}/{k} missing"))
+            else:
+                diffs += compare(ref[k], new[k], f"{path}/{k}")
+        diffs += [(math.inf, f"{path}/{k} added") for k in new if k not in ref]
+    elif isinstance(ref, list) and isinstance(new, list):
+        if len(ref) != len(new):
+            return [(math.inf, f"{path}: length {len(ref)} -> {len(new)}")]
+        for i, (a, b) in enumerate(zip(ref, new)):
+            diffs += compare(a, b, f"{path}[{i}]")
+    else:
+        diffs.append((_rel(ref, new), path))
+    return diffs
+
+
+def _run(src: Path, out: Path) -> None:
+    env = dict(os.environ, PYTHONPATH=str(src))
+    subprocess.run([sys.executable, str(Path(__file__).resolve()), "--emit", str(out)], env=env,
+                   check=True)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rev", help="git revision to compare the working tree against")
+    ap.add_argument("--emit", help="only write this checkout's outputs to this JSON file")
+    ap.add_argument("--reference", help="compare the working tree against this JSON file")
+    ap.add_argument("--store", help="write the regression test's lean reference to this file")
+    ap.add_argument("--tolerance", type=float, default=1e-12)
+    a = ap.parse_args(argv)
+    if a.store:
+        store(Path(a.store))
+        return 0
+    if a.emit:
+        Path(a.emit).write_text(json.dumps(compute()))
+        return 0
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        if a.reference:
+            ref_file = Path(a.reference)
+        elif a.rev:
+            ref_file = tmp / "ref.json"
+            tar = subprocess.run(["git", "-C", str(ROOT), "archive", a.rev, "src"], check=True,
+                                 capture_output=True).stdout
+            subprocess.run(["tar", "-x", "-C", str(tmp)], input=tar, check=True)
+            _run(tmp / "src", ref_file)
+        else:
+            ap.error("give --rev, --reference or --emit")
+        new_file = tmp / "new.json"
+        _run(ROOT / "src", new_file)
+        ref, new = json.loads(ref_file.read_text()), json.loads(new_file.read_text())
+    worst_all = 0.0
+    for group in ("points", "failures", "runs"):
+        for name in ref[group]:
+            d = compare(ref[group][name], new[group].get(name, {}), f"{group}/{name}")
+            worst, where = max(d, default=(0.0, ""))
+            worst_all = max(worst_all, worst)
+            print(f"{group:9s} {name:24s} leaves {len(d):6d}  max rel diff {worst:.3e}"
+                  + (f"  at {where}" if worst > 0 else ""))
+    print(f"largest relative difference: {worst_all:.3e} (tolerance {a.tolerance:g})")
+    return 0 if worst_all <= a.tolerance else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
