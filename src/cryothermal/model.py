@@ -96,11 +96,14 @@ Time-domain details (none of them changes a stationary point):
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .errors import OperatingPointError
+from . import auxiliaries as outputs
+from . import wiring
+from .errors import InputError, OperatingPointError, as_number
 from .parameters import Parameters
 from .plant import (
     bypass,
@@ -108,34 +111,55 @@ from .plant import (
     compressor,
     controllers,
     engine,
-    evaporator,
-    heat_leaks,
     lox_vessel,
     motor,
     omm,
     osh,
-    post_cooler,
     separator,
     valves,
 )
 from .properties import Fluids, Fuel, default_fluids
 from .properties import mixtures as mx
+from .states import EQUATIONS, STATE_UNITS, STATES
+from .text import range_text, suggest
+from .units import RPM
+from .wiring import M_DE_MIN
 
-STATES = ("n", "p_b", "T_b", "g_sox", "p_c", "n_c", "T_sc", "p_sc", "p_so", "z_ox", "z_f", "z_n")
-STATE_UNITS = ("rpm", "Pa", "K", "-", "Pa", "rpm", "K", "Pa", "Pa", "-", "-", "-")
-#: name of the balance behind each state's derivative
-EQUATIONS = ("engine shaft (1.1)", "OMM mass (2.1)", "OMM energy (2.2)", "OMM O2 (2.3)",
-             "WS gas mass (3.1)", "compressor shaft (7.1)", "cold-system energy (9.1)",
-             "CO2 vessel O2 (11.1)", "LOX vapour mass (10.1)", "O2 PID integral",
-             "O2 PID filter", "speed PI integral")
-RPM = 2.0 * math.pi / 60.0
 #: the run stops when the engine speed leaves the map's range by more than this fraction
 SPEED_MARGIN = 0.10
 #: smallest O2 flow the OSH is computed with [kg/s] (0.03 % of the rated flow)
 M_OX_MIN = 1.0e-6
-#: smallest compressor flow the compressor work is computed at [kg/s]
-M_DE_MIN = 1.0e-6
 LOX_VALVE_MODES = ("given", "average")
+#: the actuators an open-loop run may set (``Inputs.actuators``): the loop each one opens
+ACTUATORS = {"g_r": "speed PI (fuel rack)", "x_OCV": "O2 PID (O2 control valve opening)",
+             "V_c": "compressor P loop (motor voltage [V])", "x_VI": "vent P loop (valve opening)",
+             "vlox": "LOX valve (duty or state)"}
+
+
+def actuator_range(model: CryothermalModel, name: str) -> tuple[float, float]:
+    """Allowed range of actuator `name` (the motor voltage up to its supply V_max [V])."""
+    return (0.0, model.p.motor.V_max) if name == "V_c" else (0.0, 1.0)
+
+
+def check_actuators(model: CryothermalModel, actuators: Mapping[str, float]) -> dict:
+    """The actuator override checked: known names, finite values in range.
+
+    Raises
+    ------
+    InputError
+        Unknown actuator or value out of range (one line naming it).
+    """
+    out = {}
+    for k, v in actuators.items():
+        if k not in ACTUATORS:
+            raise InputError(f"unknown actuator {k!r}{suggest(k, ACTUATORS)}; allowed "
+                             f"{', '.join(ACTUATORS)}")
+        lo, hi = actuator_range(model, k)
+        v = as_number(f"actuator {k}", v)
+        if not lo <= v <= hi:
+            raise InputError(f"actuator {k} = {v:g} is out of range; allowed {range_text(lo, hi)}")
+        out[k] = v
+    return out
 
 
 @dataclass(frozen=True)
@@ -172,6 +196,10 @@ class Inputs:
         Rate of change of the speed set point [rpm/s] (ramps).
     dT_e_dt : float
         Rate of change of the sea-water temperature [K/s] (ramps).
+    actuators : Mapping[str, float] or None
+        Open loop: ``{actuator: value}`` for some of :data:`ACTUATORS`; each
+        given value replaces its loop's controller output, and that loop's
+        controller states are frozen (zero derivative).  None changes nothing.
     """
 
     n_set: float
@@ -187,6 +215,7 @@ class Inputs:
     lox_valve: str = "given"
     dn_set_dt: float = 0.0
     dT_e_dt: float = 0.0
+    actuators: Mapping[str, float] | None = None
 
 
 class CryothermalModel:
@@ -220,12 +249,7 @@ class CryothermalModel:
 
     def _engine_fuel(self, n: float, g_r: float) -> float:
         """Fuel flow [kg/s] at speed `n` [rpm] and rack `g_r`, map held at its speed ends."""
-        em = self.p.engine_map
-        if g_r <= 0.0 or n <= 0.0:
-            return 0.0
-        lo, hi = engine.speed_range(em)
-        n_map = min(max(n, lo), hi)
-        return engine.fuel_flow(em, n_map, g_r * engine.C_max(em, n_map)) * (n / n_map)
+        return wiring.engine_fuel(self, n, g_r)
 
     def evaluate(self, x, u: Inputs, m_ox_guess: float | None = None,
                  warm: dict | None = None) -> dict:
@@ -251,36 +275,37 @@ class CryothermalModel:
             Symbols to values (SI), with ``"dxdt"`` the derivative vector and
             ``"balances"`` the scaled residual of each named balance.
         """
-        P, fl, fu = self.p, self.fl, self.fuel
+        P = self.p
         (n, p_b, T_b, g_sox, p_c, n_c, T_sc, p_sc, p_so, z_ox, z_f, z_n) = [float(v) for v in x]
-        em, c = P.engine_map, P.controllers
-        a: dict = {}
+        c = P.controllers
+        act = check_actuators(self, u.actuators) if u.actuators is not None else {}
         # ---- engine + speed PI (map held at its speed ends) ------------------------
-        n_lo, n_hi = engine.speed_range(em)
-        n_map = min(max(n, n_lo), n_hi)
         e_n = u.n_set - n
         g_r, sat_n = controllers.pi_output(c.Kp_n, e_n, z_n, 0.0, 1.0)
         rack_clipped = g_r != c.Kp_n * e_n + z_n
-        cmax = engine.C_max(em, n_map)
-        C_m = engine.torque(em, n_map, g_r)
-        P_engine = C_m * n * RPM
-        m_fuel = self._engine_fuel(n, g_r)
-        st_b = mx.gas(fl, T_b, p_b, mx.dry(g_sox), "OMM")
-        m_s = engine.intake_flow(em, n, st_b.rho)
-        ex = engine.exhaust(fl, em, fu, m_s, g_sox, st_b.h, m_fuel, P_engine,
-                            p_c + P.separator.dp_ex, P.engine.lambda_min)
-        # ---- separator ----------------------------------------------------------
-        T_ws = u.T_e + P.separator.dT_ws
-        ws = separator.separate(fl, ex.m_e, ex.w, ex.h_ex, p_c, T_ws)
-        g_deox = ws.g_deox
-        rho_r = mx.gas(fl, T_ws, p_c, mx.dry(g_deox), "recirculation").rho
-        m_r = bypass.pipe_flow(p_c - p_b, rho_r, P.recirculation.D, P.recirculation.K)
-        # ---- LOX vessel -----------------------------------------------------------
-        so = lox_vessel.saturation(fl, p_so)
-        # ---- CO2 vessel gas ---------------------------------------------------------
-        gas = co2_vessel.vapour_space(fl, T_sc, p_sc)
-        # ---- compressor and motor ---------------------------------------------------
-        T_1 = post_cooler.outlet_temperature(u.T_e, P.post_cooler.dT_pc)
+        if "g_r" in act:  # open loop: the rack given, the PI frozen
+            g_r, sat_n, rack_clipped = act["g_r"], True, True
+        eng = wiring.engine_step(self, n, g_r, p_b, T_b, g_sox, p_c)
+        # ---- separator and recirculation ---------------------------------------------
+        sep = wiring.separator_step(self, eng.ex, p_c, u.T_e)
+        m_r = bypass.pipe_flow(p_c - p_b, sep.rho_r, P.recirculation.D, P.recirculation.K)
+        # ---- LOX vessel, CO2 vessel gas, compressor and motor -------------------------
+        ce = wiring.cold_end(self, p_so, T_sc)
+        gas = wiring.vessel_gas(self, T_sc, p_sc)
+        cp = self._compressor(n_c, p_c, p_sc, sep, u, act)
+        # ---- O2 line and vent valve ---------------------------------------------------
+        ox = self._o2_line(g_sox, z_ox, z_f, p_b, p_so, cp, sep.g_deox, ce.so, u, act,
+                           m_ox_guess, warm)
+        vent = self._vent(p_sc, p_b, T_sc, gas, cp["m_de"], sep.g_deox, u, act)
+        # ---- vessels, OMM, shafts, controllers, separator pressure ---------------------
+        return self._derivatives(x, u, act, eng, sep, m_r, ce, gas, cp, ox, vent,
+                                 e_n, g_r, sat_n, rack_clipped)
+
+    def _compressor(self, n_c: float, p_c: float, p_sc: float, sep, u: Inputs, act: dict) -> dict:
+        """Compressor, motor and post-cooler at shaft speed `n_c` [rpm] (eqs. 4-8)."""
+        P, fl = self.p, self.fl
+        g_deox, T_ws = sep.g_deox, sep.T_ws
+        T_1 = wiring.post_cooler_outlet(self, u.T_e)
         n_c_run = max(n_c, 0.0)
         # delivered flow and OSH pressure drop depend on each other (weakly): fixed point
         p_out = p_sc + P.post_cooler.dp
@@ -297,16 +322,26 @@ class CryothermalModel:
         m_ref = max(m_de, M_DE_MIN)
         comp = compressor.compress(fl, P.compressor, m_ref, p_c, T_ws, p_out, g_deox, u.T_e)
         omega_c = n_c_run * RPM
-        C_rc = comp.C_rc
-        P_shaft = C_rc * omega_c
-        V_c = controllers.p_output(c.V0_c, c.Kp_c, p_c - u.p_c_set, 0.0, P.motor.V_max)
+        c = P.controllers
+        if "V_c" in act:
+            V_c = act["V_c"]
+        else:
+            V_c = controllers.p_output(c.V0_c, c.Kp_c, p_c - u.p_c_set, 0.0, P.motor.V_max)
         C_mc, P_comp = motor.torque(P.motor.k_t, P.motor.R_a, P.motor.I_0, V_c, omega_c)
         h_1 = mx.gas(fl, T_1, p_1, mx.dry(g_deox), "post-cooler").h
-        Q_pc = m_de * (comp.h_out - h_1)
-        # ---- O2 line: OCV <-> OSH (fixed point on m_ox through T_3 and the O2-side drop) -
+        return dict(T_1=T_1, m_de=m_de, dp_hot=dp_hot, p_1=p_1, m_ref=m_ref, comp=comp,
+                    C_rc=comp.C_rc, P_shaft=comp.C_rc * omega_c, V_c=V_c, C_mc=C_mc,
+                    P_comp=P_comp, h_1=h_1, Q_pc=m_de * (comp.h_out - h_1))
+
+    def _o2_line(self, g_sox, z_ox, z_f, p_b, p_so, cp, g_deox, so, u, act, m_ox_guess, warm):
+        """O2 PID, OCV and OSH: the fixed point on m_ox through T_3 and the O2-side drop."""
+        P, fl = self.p, self.fl
+        c = P.controllers
         e_ox = u.g_sox_set - g_sox
         D = -c.Kd_ox * (g_sox - z_f) / c.Tf_ox
         x_ocv, sat_ox = controllers.pi_output(c.Kp_ox, e_ox, z_ox + D, 0.0, 1.0)
+        if "x_OCV" in act:  # open loop: the opening given, the PID frozen
+            x_ocv, sat_ox = act["x_OCV"], True
         R_O2 = mx.gas_constant(fl, {"O2": 1.0})
         m_ox = m_ox_guess if (m_ox_guess is not None and math.isfinite(m_ox_guess)
                               and m_ox_guess >= 0.0) else 1e-3
@@ -318,14 +353,11 @@ class CryothermalModel:
                                R_O2, gam0)
             slope = warm.get("ox_slope", 0.0)
         prev = None
+        m_de, T_1, p_1, h_1 = cp["m_de"], cp["T_1"], cp["p_1"], cp["h_1"]
         for _ in range(40):
             m_osh = max(m_ox, M_OX_MIN)
             dp_cold = osh.cold_side_dp(fl, P.osh, m_osh, p_so, so.T_so)
-            if m_de > M_DE_MIN:
-                sh = osh.solve_osh(fl, P.osh, m_de, g_deox, T_1, p_1, m_osh, p_so, so.T_so, so.h_v,
-                                   self.T_triple_CO2)
-            else:
-                sh = self._osh_without_gas(T_1, p_1, g_deox, h_1, so)
+            sh = wiring.osh_step(self, m_de, g_deox, T_1, p_1, h_1, m_osh, p_so, so)
             gam = mx.gamma_ideal(fl, sh.T_3, p_so, {"O2": 1.0}, "OCV")
             m_new = valves.flow(x_ocv, P.valves.A_OCV, p_so - dp_cold, p_b, sh.T_3, R_O2, gam)
             if abs(m_new - m_ox) <= 1e-13 + 1e-11 * m_ox:
@@ -339,7 +371,12 @@ class CryothermalModel:
             # Newton step on m - G(m) with the estimated slope
             nxt = m_ox + (m_new - m_ox) / (1.0 - slope)
             m_ox = nxt if nxt >= 0.0 else m_new
-        # ---- vent valve ---------------------------------------------------------------
+        return dict(e_ox=e_ox, x_ocv=x_ocv, sat_ox=sat_ox, m_ox=m_ox, m_osh=m_osh, sh=sh,
+                    dp_cold=dp_cold, slope=slope)
+
+    def _vent(self, p_sc, p_b, T_sc, gas, m_de, g_deox, u: Inputs, act: dict) -> dict:
+        """Vent loop VI: set point law, bias and valve flow (see the module docstring)."""
+        P, fl = self.p, self.fl
         if u.f_set is None:
             y_set, x0_vi = u.y_iox_set, u.x0_VI
         else:
@@ -349,114 +386,85 @@ class CryothermalModel:
             G_vi = valves.mass_flux(p_sc, p_b, T_sc, gas.R, gas.gamma)
             x0_vi = m_de * g_deox / g_set / (P.valves.A_VI * G_vi) if G_vi > 0.0 else 1.0
         p_sc_set = gas.p_pcd / (1.0 - y_set)
-        x_vi = controllers.p_output(x0_vi, c.Kp_sc, p_sc - p_sc_set, 0.0, 1.0)
+        if "x_VI" in act:
+            x_vi = act["x_VI"]
+        else:
+            x_vi = controllers.p_output(x0_vi, P.controllers.Kp_sc, p_sc - p_sc_set, 0.0, 1.0)
         m_i = valves.flow(x_vi, P.valves.A_VI, p_sc, p_b, T_sc, gas.R, gas.gamma)
-        # ---- evaporator, heat leaks, vessels --------------------------------------------
-        Q_ev_open = evaporator.duty(P.evaporator.UA, T_sc, so.T_so)
-        Q_ox_s = heat_leaks.heat_leak(P.lox_vessel.UA_leak, P.environment.T_amb, so.T_so)
-        Q_cd_s = heat_leaks.heat_leak(P.co2_vessel.UA_leak, P.environment.T_amb, T_sc)
-        if u.lox_valve == "average":
-            d_eq = (m_ox * so.h_fg - Q_ox_s) / Q_ev_open
+        return dict(y_set=y_set, x0_vi=x0_vi, p_sc_set=p_sc_set, x_vi=x_vi, m_i=m_i)
+
+    def _derivatives(self, x, u, act, eng, sep, m_r, ce, gas, cp, ox, vent, e_n, g_r, sat_n,
+                     rack_clipped) -> dict:
+        """Vessels, OMM, shafts, controller states and separator pressure: the 12 derivatives."""
+        P, fl = self.p, self.fl
+        c = P.controllers
+        (n, p_b, T_b, g_sox, p_c, n_c, T_sc, p_sc, p_so, z_ox, z_f, z_n) = [float(v) for v in x]
+        so, sh, ws = ce.so, ox["sh"], sep.ws
+        m_ox, m_de, m_i, g_deox = ox["m_ox"], cp["m_de"], vent["m_i"], sep.g_deox
+        # ---- evaporator, vessels ---------------------------------------------------------
+        if "vlox" in act:
+            vlox = act["vlox"]
+        elif u.lox_valve == "average":
+            d_eq = (m_ox * so.h_fg - ce.Q_ox_s) / ce.Q_ev_open
             vlox = controllers.clip(d_eq + (u.p_so_set - p_so) / (0.5 * c.dp_so_band), 0.0, 1.0)
         elif u.lox_valve == "given":
             vlox = u.vlox
         else:
             raise ValueError(f"Inputs.lox_valve = {u.lox_valve!r}; allowed {LOX_VALVE_MODES}")
-        Q_ev = vlox * Q_ev_open
-        E = m_de * sh.h_cs - m_i * gas.h_4 - Q_ev + Q_cd_s
+        Q_ev = vlox * ce.Q_ev_open
+        E = wiring.cold_system_energy(m_de, sh.h_cs, m_i, gas.h_4, Q_ev, ce.Q_cd_s)
         A_CO2 = m_de * (1.0 - g_deox) - m_i * (1.0 - gas.g_iox)
         A_O2 = m_de * g_deox - m_i * gas.g_iox
         dT_sc, dp_sc, m_lcd = co2_vessel.derivatives(fl, P.co2_vessel, T_sc, p_sc, gas, E, A_CO2, A_O2)
-        m_ox_evap = lox_vessel.evaporation(Q_ev, Q_ox_s, so.h_fg)
+        m_ox_evap = lox_vessel.evaporation(Q_ev, ce.Q_ox_s, so.h_fg)
         dp_so = lox_vessel.pressure_derivative(m_ox_evap, m_ox, P.lox_vessel.V_v, so.drho_v_dp)
         # ---- OMM ---------------------------------------------------------------------------
-        h_r = ws.h_e1
-        dM, dU, dMox = omm.balances(m_ox, sh.h_3, m_i, gas.g_iox, gas.h_4, m_r, g_deox, h_r,
-                                    m_s, g_sox, st_b.h)
+        dM, dU, dMox = omm.balances(m_ox, sh.h_3, m_i, gas.g_iox, gas.h_4, m_r, g_deox, ws.h_e1,
+                                    eng.m_s, g_sox, eng.st_b.h)
         dp_b, dT_b, dg = omm.state_derivatives(fl, p_b, T_b, g_sox, P.omm.V_b, dM, dU, dMox)
         # ---- shafts and controller states ----------------------------------------------------
-        dn = engine.shaft_derivative(P.engine.J, C_m, u.C_r)
-        dn_c = compressor.shaft_derivative(P.compressor.J_c, C_mc, C_rc)
+        dn = engine.shaft_derivative(P.engine.J, eng.C_m, u.C_r)
+        dn_c = compressor.shaft_derivative(P.compressor.J_c, cp["C_mc"], cp["C_rc"])
         if n_c <= 0.0 and dn_c < 0.0:
             dn_c = 0.0  # the compressor does not turn backwards
-        dz_ox = 0.0 if sat_ox else c.Ki_ox * e_ox
-        dz_f = (g_sox - z_f) / c.Tf_ox
+        open_ox = "x_OCV" in act  # open loop: the PID's states frozen
+        dz_ox = 0.0 if ox["sat_ox"] else c.Ki_ox * ox["e_ox"]
+        dz_f = 0.0 if open_ox else (g_sox - z_f) / c.Tf_ox
         dz_n = 0.0 if sat_n else c.Ki_n * e_n
         # ---- separator pressure: dry-gas mass with the composition it follows ----------------
         m_e1 = m_r + m_de
         dMws = ws.m_e1 - m_e1
         dg_deox = self._g_deox_rate(n, g_r, 0.0 if rack_clipped else c.Kp_n * (u.dn_set_dt - dn) + dz_n,
-                                    m_s, g_sox, m_fuel, dn, dM / (st_b.rho * P.omm.V_b), dg)
-        V_ws = P.separator.V_ws
-        Mws0 = separator.inventory(fl, p_c, T_ws, g_deox, ws.p_w, V_ws)
-        Mws1 = separator.inventory(fl, p_c * (1 + 1e-5), T_ws, g_deox, ws.p_w, V_ws)
+                                    eng.m_s, g_sox, eng.m_fuel, dn, dM / (eng.st_b.rho * P.omm.V_b), dg)
+        dp_c, Mws0 = self._separator_pressure_rate(p_c, sep, dMws, dg_deox, u.dT_e_dt)
+        dxdt = np.array([dn, dp_b, dT_b, dg, dp_c, dn_c, dT_sc, dp_sc, dp_so, dz_ox, dz_f, dz_n])
+        flows = dict(g_deox=g_deox, vlox=vlox, Q_ev=Q_ev, E=E, A_CO2=A_CO2, A_O2=A_O2, m_lcd=m_lcd,
+                     m_ox_evap=m_ox_evap, dM=dM, dU=dU, dMox=dMox, m_e1=m_e1, dMws=dMws,
+                     dg_deox=dg_deox, Mws0=Mws0)
+        a = outputs.record(self, x, u, eng, sep, m_r, ce, gas, cp, ox, vent, g_r, flows)
+        a["balances"] = outputs.balances(self, x, u, eng, cp, ox, gas, flows, sat_n)
+        a["dxdt"] = dxdt
+        return a
+
+    def _separator_pressure_rate(self, p_c: float, sep, dMws: float, dg_deox: float,
+                                 dT_e_dt: float) -> tuple[float, float]:
+        """dp_c/dt [Pa/s] from the dry-gas mass balance, and that mass M_ws [kg] (eq. 3.1)."""
+        fl, V_ws = self.fl, self.p.separator.V_ws
+        T_ws, g_deox, p_w = sep.T_ws, sep.g_deox, sep.ws.p_w
+        Mws0 = separator.inventory(fl, p_c, T_ws, g_deox, p_w, V_ws)
+        Mws1 = separator.inventory(fl, p_c * (1 + 1e-5), T_ws, g_deox, p_w, V_ws)
         dMws_dp = (Mws1 - Mws0) / (1e-5 * p_c)
         rate_other = 0.0
         if dg_deox != 0.0:
             dgs = 1e-6
-            Mg = separator.inventory(fl, p_c, T_ws, g_deox + dgs, ws.p_w, V_ws)
+            Mg = separator.inventory(fl, p_c, T_ws, g_deox + dgs, p_w, V_ws)
             rate_other += (Mg - Mws0) / dgs * dg_deox
-        if u.dT_e_dt != 0.0:
+        if dT_e_dt != 0.0:
             dTs = 1e-3
             p_w1 = fl.p_sat("H2O", T_ws + dTs, separator.BLOCK)
             MT = separator.inventory(fl, p_c, T_ws + dTs, g_deox, p_w1, V_ws)
-            rate_other += (MT - Mws0) / dTs * u.dT_e_dt
-        dp_c = (dMws - rate_other) / dMws_dp
-        dxdt = np.array([dn, dp_b, dT_b, dg, dp_c, dn_c, dT_sc, dp_sc, dp_so, dz_ox, dz_f, dz_n])
-        # ---- bookkeeping -------------------------------------------------------------------
-        m_de_min = fu.Bf * m_ox / (1.0 - g_deox)
-        a.update(
-            n=n, n_set=u.n_set, C_r=u.C_r, C_m=C_m, g_r=g_r, P_engine=P_engine, m_fuel=m_fuel,
-            p_b=p_b, T_b=T_b, g_sox=g_sox, m_s=m_s, h_s=st_b.h, lambda_ox=ex.lambda_ox,
-            m_e=ex.m_e, T_ex=ex.T_ex, g_eox=ex.g_eox, Q_cool=ex.Q_cool,
-            p_c=p_c, T_ws=T_ws, g_deox=g_deox, m_e1=m_e1, m_H2O=ws.m_H2O, m_H2O_dh=ws.m_H2O_dh,
-            Q_wc=ws.Q_wc, m_r=m_r, h_r=h_r, m_de=m_de, m_de_min=m_de_min,
-            f=m_de / m_de_min if m_de_min > 0 else math.nan,
-            n_c=n_c, V_c=V_c, C_mc=C_mc, C_rc=C_rc, P_shaft_comp=P_shaft, P_comp=P_comp,
-            CLF=P_comp / P_engine if P_engine > 0 else math.nan, eta_vol=comp.eta_vol,
-            p_mid=comp.p_mid, T_2=comp.T_2, T_ic=comp.T_ic, T_out_comp=comp.T_out,
-            Q_ic=comp.Q_ic * m_de / m_ref,
-            Q_pc=Q_pc, w_iso=comp.w_iso, P_iso=m_de * comp.w_iso,
-            p_1=p_1, T_1=T_1, h_1=h_1, T_dew=sh.T_dew, T_cs=sh.T_cs, h_cs=sh.h_cs,
-            x_liq_osh=sh.x_liq, Q_osh=sh.Q * m_ox / m_osh, UA_osh=sh.UA, dT_min_osh=sh.dT_min,
-            T_wall_min_osh=sh.T_wall_min, T_3=sh.T_3, h_3=sh.h_3, dp_osh_hot=dp_hot,
-            dp_osh_cold=dp_cold,
-            m_ox=m_ox, x_OCV=x_ocv, p_sc=p_sc, T_sc=T_sc, p_pcd=gas.p_pcd, g_iox=gas.g_iox,
-            y_iox=gas.y_iox, h_4=gas.h_4, h_lcd=gas.h_l, m_i=m_i, x_VI=x_vi, p_sc_set=p_sc_set,
-            y_iox_set=y_set, x0_VI=x0_vi, ox_slope=slope,
-            m_lcd=m_lcd, Q_ev=Q_ev, Q_ev_open=Q_ev_open, vlox=vlox,
-            p_so=p_so, T_so=so.T_so, h_v_so=so.h_v, h_l_so=so.h_l, h_fg_so=so.h_fg,
-            m_ox_evap=m_ox_evap, Q_ox_s=Q_ox_s, Q_cd_s=Q_cd_s, T_e=u.T_e,
-            z_ox=z_ox, z_f=z_f, z_n=z_n,
-            # net inflows of the gas volumes and plant-wide species rates [kg/s]
-            dM_b_dt=dM, dM_box_dt=dMox, dM_ws_dt=dMws, dM_vox_dt=A_O2, dM_vcd_dt=A_CO2 - m_lcd,
-            dM_oxg_dt=m_ox_evap - m_ox, m_O2_burnt=fu.a_O2 * m_fuel,
-            m_CO2_formed=fu.b_CO2 * m_fuel, M_ws=Mws0, dg_deox_dt=dg_deox,
-            O2_ws_defect=Mws0 * dg_deox,
-        )
-        h_scale = max(abs(fu.b_CO2 * m_fuel), 1e-6) * 3.0e5
-        a["balances"] = {
-            EQUATIONS[0]: (C_m - u.C_r) / cmax,
-            EQUATIONS[1]: dM / m_s,
-            EQUATIONS[2]: dU / (m_s * 3.0e5),
-            EQUATIONS[3]: dMox / m_s,
-            EQUATIONS[4]: dMws / ex.m_e,
-            EQUATIONS[5]: (C_mc - C_rc) / max(C_rc, 1e-3),
-            EQUATIONS[6]: (E - gas.h_l * A_CO2 - self._u_o2(T_sc, p_sc - gas.p_pcd) * A_O2) / h_scale,
-            EQUATIONS[7]: A_O2 / max(m_de * g_deox, 1e-9),
-            EQUATIONS[8]: (m_ox_evap - m_ox) / max(m_ox, 1e-9),
-            EQUATIONS[9]: 0.0 if sat_ox else e_ox / u.g_sox_set,
-            EQUATIONS[10]: (g_sox - z_f) / u.g_sox_set,
-            EQUATIONS[11]: 0.0 if sat_n else e_n / u.n_set,
-        }
-        a["dxdt"] = dxdt
-        return a
-
-    def _osh_without_gas(self, T_1: float, p_1: float, g_deox: float, h_1: float, so) -> osh.OSHResult:
-        """The OSH with no compressed gas (compressor stopped): no duty, the O2 leaves as it came."""
-        T_dew = mx.dew_point_CO2(self.fl, p_1, g_deox, osh.BLOCK)
-        return osh.OSHResult(0.0, so.T_so, so.h_v, T_1, h_1, 0.0, T_dew, np.array([T_1, T_1]),
-                             np.array([so.T_so, so.T_so]), T_1 - so.T_so, so.T_so, 0.0)
+            rate_other += (MT - Mws0) / dTs * dT_e_dt
+        return (dMws - rate_other) / dMws_dp, Mws0
 
     def _g_deox_rate(self, n: float, g_r: float, dg_r: float, m_s: float, g_sox: float,
                      m_fuel: float, dn: float, drho_rel: float, dg_sox: float) -> float:
@@ -530,4 +538,5 @@ class CryothermalModel:
         engine.check_torque(self.p.engine_map, n, C_r)
 
 
-__all__ = ["CryothermalModel", "Inputs", "STATES", "STATE_UNITS", "EQUATIONS", "OperatingPointError"]
+__all__ = ["ACTUATORS", "CryothermalModel", "EQUATIONS", "Inputs", "OperatingPointError", "STATES",
+           "STATE_UNITS", "check_actuators"]

@@ -56,7 +56,6 @@ its error (:class:`~cryothermal.errors.InputError`).
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import math
 import tomllib
 from dataclasses import dataclass, field
@@ -66,6 +65,7 @@ from typing import Any
 from ..errors import InputError
 from ..parameters import Parameters, load_parameters
 from ..plant import engine
+from ..text import suggest
 from .signals import Signal
 
 EXAMPLES = Path(__file__).parent / "examples"
@@ -230,11 +230,6 @@ class Scenario:
 
 
 # ---------------------------------------------------------------------------------
-def _suggest(name: str, choices) -> str:
-    close = difflib.get_close_matches(name, list(choices), n=1)
-    return f" (did you mean '{close[0]}'?)" if close else ""
-
-
 def _num(v, where: str, lo=None, hi=None, lo_open=False, unit="") -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise InputError(f"{where} must be a number, got {v!r}")
@@ -257,7 +252,7 @@ def _num(v, where: str, lo=None, hi=None, lo_open=False, unit="") -> float:
 def _choice(v, where: str, allowed) -> str:
     if not isinstance(v, str) or v not in allowed:
         raise InputError(f"{where} = {v!r} is not allowed; choose one of {', '.join(allowed)}"
-                         + (_suggest(v, allowed) if isinstance(v, str) else ""))
+                         + (suggest(v, allowed) if isinstance(v, str) else ""))
     return v
 
 
@@ -283,7 +278,7 @@ def _signal(name: str, v, where: str) -> Signal:
     keys = ("initial", "steps", "ramps", "table", "interpolation")
     for k in v:
         if k not in keys:
-            raise InputError(f"{w}: unknown key '{k}'{_suggest(k, keys)}; allowed {', '.join(keys)}")
+            raise InputError(f"{w}: unknown key '{k}'{suggest(k, keys)}; allowed {', '.join(keys)}")
     try:
         if "table" in v:
             if any(k in v for k in ("initial", "steps", "ramps")):
@@ -316,7 +311,7 @@ def scenario_from_dict(d: dict, source: str = "", base_dir: Path | None = None) 
     src = source or "scenario"
     for sec in d:
         if sec not in SECTIONS:
-            raise InputError(f"{src}: unknown section [{sec}]{_suggest(sec, SECTIONS)}")
+            raise InputError(f"{src}: unknown section [{sec}]{suggest(sec, SECTIONS)}")
         if not isinstance(d[sec], dict):
             raise InputError(f"{src}: [{sec}] must be a table")
         keys = SECTIONS[sec]
@@ -324,7 +319,7 @@ def scenario_from_dict(d: dict, source: str = "", base_dir: Path | None = None) 
             continue
         for k in d[sec]:
             if k not in keys:
-                raise InputError(f"{src}: unknown key '{k}' in [{sec}]{_suggest(k, keys)}")
+                raise InputError(f"{src}: unknown key '{k}' in [{sec}]{suggest(k, keys)}")
     sc = d.get("scenario")
     if sc is None:
         raise InputError(f"{src}: section [scenario] is missing")
@@ -399,7 +394,7 @@ def example_path(name: str) -> Path:
     """Path of a shipped example scenario by name (e.g. ``"torque_step"``)."""
     p = EXAMPLES / f"{name}.toml"
     if not p.is_file():
-        raise InputError(f"no example scenario '{name}'{_suggest(name, example_names())}; "
+        raise InputError(f"no example scenario '{name}'{suggest(name, example_names())}; "
                          f"the examples are: {', '.join(example_names())}")
     return p
 

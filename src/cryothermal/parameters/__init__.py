@@ -11,7 +11,6 @@ allowed range in its error.
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import math
 import tomllib
 from dataclasses import dataclass, field
@@ -21,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
+from ..text import range_text, suggest
 
 HERE = Path(__file__).parent
 DESIGN_CASE = HERE / "design_case.toml"
@@ -274,18 +274,11 @@ def _parse_quantity(text: str, unit: str, where: str) -> float:
     return number * k + off
 
 
-def _suggest(name: str, choices) -> str:
-    close = difflib.get_close_matches(name, list(choices), n=1)
-    return f" (did you mean '{close[0]}'?)" if close else ""
-
-
 def _range_text(rng) -> str:
     lo, hi, kind = rng
     if kind == "eff":
         return "(0, 1]"
-    left = "(" if kind is True else "["
-    right = ")" if kind is True else "]"
-    return f"{left}{lo:g}, {'inf' if hi is None else format(hi, 'g')}{right}"
+    return range_text(lo, hi, kind is True, kind is True)
 
 
 def _check_range(value: float, rng, where: str, unit: str) -> None:
@@ -307,7 +300,7 @@ def _build_section(cls, sec: str, data: dict, src: str):
     fields = {f.name: f for f in dataclasses.fields(cls)}
     for key in data:
         if key not in fields:
-            raise InputError(f"{src}: unknown key '{key}' in [{sec}]{_suggest(key, fields)}")
+            raise InputError(f"{src}: unknown key '{key}' in [{sec}]{suggest(key, fields)}")
     values = {}
     for name, fdef in fields.items():
         where = f"{src}: [{sec}] {name}"
@@ -405,7 +398,7 @@ def load_parameters(path: str | Path | None = None) -> Parameters:
     src = str(p)
     for sec in d:
         if sec not in _SECTION_TYPES:
-            hint = _suggest(sec, _SECTION_TYPES).replace(" '", " [").replace("'?", "]?")
+            hint = suggest(sec, _SECTION_TYPES).replace(" '", " [").replace("'?", "]?")
             raise InputError(f"{src}: unknown section [{sec}]{hint}")
     secs = {}
     for sec, cls in _SECTION_TYPES.items():

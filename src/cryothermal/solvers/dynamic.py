@@ -54,44 +54,17 @@ import numpy as np
 from scipy.integrate import BDF, LSODA, Radau
 from scipy.optimize import brentq
 
+from .. import events
 from ..errors import CryothermalError
-from ..model import SPEED_MARGIN, STATES, CryothermalModel, Inputs
+from ..events import ENGINE_STOPS, LIMITS, QUAD_NAMES, QUADRATURES, SPEED_MARGIN
+from ..model import CryothermalModel, Inputs
 from ..plant import engine
+from ..states import N_STATES, SCALE_FLOORS, STATES, index
 
-#: quadratures integrated with the states: (symbol, auxiliary integrated, unit, meaning, gross
-#: flow of the same quantity, whose size sets the error weight of the quadrature)
-QUADRATURES = (
-    ("M_fuel", "m_fuel", "kg", "fuel burnt since the start", "m_fuel"),
-    ("M_ox_fed", "m_ox", "kg", "O2 sent from the LOX vessel to the OMM since the start", "m_ox"),
-    ("M_ox_evap", "m_ox_evap", "kg", "liquid O2 evaporated in the LOX vessel since the start", "m_ox"),
-    ("M_lcd", "m_lcd", "kg", "liquid CO2 stored since the start", "m_de"),
-    ("M_H2O", "m_H2O", "kg", "water drained since the start", "m_fuel"),
-    ("I_b", "dM_b_dt", "kg", "integral of the OMM net gas inflow", "m_s"),
-    ("I_box", "dM_box_dt", "kg", "integral of the OMM net O2 inflow", "m_s"),
-    ("I_ws", "dM_ws_dt", "kg", "integral of the separator net dry-gas inflow", "m_e1"),
-    ("I_vox", "dM_vox_dt", "kg", "integral of the CO2 vessel net O2 inflow", "m_de"),
-    ("I_vcd", "dM_vcd_dt", "kg", "integral of the CO2 vessel net CO2 vapour inflow", "m_de"),
-    ("I_oxg", "dM_oxg_dt", "kg", "integral of the LOX vessel net vapour inflow", "m_ox"),
-    ("I_ws_defect", "O2_ws_defect", "kg", "O2 added to the separator by its instantaneous composition",
-     "m_e1"),
-    ("E_engine", "P_engine", "J", "engine shaft work since the start", "P_engine"),
-    ("E_comp", "P_comp", "J", "compressor electric energy since the start", "P_comp"),
-)
-QUAD_NAMES = tuple(q[0] for q in QUADRATURES)
-I_Q_EVAP = len(STATES) + QUAD_NAMES.index("M_ox_evap")
-I_Q_LCD = len(STATES) + QUAD_NAMES.index("M_lcd")
-N_STATES = len(STATES)
-I_N, I_PSO = STATES.index("n"), STATES.index("p_so")
-I_NC, I_TSC = STATES.index("n_c"), STATES.index("T_sc")
-I_GSOX, I_ZOX, I_ZF = STATES.index("g_sox"), STATES.index("z_ox"), STATES.index("z_f")
+I_N, I_PSO, I_NC, I_TSC = index("n"), index("p_so"), index("n_c"), index("T_sc")
 METHODS = ("rk4", "milne", "bdf", "lsoda", "radau")
 ADAPTIVE = {"bdf": BDF, "lsoda": LSODA, "radau": Radau}
 LOX_MODES = ("on_off", "average")
-#: physical limits watched during a run: each stops it (default) or is reported and passed
-LIMITS = ("lox_exhausted", "co2_full", "co2_freeze", "compressor_limit", "ocv_saturated")
-LIMIT_ACTIONS = ("stop", "warn")
-#: the stops that always end a run: the engine leaves its map
-ENGINE_STOPS = ("stall", "overspeed")
 #: first step after a valve switch, as a fraction of the last step before it (None: the
 #: integrator's own choice)
 RESTART_STEP = None
@@ -245,42 +218,13 @@ class PlantODE:
 
     # ---- events: valve switching, stall, overspeed -----------------------------------
     def valve_event(self, t: float, y, valve: bool, left: bool = False) -> float:
-        """Event function of the on/off valve [Pa]: zero where it switches, positive beyond.
-
-        Open, the valve shuts when ``p_so`` rises to ``p_so,set + band/2``; shut, it
-        opens when ``p_so`` falls to ``p_so,set - band/2``.
-        """
-        p_set = self.schedule.at(t, left).p_so_set
-        if valve:
-            return y[I_PSO] - (p_set + 0.5 * self.band)
-        return (p_set - 0.5 * self.band) - y[I_PSO]
+        """Event function of the on/off valve [Pa] (:func:`cryothermal.events.valve_edge`)."""
+        return events.valve_edge(self, y, t, valve, left)
 
     def stop_events(self, y, t: float = 0.0) -> dict:
-        """Event functions of the stops and limits, positive beyond each threshold.
-
-        Returns
-        -------
-        dict
-            ``"stall"`` [rpm]: speed below the map's lowest speed less :data:`SPEED_MARGIN`;
-            ``"overspeed"`` [rpm]: above its highest speed plus the margin;
-            ``"lox_exhausted"`` [kg]: liquid O2 evaporated beyond the vessel's initial
-            LOX ``M_lox0``; ``"co2_full"`` [kg]: liquid CO2 beyond the vessel's capacity
-            ``M_max``; ``"co2_freeze"`` [K]: T_sc below the CO2 triple point (CO2 would
-            freeze on the evaporator coil); ``"compressor_limit"`` [rpm]: n_c above its
-            limit ``n_c_max``; ``"ocv_saturated"`` [-]: the O2 PID asks the OCV for more
-            than fully open (its unclipped output above 1), so the O2 supply falls short.
-        """
-        p = self.model.p
-        c = p.controllers
-        g_set = self.schedule.at(t).g_sox_set
-        u_ocv = (c.Kp_ox * (g_set - y[I_GSOX]) + y[I_ZOX]
-                 - c.Kd_ox * (y[I_GSOX] - y[I_ZF]) / c.Tf_ox)
-        return {"stall": self.n_stall - y[I_N], "overspeed": y[I_N] - self.n_over,
-                "lox_exhausted": y[I_Q_EVAP] - p.lox_vessel.M_lox0,
-                "co2_full": p.co2_vessel.M_l + y[I_Q_LCD] - p.co2_vessel.M_max,
-                "co2_freeze": self.model.T_triple_CO2 - y[I_TSC],
-                "compressor_limit": y[I_NC] - p.compressor.n_c_max,
-                "ocv_saturated": u_ocv - 1.0}
+        """Event functions of the stops and limits, positive beyond each threshold
+        (:data:`cryothermal.events.LIMIT_TABLE` declares each one)."""
+        return events.conditions(self, y, t)
 
     def watched(self, warned: set) -> tuple:
         """The stops and limits still to watch (a warned limit is not watched again)."""
@@ -317,7 +261,7 @@ class PlantODE:
             quadrature what its gross flow passes in :data:`QUAD_TIME` [kg] or [J].
         """
         s = np.abs(np.asarray(y0[:N_STATES], float))
-        floor = np.array([100.0, 1e4, 10.0, 0.01, 1e4, 100.0, 10.0, 1e4, 1e4, 0.01, 0.01, 0.01])
+        floor = SCALE_FLOORS
         q = [max(abs(aux0[qq[4]]), 1e-6 if qq[2] == "kg" else 1.0) * QUAD_TIME for qq in QUADRATURES]
         return np.concatenate([np.maximum(s, floor), q])
 
@@ -424,38 +368,7 @@ def _segments(t0: float, t_end: float, breakpoints) -> list[tuple[float, float]]
 
 
 def _stop_message(ode: PlantODE, kind: str, t: float, y) -> str:
-    p = ode.model.p
-    if kind == "lox_exhausted":
-        return (f"the LOX is exhausted at t = {t:.6g} s: the {p.lox_vessel.M_lox0:g} kg of liquid "
-                f"O2 in the vessel at the start ([lox_vessel] M_lox0) have evaporated")
-    if kind == "co2_full":
-        return (f"the CO2 vessel is full at t = {t:.6g} s: {p.co2_vessel.M_max:g} kg of liquid CO2 "
-                f"stored ([co2_vessel] M_max, {p.co2_vessel.M_l:g} kg at the start)")
-    if kind == "co2_freeze":
-        return (f"the CO2 vessel reached the CO2 triple point at t = {t:.6g} s: T_sc = "
-                f"{y[I_TSC] - 273.15:.2f} degC; CO2 would freeze on the evaporator coil")
-    if kind == "ocv_saturated":
-        return (f"the O2 control valve OCV saturated at t = {t:.6g} s: the O2 loop asks for more "
-                f"than fully open ([valves] A_OCV = {p.valves.A_OCV:g} m2); g_sox = "
-                f"{y[I_GSOX]:.4f} falls below its set point")
-    if kind == "compressor_limit":
-        return (f"the compressor reached its speed limit at t = {t:.6g} s: n_c = {y[I_NC]:.0f} rpm "
-                f"([compressor] n_c_max = {p.compressor.n_c_max:g} rpm)")
-    em = ode.model.p.engine_map
-    lo, hi = engine.speed_range(em)
-    u = ode.schedule.at(t, left=True)
-    if kind == "stall":
-        cmax = engine.C_max(em, min(max(u.n_set, lo), hi))
-        extra = ""
-        if u.C_r > cmax:
-            extra = (f": the load torque C_r = {u.C_r:.4g} N m is more than the engine can give "
-                     f"(C_max = {cmax:.4g} N m at the set speed {u.n_set:g} rpm, "
-                     f"{engine.C_max(em, lo):.4g} N m at {lo:g} rpm)")
-        return (f"the engine stalled at t = {t:.6g} s: its speed fell to {y[I_N]:.0f} rpm, "
-                f"{SPEED_MARGIN:.0%} below the engine map's lowest speed {lo:g} rpm{extra}")
-    return (f"the engine oversped at t = {t:.6g} s: its speed rose to {y[I_N]:.0f} rpm, "
-            f"{SPEED_MARGIN:.0%} above the engine map's highest speed {hi:g} rpm "
-            f"(load torque C_r = {u.C_r:.4g} N m, set speed {u.n_set:g} rpm)")
+    return events.message(ode, kind, t, y)
 
 
 def _failure_message(exc: BaseException, t: float) -> str:

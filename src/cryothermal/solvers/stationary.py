@@ -40,25 +40,13 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import root
 
+from .. import wiring
 from ..errors import ConvergenceError, CryothermalError, InputError, OperatingPointError, as_number
 from ..model import STATES, CryothermalModel, Inputs
-from ..plant import (
-    bypass,
-    co2_vessel,
-    compressor,
-    engine,
-    evaporator,
-    heat_leaks,
-    lox_vessel,
-    motor,
-    osh,
-    post_cooler,
-    separator,
-    valves,
-)
+from ..plant import bypass, co2_vessel, compressor, engine, motor, omm, osh, valves
 from ..properties import mixtures as mx
+from ..units import RPM
 
-RPM = 2.0 * math.pi / 60.0
 UNKNOWNS = ("p_b", "T_b", "p_c", "T_sc")
 REDUCED_EQUATIONS = ("recirculation pipe (p_b)", "OMM energy (2.2)", "compressor P loop (p_c)",
                      "cold-system energy (9.1)")
@@ -95,24 +83,22 @@ class StationaryResult:
 
 
 def _residuals(model: CryothermalModel, u, n: float, C_r: float, f: float, out: dict | None = None):
-    """Reduced residuals at u = (p_b, T_b, p_c, T_sc) scaled; fills `out` with the point."""
-    P, fl, fu = model.p, model.fl, model.fuel
+    """Reduced residuals at u = (p_b, T_b, p_c, T_sc) scaled; fills `out` with the point.
+
+    The blocks are the model's own steps (:mod:`cryothermal.wiring`); what is
+    stationary here is the closure: the flows from the species balances (module
+    docstring) instead of the valves and shafts.
+    """
+    P, fu = model.p, model.fuel
     p_b, T_b, p_c, T_sc = (float(v) for v in u)
     em, sp = P.engine_map, P.setpoints
     T_e = P.environment.T_e
     g_sox = sp.g_sox
     g_r = C_r / engine.C_max(em, n)
-    C_m = engine.torque(em, n, g_r)
-    P_engine = C_m * n * RPM
-    m_fuel = engine.fuel_flow(em, n, C_m)
-    st_b = mx.gas(fl, T_b, p_b, mx.dry(g_sox), "OMM")
-    m_s = engine.intake_flow(em, n, st_b.rho)
-    ex = engine.exhaust(fl, em, fu, m_s, g_sox, st_b.h, m_fuel, P_engine,
-                        p_c + P.separator.dp_ex, P.engine.lambda_min)
-    T_ws = T_e + P.separator.dT_ws
-    ws = separator.separate(fl, ex.m_e, ex.w, ex.h_ex, p_c, T_ws)
-    g_deox = ws.g_deox
-    m_ox = fu.a_O2 * m_fuel
+    eng = wiring.engine_step(model, n, g_r, p_b, T_b, g_sox, p_c)
+    sep = wiring.separator_step(model, eng.ex, p_c, T_e)
+    ws, g_deox, T_ws = sep.ws, sep.g_deox, sep.T_ws
+    m_ox = fu.a_O2 * eng.m_fuel
     m_de = f * fu.Bf * m_ox / (1.0 - g_deox)
     g_iox = f * g_deox / (f - 1.0 + g_deox)
     m_i = m_de * g_deox / g_iox
@@ -122,36 +108,33 @@ def _residuals(model: CryothermalModel, u, n: float, C_r: float, f: float, out: 
             f"the compressor would take m_de = {m_de * 1e3:.3f} g/s, more than the "
             f"{ws.m_e1 * 1e3:.3f} g/s the separator delivers (f = {f:g}); lower f")
     m_lcd = m_de - m_i
-    p_sc = co2_vessel.total_pressure(fl, T_sc, g_iox)
-    gas = co2_vessel.vapour_space(fl, T_sc, p_sc)
-    T_1 = post_cooler.outlet_temperature(T_e, P.post_cooler.dT_pc)
-    dp_hot = osh.hot_side_dp(fl, P.osh, m_de, p_sc, T_1, g_deox)
+    p_sc = co2_vessel.total_pressure(model.fl, T_sc, g_iox)
+    ce = wiring.cold_end(model, sp.p_so, T_sc)
+    gas = wiring.vessel_gas(model, T_sc, p_sc)
+    T_1 = wiring.post_cooler_outlet(model, T_e)
+    dp_hot = osh.hot_side_dp(model.fl, P.osh, m_de, p_sc, T_1, g_deox)
     p_1 = p_sc + dp_hot
     p_out = p_1 + P.post_cooler.dp
-    comp = compressor.compress(fl, P.compressor, m_de, p_c, T_ws, p_out, g_deox, T_e)
+    comp = compressor.compress(model.fl, P.compressor, m_de, p_c, T_ws, p_out, g_deox, T_e)
     V_c, P_comp = motor.voltage_for(P.motor.k_t, P.motor.R_a, P.motor.I_0, comp.C_rc, comp.n_c * RPM)
     c = P.controllers
-    so = lox_vessel.saturation(fl, sp.p_so)
-    sh = osh.solve_osh(fl, P.osh, m_de, g_deox, T_1, p_1, m_ox, sp.p_so, so.T_so, so.h_v,
-                       model.T_triple_CO2)
-    Q_ox_s = heat_leaks.heat_leak(P.lox_vessel.UA_leak, P.environment.T_amb, so.T_so)
-    Q_cd_s = heat_leaks.heat_leak(P.co2_vessel.UA_leak, P.environment.T_amb, T_sc)
-    Q_ev = m_ox * so.h_fg - Q_ox_s
-    Q_ev_open = evaporator.duty(P.evaporator.UA, T_sc, so.T_so)
-    E_cd = m_de * sh.h_cs - m_i * gas.h_4 - m_lcd * gas.h_l - Q_ev + Q_cd_s
-    rho_r = mx.gas(fl, T_ws, p_c, mx.dry(g_deox), "recirculation").rho
-    dp_pipe = bypass.pipe_dp(m_r, rho_r, P.recirculation.D, P.recirculation.K)
-    dU = m_ox * sh.h_3 + m_i * gas.h_4 + m_r * ws.h_e1 - m_s * st_b.h
+    so = ce.so
+    sh = wiring.osh_step(model, m_de, g_deox, T_1, p_1, math.nan, m_ox, sp.p_so, so)
+    Q_ev = m_ox * so.h_fg - ce.Q_ox_s
+    E_cd = wiring.cold_system_energy(m_de, sh.h_cs, m_i, gas.h_4, Q_ev, ce.Q_cd_s, m_lcd * gas.h_l)
+    dp_pipe = bypass.pipe_dp(m_r, sep.rho_r, P.recirculation.D, P.recirculation.K)
+    _, dU, _ = omm.balances(m_ox, sh.h_3, m_i, g_iox, gas.h_4, m_r, g_deox, ws.h_e1, eng.m_s,
+                            g_sox, eng.st_b.h)
     r = np.array([
         (p_c - p_b - dp_pipe) / sp.p_c,
-        dU / (m_s * 3.0e5),
+        dU / (eng.m_s * 3.0e5),
         (V_c - (c.V0_c + c.Kp_c * (p_c - sp.p_c))) / P.motor.V_max,
         E_cd / (m_lcd * 3.0e5),
     ])
     if out is not None:
-        out.update(dict(g_r=g_r, m_fuel=m_fuel, m_ox=m_ox, m_de=m_de, m_i=m_i, m_r=m_r,
+        out.update(dict(g_r=g_r, m_fuel=eng.m_fuel, m_ox=m_ox, m_de=m_de, m_i=m_i, m_r=m_r,
                         p_sc=p_sc, gas=gas, comp=comp, V_c=V_c, P_comp=P_comp, so=so, sh=sh,
-                        Q_ev=Q_ev, Q_ev_open=Q_ev_open, g_deox=g_deox, g_iox=g_iox, p_1=p_1,
+                        Q_ev=Q_ev, Q_ev_open=ce.Q_ev_open, g_deox=g_deox, g_iox=g_iox, p_1=p_1,
                         dp_hot=dp_hot, T_ws=T_ws))
     return r
 

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, as_number
+from ..text import range_text
 
 
 class StudyInputError(InputError):
@@ -38,11 +39,7 @@ class StudyInputError(InputError):
 
 
 def _range_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool, unit: str) -> str:
-    a = "(" if lo_open or lo is None else "["
-    b = ")" if hi_open or hi is None else "]"
-    lo_t = "-inf" if lo is None else f"{lo:g}"
-    hi_t = "inf" if hi is None else f"{hi:g}"
-    return f"{a}{lo_t}, {hi_t}{b}" + (f" {unit}" if unit else "")
+    return range_text(lo, hi, lo_open or lo is None, hi_open or hi is None, unit)
 
 
 def number(argument: str, value, what: str, *, lo: float | None = None, hi: float | None = None,
