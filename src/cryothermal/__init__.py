@@ -10,12 +10,28 @@ Quick use::
 
 from __future__ import annotations
 
-from .errors import ConvergenceError, CryothermalError, InputError, OperatingPointError, PropertyDomainError
-from .model import STATES, CryothermalModel, Inputs
-from .parameters import Parameters, design_case, load_parameters
-from .solvers import StationaryResult, solve_stationary
+import importlib
+from typing import TYPE_CHECKING
 
-__version__ = "0.1.0"
+from ._version import __version__
+from .errors import ConvergenceError, CryothermalError, InputError, OperatingPointError, PropertyDomainError
+
+if TYPE_CHECKING:
+    from .model import CryothermalModel
+    from .parameters import Parameters
+    from .solvers.stationary import StationaryResult
+
+#: names loaded on first use (the model imports CoolProp), so that ``import cryothermal``
+#: and the command line's ``--help`` and ``--version`` start at once
+_LAZY = {"STATES": ".model", "CryothermalModel": ".model", "Inputs": ".model",
+         "Parameters": ".parameters", "design_case": ".parameters", "load_parameters": ".parameters",
+         "StationaryResult": ".solvers.stationary", "solve_stationary": ".solvers.stationary"}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name], __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def simulate(scenario, **kwargs):
@@ -51,12 +67,15 @@ def solve_point(params: Parameters | None, n: float, C_r: float, f: float | None
     StationaryResult
         ``result.values`` maps every symbol to its SI value.
     """
+    from .model import CryothermalModel
+    from .parameters import design_case
+    from .solvers.stationary import solve_stationary
     if model is None:
         model = CryothermalModel(params if params is not None else design_case())
     return solve_stationary(model, n, C_r, f)
 
 
-__all__ = ["ConvergenceError", "CryothermalError", "CryothermalModel", "InputError", "Inputs",
+__all__ = ["__version__", "ConvergenceError", "CryothermalError", "CryothermalModel", "InputError", "Inputs",
            "OperatingPointError", "Parameters", "PropertyDomainError", "STATES",
            "StationaryResult", "design_case", "load_parameters", "load_scenario", "simulate",
            "solve_point", "solve_stationary"]

@@ -75,3 +75,17 @@ def as_number(name: str, value, unit: str = "") -> float:
         u = f" {unit}" if unit else ""
         raise InputError(f"{name} must be finite, got {value!r}{u}")
     return v
+
+
+class StudyInputError(InputError):
+    """An invalid argument of an API function (a study, the progress bar).
+
+    Attributes
+    ----------
+    argument : str or tuple of str
+        The argument(s) of the API at fault (``"f_count"``, ``("f_min", "f_max")``).
+    """
+
+    def __init__(self, argument: str | tuple[str, ...], message: str):
+        super().__init__(message)
+        self.argument = argument

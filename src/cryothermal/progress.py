@@ -48,7 +48,7 @@ class ProgressBar:
     def check(enabled) -> None:
         """Raise an InputError unless `enabled` is a bool, None, "auto", "always" or "never"."""
         if not (enabled is None or isinstance(enabled, bool) or enabled in ("auto", "always", "never")):
-            from .studies.validate import StudyInputError
+            from .errors import StudyInputError
             raise StudyInputError("progress", f"progress must be 'auto', 'always' or 'never', "
                                               f"got {enabled!r}")
 

@@ -38,6 +38,7 @@ from .nomenclature import SYMBOLS
 from .parameters import Parameters
 from .progress import ProgressBar
 from .solvers.dynamic import QUAD_NAMES, QUADRATURES, PlantODE, SimulationStopped, Trajectory, integrate
+from .solvers.integrators import FIXED_STEP
 from .solvers.stationary import StationaryResult, solve_stationary
 
 #: units and meanings of the columns that are not in :data:`cryothermal.nomenclature.SYMBOLS`
@@ -596,7 +597,7 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
     so = scenario.solver
     out_int = so.output_interval or _default_interval(T)
     kw = dict(valve0=scenario.lox_valve_initial == "open", output_interval=out_int)
-    if so.method in ("rk4", "milne"):
+    if so.method in FIXED_STEP:
         kw["time_steps"] = so.time_steps
     else:
         kw.update(rtol=so.rtol, max_step=so.max_step)

@@ -63,8 +63,10 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from ..events import LIMIT_ACTIONS, LIMITS
 from ..parameters import Parameters, load_parameters
 from ..plant import engine
+from ..solvers.integrators import FIXED_STEP, METHODS
 from ..text import suggest
 from .signals import Signal
 
@@ -79,7 +81,6 @@ INPUTS = {
     "p_c_set": ("Pa", "set point of the closed-loop pressure", ("setpoints", "p_c")),
     "p_so_set": ("Pa", "set point of the LOX vessel pressure", ("setpoints", "p_so")),
 }
-METHODS = ("rk4", "milne", "bdf", "lsoda", "radau")
 VENT_LAWS = ("scheduled", "fixed")
 LOX_VALVES = ("on_off", "average")
 SECTIONS = {
@@ -89,10 +90,8 @@ SECTIONS = {
     "control": ("f", "vent_law", "lox_valve", "lox_valve_initial"),
     "solver": ("method", "rtol", "max_step", "time_steps", "output_interval"),
     "output": ("plots",),
-    "limits": ("lox_exhausted", "co2_full", "co2_freeze", "compressor_limit", "ocv_saturated"),
+    "limits": LIMITS,
 }
-#: what a physical limit does when reached: end the run, or be reported and passed
-LIMIT_ACTIONS = ("stop", "warn")
 
 
 @dataclass(frozen=True)
@@ -366,7 +365,7 @@ def scenario_from_dict(d: dict, source: str = "", base_dir: Path | None = None) 
                 _num(h, f"{src}: [solver] time_steps[{k}] step", lo=0.0, lo_open=True, hi=1.0, unit="s")
         else:
             steps = _num(ts, f"{src}: [solver] time_steps", lo=0.0, lo_open=True, hi=1.0, unit="s")
-    if method in ("rk4", "milne") and steps is None:
+    if method in FIXED_STEP and steps is None:
         raise InputError(f"{src}: [solver] method = '{method}' needs time_steps (a step [s] or "
                          f"[[t_until, step], ...])")
     out_int = None

@@ -34,7 +34,7 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from .. import __version__
+from .._version import __version__
 from ..io import atomic_write_text
 from .executor import FAILED, OK, PointResult, PointTask
 from .validate import StudyInputError, checkpoint_file, flag

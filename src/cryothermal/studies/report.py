@@ -40,7 +40,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .. import __version__
+from .._version import __version__
 from ..errors import CryothermalError, InputError
 from ..io import atomic_write_text
 from ..parameters import Parameters, design_case

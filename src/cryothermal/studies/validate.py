@@ -20,22 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError, as_number
+from ..errors import InputError, StudyInputError, as_number  # noqa: F401 - StudyInputError re-exported
 from ..text import range_text
-
-
-class StudyInputError(InputError):
-    """An invalid argument of a study.
-
-    Attributes
-    ----------
-    argument : str or tuple of str
-        The argument(s) of the API at fault (``"f_count"``, ``("f_min", "f_max")``).
-    """
-
-    def __init__(self, argument: str | tuple[str, ...], message: str):
-        super().__init__(message)
-        self.argument = argument
 
 
 def _range_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool, unit: str) -> str:

@@ -1,31 +1,20 @@
-"""Command-line interface: ``cryothermal point``, ``cryothermal engine``.
-
-Errors the user can cause (bad arguments, files, infeasible points) print one
-line on stderr and exit with status 2; no traceback.
-"""
+"""``cryothermal point`` and ``cryothermal engine``: one stationary point, the engine's range."""
 
 from __future__ import annotations
 
-import argparse
 import json
-import sys
 
-from . import __version__
-from .errors import CryothermalError
-from .nomenclature import SYMBOLS
-
-EXIT_USER = 2
-#: modules of cryothermal that add subcommands (``add_parser(subparsers)``)
-EXTRA_COMMANDS = ("cli_studies", "cli_simulate")
+from .._version import __version__
 
 
 def _params(path):
-    from .parameters import load_parameters
+    from ..parameters import load_parameters
     return load_parameters(path)
 
 
 def format_point(values: dict) -> str:
     """A readable table of a stationary point in engineering units, grouped by block."""
+    from ..nomenclature import SYMBOLS
     groups: dict[str, list] = {}
     for name, sym in SYMBOLS.items():
         if sym.group == "internal" or name not in values:
@@ -41,11 +30,11 @@ def format_point(values: dict) -> str:
 
 
 def cmd_point(args) -> int:
-    from . import CryothermalModel, solve_stationary
+    from .. import CryothermalModel, solve_stationary
     model = CryothermalModel(_params(args.params))
     n, C = args.speed, args.torque
     if n is None or C is None:
-        from .studies.design_points import operating_range
+        from ..studies.design_points import operating_range
         d = operating_range(model.p)["max_power"]
         n = d["n"] if n is None else n
         C = d["C_r"] if C is None else C
@@ -64,7 +53,7 @@ def cmd_point(args) -> int:
 
 
 def cmd_engine(args) -> int:
-    from .studies.design_points import operating_range
+    from ..studies.design_points import operating_range
     r = operating_range(_params(args.params))
     if args.json:
         print(json.dumps(r, indent=1))
@@ -80,19 +69,9 @@ def cmd_engine(args) -> int:
     return 0
 
 
-class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors: ``cryothermal: error: ...`` and exit status 2."""
-
-    def error(self, message: str):
-        self.exit(EXIT_USER, f"cryothermal: error: {message} (see '{self.prog} --help')\n")
-
-
-def build_parser() -> argparse.ArgumentParser:
-    ap = _Parser(prog="cryothermal", description=(
-        "Simulation of the Cryo-thermal closed-cycle Diesel plant (Brighenti, Cantore, Osti)."))
-    ap.add_argument("--version", action="version", version=f"cryothermal {__version__}")
-    sub = ap.add_subparsers(dest="command", required=True)
-    p = sub.add_parser("point", help="stationary state at one operating point")
+def add_parser(subparsers) -> None:
+    """Add the ``point`` and ``engine`` subcommands."""
+    p = subparsers.add_parser("point", help="stationary state at one operating point")
     # numbers are checked by the solver, so the CLI and the API give the same message
     p.add_argument("--speed", default=None,
                    help="engine speed [rpm] (default: the maximum-power design point's)")
@@ -103,34 +82,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
     p.add_argument("--json", action="store_true", help="one flat JSON object of SI values")
     p.set_defaults(func=cmd_point)
-    e = sub.add_parser("engine", help="the engine's operating range and design points")
+    e = subparsers.add_parser("engine", help="the engine's operating range and design points")
     e.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
     e.add_argument("--json", action="store_true", help="JSON output (rpm, N m, W)")
     e.set_defaults(func=cmd_engine)
-    # further commands live in their own modules; each has add_parser(subparsers)
-    import importlib
-    for name in EXTRA_COMMANDS:
-        try:
-            mod = importlib.import_module(f".{name}", __package__)
-        except ModuleNotFoundError as exc:
-            if exc.name != f"{__package__}.{name}":
-                raise
-            continue
-        mod.add_parser(sub)
-    return ap
-
-
-def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
-    try:
-        return args.func(args)
-    except CryothermalError as exc:
-        print(f"cryothermal: error: {exc}", file=sys.stderr)
-        return EXIT_USER
-    except KeyboardInterrupt:
-        print("cryothermal: interrupted", file=sys.stderr)
-        return 130
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -23,7 +23,7 @@ import re
 import sys
 from pathlib import Path
 
-from .errors import InputError, as_number
+from ..errors import InputError, as_number
 
 EXIT_INTERRUPTED = 130
 
@@ -33,7 +33,7 @@ def _options(cmd):
     """Name the command-line option in the message of a bad study argument."""
     @functools.wraps(cmd)
     def run(args):
-        from .studies.validate import StudyInputError, option
+        from ..studies.validate import StudyInputError, option
         try:
             return cmd(args)
         except StudyInputError as exc:
@@ -49,18 +49,18 @@ def _list(text: str | None) -> list[str] | None:
 
 
 def _params(path):
-    from .parameters import load_parameters
+    from ..parameters import load_parameters
     return load_parameters(path)
 
 
 def _executor(args):
-    from .studies.executor import WORKERS, make_executor
-    from .studies.validate import count
+    from ..studies.executor import WORKERS, make_executor
+    from ..studies.validate import count
     return make_executor(None if args.workers is None else count("workers", args.workers, WORKERS, 1))
 
 
 def _variant(args) -> dict | None:
-    from .studies.defaults import DEFAULT_VARIANT
+    from ..studies.defaults import DEFAULT_VARIANT
     if args.no_variant:
         return None
     changes = {k: dict(v) for k, v in DEFAULT_VARIANT.items()}
@@ -74,7 +74,7 @@ def _variant(args) -> dict | None:
 
 
 def _grid_sweep(args, f_count_default: int) -> dict:
-    from .studies.defaults import SWEEP_POINTS
+    from ..studies.defaults import SWEEP_POINTS
     points = _list(args.points)
     return dict(f=_list(args.f), f_min=args.f_min, f_max=args.f_max,
                 f_count=f_count_default if args.f_count is None else args.f_count,
@@ -89,8 +89,8 @@ def _grid_map(args) -> dict:
 
 def _output(args, stem: str) -> tuple[Path | None, dict]:
     """The output folder (checked, created) and the checkpoint options of the study."""
-    from .studies.checkpoint import path_for
-    from .studies.validate import output_dir
+    from ..studies.checkpoint import path_for
+    from ..studies.validate import output_dir
     out = None if args.out is None else output_dir(args.out, "out")
     resume = bool(args.resume or args.retry_failed)
     return out, dict(checkpoint=None if out is None else path_for(out, stem), resume=resume,
@@ -98,7 +98,7 @@ def _output(args, stem: str) -> tuple[Path | None, dict]:
 
 
 def _tell_checkpoint(df) -> None:
-    from .studies.sweeps import resume_stats
+    from ..studies.sweeps import resume_stats
     st = resume_stats(df)
     if st is None:
         return
@@ -111,7 +111,7 @@ def _tell_checkpoint(df) -> None:
 
 # ----------------------------------------------------------------------------- printing
 def _cell(df_row, sym: str) -> str:
-    from .nomenclature import SYMBOLS
+    from ..nomenclature import SYMBOLS
     v = df_row.get(sym)
     if v is None or not isinstance(v, (int, float)) or not math.isfinite(v):
         return "-"
@@ -121,7 +121,7 @@ def _cell(df_row, sym: str) -> str:
 
 def print_table(df, cols: list[str], stream=None) -> None:
     """A compact table of a study in engineering units, failures listed below it."""
-    from .nomenclature import SYMBOLS
+    from ..nomenclature import SYMBOLS
     stream = sys.stdout if stream is None else stream
     head = ["point", "status"] + cols
     units = ["", ""] + [SYMBOLS[c].display if c in SYMBOLS else "" for c in cols]
@@ -152,9 +152,9 @@ def _finish(df_or_dfs, out: Path | None, what: str) -> int:
 
 
 def _write_study(df, out: Path, stem: str, figure_specs, case: str) -> None:
-    from .studies import figures as figs
-    from .studies.tables import counts, write_table, write_units
-    from .studies.validate import output_dir
+    from ..studies import figures as figs
+    from ..studies.tables import counts, write_table, write_units
+    from ..studies.validate import output_dir
     output_dir(out / "figures", "out")
     write_table(df, out / f"{stem}.csv")
     write_units(list(df.columns), out / "units.csv")
@@ -165,9 +165,9 @@ def _write_study(df, out: Path, stem: str, figure_specs, case: str) -> None:
 # ----------------------------------------------------------------------------- commands
 @_options
 def cmd_sweep_f(args) -> int:
-    from .studies import figures as figs
-    from .studies.defaults import F_COUNT
-    from .studies.sweeps import sweep_f
+    from ..studies import figures as figs
+    from ..studies.defaults import F_COUNT
+    from ..studies.sweeps import sweep_f
     params = _params(args.params)
     g = _grid_sweep(args, F_COUNT)
     out, cp = _output(args, "sweep_f")
@@ -184,8 +184,8 @@ def cmd_sweep_f(args) -> int:
 
 @_options
 def cmd_map(args) -> int:
-    from .studies import figures as figs
-    from .studies.sweeps import operating_map
+    from ..studies import figures as figs
+    from ..studies.sweeps import operating_map
     params = _params(args.params)
     grid = _grid_map(args)
     out, cp = _output(args, "map")
@@ -202,8 +202,8 @@ def cmd_map(args) -> int:
 
 @_options
 def cmd_report(args) -> int:
-    from .studies.defaults import REPORT_F_COUNT
-    from .studies.report import CHECKPOINT, make_variant, run_studies, write_report
+    from ..studies.defaults import REPORT_F_COUNT
+    from ..studies.report import CHECKPOINT, make_variant, run_studies, write_report
     params = _params(args.params)
     variant = _variant(args)
     if variant is not None and args.variant:
@@ -271,7 +271,7 @@ def _map_args(p) -> None:
 
 def add_parser(subparsers) -> None:
     """Add the ``sweep-f``, ``map`` and ``report`` subcommands."""
-    from .studies.defaults import F_COUNT, REPORT_F_COUNT
+    from ..studies.defaults import F_COUNT, REPORT_F_COUNT
     s = subparsers.add_parser("sweep-f", help="f sweep at the minimum- and maximum-power points (Figs 6-8)",
                               description="Sweep the compressor mass flow coefficient f at the minimum- "
                                           "and maximum-power design points.")

@@ -40,7 +40,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("scenario", nargs="?", help="scenario file (TOML) or the name of a shipped example")
     p.add_argument("--out", default=None, help="output directory (default: ./simulation-<name>)")
     p.add_argument("--list", action="store_true", help="list the shipped example scenarios and exit")
-    p.add_argument("--method", choices=("rk4", "milne", "bdf", "lsoda", "radau"), default=None,
+    from ..solvers.integrators import METHODS
+    p.add_argument("--method", choices=METHODS, default=None,
                    help="integrator (default: the scenario's)")
     p.add_argument("--duration", type=_positive("--duration"), default=None,
                    help="simulated time [s] (default: the scenario's)")
@@ -60,13 +61,13 @@ def add_parser(subparsers) -> None:
 
 
 def cmd_simulate(args) -> int:
-    from .errors import InputError
-    from .experiments import example_names, load_scenario
-    from .simulation import simulate
-    from .solvers.dynamic import SimulationStopped
+    from ..errors import InputError
+    from ..experiments import example_names, load_scenario
+    from ..simulation import simulate
+    from ..solvers.dynamic import SimulationStopped
 
     if args.list:
-        from .experiments import example_path
+        from ..experiments import example_path
         for name in example_names():
             sc = load_scenario(example_path(name))
             print(f"{name:<14} {sc.duration:>8g} s  {sc.description or sc.name}")
@@ -92,7 +93,8 @@ def cmd_simulate(args) -> int:
         changes["solver"] = solver
     if changes:
         sc = sc.replace(**changes)
-    if sc.solver.method in ("rk4", "milne") and sc.solver.time_steps is None:
+    from ..solvers.integrators import FIXED_STEP
+    if sc.solver.method in FIXED_STEP and sc.solver.time_steps is None:
         raise InputError(f"method '{sc.solver.method}' needs a time step: give --dt")
     out = args.out or f"simulation-{_slug(sc.name)}"
     res = simulate(sc, progress=args.progress)

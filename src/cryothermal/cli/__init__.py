@@ -1,0 +1,67 @@
+"""Command line: ``cryothermal <command>``, one module of this package per command group.
+
+* :mod:`.point`: ``point``, ``engine``;
+* :mod:`.studies`: ``sweep-f``, ``map``, ``report``;
+* :mod:`.simulate`: ``simulate``.
+
+Each module has ``add_parser(subparsers)``; :data:`COMMANDS` lists them.
+Imports of the model, CoolProp, numpy-heavy modules and matplotlib happen
+inside the commands, so that ``cryothermal --help`` and ``--version`` start
+at once.  Errors the user can cause (bad arguments, files, infeasible
+points) print one line on stderr and exit with status 2; no traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from .._version import __version__
+
+EXIT_USER = 2
+#: modules that add subcommands (``add_parser(subparsers)``): this package's (".name") or
+#: the package root's ("..name")
+COMMANDS = (".point", ".studies", ".simulate")
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``cryothermal: error: ...`` and exit status 2."""
+
+    def error(self, message: str):
+        self.exit(EXIT_USER, f"cryothermal: error: {message} (see '{self.prog} --help')\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The parser of every command."""
+    ap = _Parser(prog="cryothermal", description=(
+        "Simulation of the Cryo-thermal closed-cycle Diesel plant (Brighenti, Cantore, Osti)."))
+    ap.add_argument("--version", action="version", version=f"cryothermal {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True)
+    for name in COMMANDS:
+        importlib.import_module(name, __name__).add_parser(sub)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    from ..errors import CryothermalError
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except CryothermalError as exc:
+        print(f"cryothermal: error: {exc}", file=sys.stderr)
+        return EXIT_USER
+    except KeyboardInterrupt:
+        print("cryothermal: interrupted", file=sys.stderr)
+        return 130
+
+
+def format_point(values: dict) -> str:
+    """A readable table of a stationary point (see :func:`.point.format_point`)."""
+    from .point import format_point as _fp
+    return _fp(values)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
