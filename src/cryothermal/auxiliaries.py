@@ -15,6 +15,11 @@ from .plant import engine
 from .states import EQUATION_OF
 
 
+def useful_power(params, P_engine: float, P_comp: float) -> float:
+    """Useful electric power [W]: the generator's output less the compressor's (mission)."""
+    return P_engine * params.mission.eta_gen - P_comp
+
+
 def record(model, x, u, eng, sep, m_r, ce, gas, cp, ox, vent, g_r, fl: dict) -> dict:
     """Every auxiliary of one evaluation by symbol (SI)."""
     fu = model.fuel

@@ -157,6 +157,6 @@ SYMBOLS: dict[str, Symbol] = {s.name: s for s in [
 
 
 def unit_of(name: str) -> str:
-    """SI unit of a symbol ('' if not in the table)."""
-    s = SYMBOLS.get(name)
-    return s.unit if s else ""
+    """SI unit of a symbol ('' if not in the table; see :func:`cryothermal.units.unit_of`)."""
+    from .units import unit_of as _unit_of
+    return _unit_of(name)

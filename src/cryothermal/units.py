@@ -15,12 +15,18 @@ RPM = 2.0 * math.pi / 60.0
 
 def rpm_to_rad_s(n: float) -> float:
     """Angular speed [rad/s] of a speed `n` [rpm]."""
-    return n * RPM
+    return n * 2.0 * math.pi / 60.0
 
 
 def rad_s_to_rpm(omega: float) -> float:
     """Speed [rpm] of an angular speed `omega` [rad/s]."""
     return omega / RPM
+
+
+def shaft_rate(J: float, dC: float) -> float:
+    """Speed rate [rpm/s] of a shaft of inertia `J` [kg m2] under a net torque `dC` [N m]
+    (``J domega/dt = dC``)."""
+    return 60.0 / (2.0 * math.pi * J) * dC
 
 
 def unit_of(name: str, extra: dict | None = None) -> str:

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 from ..properties import Fluids
 from ..properties import mixtures as mx
+from ..units import rpm_to_rad_s, shaft_rate
 
 BLOCK = "compressor"
 
@@ -93,7 +94,7 @@ def compress(fl: Fluids, par, m_de: float, p_in: float, T_in: float, p_out: floa
     h_out, T_out = _stage(fl, st_ic, gam_ic, T_ic, p_mid, p_out, w, par.eta_is)
     n_c = m_de / (eta_vol * st_in.rho * par.V_sw) * 60.0
     P_shaft = m_de * ((h_2 - st_in.h) + (h_out - st_ic.h)) / par.eta_mech
-    omega = n_c * 2.0 * math.pi / 60.0
+    omega = rpm_to_rad_s(n_c)
     st_iso = mx.gas(fl, T_in, p_out, w, BLOCK)
     w_iso = (st_iso.h - st_in.h) - T_in * (st_iso.s - st_in.s)
     return CompressorResult(n_c, eta_vol, p_mid, T_2, T_ic, T_out, h_out, P_shaft,
@@ -109,4 +110,4 @@ def delivered_flow(fl: Fluids, par, n_c: float, p_in: float, T_in: float, p_out:
 
 def shaft_derivative(J_c: float, C_mc: float, C_rc: float) -> float:
     """dn_c/dt [rpm/s], eq. 7.1."""
-    return 60.0 / (2.0 * math.pi * J_c) * (C_mc - C_rc)
+    return shaft_rate(J_c, C_mc - C_rc)

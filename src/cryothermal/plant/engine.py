@@ -25,8 +25,9 @@ from ..errors import OperatingPointError
 from ..parameters import EngineMap
 from ..properties import Fluids, Fuel
 from ..properties import mixtures as mx
+from ..units import RPM, shaft_rate
 
-OMEGA_PER_RPM = 2.0 * math.pi / 60.0
+OMEGA_PER_RPM = RPM
 
 
 def speed_range(emap: EngineMap) -> tuple[float, float]:
@@ -146,4 +147,4 @@ def exhaust(fl: Fluids, emap: EngineMap, fuel: Fuel, m_s: float, g_sox: float, h
 
 def shaft_derivative(J: float, C_m: float, C_r: float) -> float:
     """dn/dt [rpm/s] of the engine shaft, eq. 1.1."""
-    return 60.0 / (2.0 * math.pi * J) * (C_m - C_r)
+    return shaft_rate(J, C_m - C_r)

@@ -38,9 +38,10 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import root
+from scipy.optimize import brentq, root
 
 from .. import wiring
+from ..auxiliaries import useful_power
 from ..errors import ConvergenceError, CryothermalError, InputError, OperatingPointError, as_number
 from ..model import STATES, CryothermalModel, Inputs
 from ..plant import bypass, co2_vessel, compressor, engine, motor, omm, osh, valves
@@ -294,9 +295,62 @@ def _assemble(model: CryothermalModel, u, n: float, C_r: float, f: float) -> Sta
     values = dict(full)
     values["Bf"] = model.fuel.Bf
     values["f_set"] = f
-    values["P_useful"] = values["P_engine"] * P.mission.eta_gen - values["P_comp"]
+    values["P_useful"] = useful_power(P, values["P_engine"], values["P_comp"])
     prof = {"T_hot": sh.T_hot, "T_cold": sh.T_cold}
     return StationaryResult(values, x, inputs, bal, prof)
 
 
-__all__ = ["StationaryResult", "solve_stationary", "first_guess", "STATES", "UNKNOWNS"]
+def stationary_fixed_vent(model: CryothermalModel, n: float, C_r: float, y_iox_set: float,
+                          x0_VI: float, f_guess: float) -> StationaryResult:
+    """Stationary state with the vent loop's set point and bias held constant.
+
+    With ``vent_law = "fixed"`` the flow coefficient is an outcome: the
+    stationary state is the one at the f whose vent opening satisfies the P
+    law with the given constants, ``x_VI = x0_VI + Kp_sc (p_sc - p_pcd / (1 -
+    y_iox_set))``.  It is found by a root search on f, one stationary solution
+    per trial.
+
+    Parameters
+    ----------
+    model : CryothermalModel
+        The plant (set points and environment of the point).
+    n, C_r : float
+        Speed [rpm] and load torque [N m].
+    y_iox_set, x0_VI : float
+        The vent loop's constants [-].
+    f_guess : float
+        Where to start the search [-].
+    """
+    Kp = model.p.controllers.Kp_sc
+    cache: dict = {}
+
+    def resid(f):
+        r = solve_stationary(model, n, C_r, f)
+        cache[f] = r
+        law = x0_VI + Kp * (r["p_sc"] - r["p_pcd"] / (1.0 - y_iox_set))
+        return r["x_VI"] - min(max(law, 0.0), 1.0)
+
+    a = f_guess
+    ra = resid(a)
+    if ra == 0.0:
+        return cache[a]
+    step = 0.05
+    for _ in range(40):
+        b = a + (step if ra < 0 else -step)
+        b = max(b, 1.0 + 1e-3)
+        try:
+            rb = resid(b)
+        except CryothermalError:
+            step /= 2.0
+            continue
+        if ra * rb <= 0.0:
+            f_star = brentq(resid, min(a, b), max(a, b), xtol=1e-12, rtol=1e-12)
+            return cache.get(f_star) or solve_stationary(model, n, C_r, f_star)
+        a, ra = b, rb
+        step *= 1.6
+    raise OperatingPointError(f"no stationary state with the fixed vent-loop constants at n = {n:g} rpm, "
+                              f"C_r = {C_r:g} N m (no flow coefficient f satisfies the P law)")
+
+
+__all__ = ["StationaryResult", "solve_stationary", "first_guess", "stationary_fixed_vent", "STATES",
+           "UNKNOWNS"]

@@ -11,14 +11,11 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from ..parameters import Parameters
 from ..plant import engine
-
-RPM = 2.0 * math.pi / 60.0
+from ..units import RPM
 
 
 def _point_at_power(p: Parameters, n: float, P_shaft: float) -> dict:

@@ -220,5 +220,119 @@ def render_item(item: tuple) -> RenderedFigure:
     return f
 
 
-__all__ = ["MAP_FIGURES", "SWEEP_FIGURES", "FigureSpec", "RenderedFigure", "axis_label", "compare",
-           "draw", "map_figures", "render_item", "sweep_figures", "write_figures"]
+# --------------------------------------------------------------------------------- runs in time
+#: the plots: file -> panels of (title, [(column, label)], display unit of the first column)
+PLOTS = {
+    "engine": [
+        ("engine speed", [("n", "n"), ("n_set", "n_set")]),
+        ("torque", [("C_r", "C_r (load)"), ("C_m", "C_m (engine)")]),
+        ("fuel rack", [("g_r", "g_r")]),
+        ("power", [("P_engine", "P_engine"), ("P_useful", "P_useful"), ("P_comp", "P_comp")]),
+    ],
+    "gas_loop": [
+        ("O2 at the engine inlet", [("g_sox", "g_sox"), ("g_sox_set", "set point")]),
+        ("closed-loop and OMM pressure", [("p_c", "p_c"), ("p_c_set", "p_c set point"), ("p_b", "p_b")]),
+        ("compressor speed", [("n_c", "n_c")]),
+        ("flows", [("m_de", "m_de"), ("m_ox", "m_ox"), ("m_i", "m_i"), ("m_lcd", "m_lcd")]),
+        ("valve openings", [("x_OCV", "x_OCV"), ("x_VI", "x_VI")]),
+        ("flow coefficient", [("f", "f")]),
+    ],
+    "co2_vessel": [
+        ("CO2 vessel pressure", [("p_sc", "p_sc"), ("p_sc_set", "set point"), ("p_pcd", "p_pcd")]),
+        ("CO2 vessel temperature", [("T_sc", "T_sc"), ("T_cs", "T_cs (OSH outlet)")]),
+        ("vent gas O2", [("g_iox", "g_iox"), ("g_deox", "g_deox")]),
+        ("O2 temperature after the OSH", [("T_3", "T_3")]),
+    ],
+    "lox_vessel": [
+        ("LOX vessel pressure", [("p_so", "p_so"), ("p_so_set", "set point")]),
+        ("LOX valve", [("vlox", "vlox")]),
+        ("O2 flows", [("m_ox", "m_ox (to the OMM)"), ("m_ox_evap", "m_ox_evap (boiled off)")]),
+        ("evaporator duty", [("Q_ev", "Q_ev")]),
+    ],
+    "inventories": [
+        ("since the start", [("M_ox_evap", "LOX used"), ("M_lcd", "CO2 stored"), ("M_H2O", "water drained"),
+                             ("M_fuel", "fuel burnt")]),
+        ("energy since the start", [("E_engine", "engine work"), ("E_comp", "compressor energy")]),
+    ],
+}
+_DISPLAY_ALIAS = {"g_sox_set": "g_sox", "p_c_set": "p_c", "p_so_set": "p_so", "n_set": "n"}
+_EXTRA_DISPLAY = {"M_ox_evap": ("kg", 1.0, 0.0), "M_lcd": ("kg", 1.0, 0.0), "M_H2O": ("kg", 1.0, 0.0),
+                  "M_fuel": ("kg", 1.0, 0.0), "E_engine": ("kWh", 1.0 / 3.6e6, 0.0),
+                  "E_comp": ("kWh", 1.0 / 3.6e6, 0.0), "P_useful": ("kW", 1e-3, 0.0)}
+
+
+def _display(col: str) -> tuple[str, float, float]:
+    """Engineering unit, scale and offset of a column for plots."""
+    if col in _EXTRA_DISPLAY:
+        return _EXTRA_DISPLAY[col]
+    s = SYMBOLS.get(_DISPLAY_ALIAS.get(col, col))
+    if s is None:
+        from ..simulation.result import unit_of
+        return unit_of(col), 1.0, 0.0
+    return s.display, s.scale, s.offset
+
+
+def plot_run(res, folder: str | Path) -> list[Path]:
+    """PNG plots of the main variables of a run (matplotlib, Agg canvas).
+
+    Parameters
+    ----------
+    res : cryothermal.simulation.SimulationResult
+        The run.
+    folder : str or Path
+        Where to write (created if needed).
+
+    Returns
+    -------
+    list of Path
+        The files written: ``engine.png``, ``gas_loop.png``, ``co2_vessel.png``,
+        ``lox_vessel.png``, ``inventories.png``.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    df = res.data
+    t = df.index.to_numpy(float)
+    span = t[-1] - t[0] if len(t) > 1 else 1.0
+    t_unit, t_div = ("h", 3600.0) if span > 7200 else (("min", 60.0) if span > 600 else ("s", 1.0))
+    files = []
+    for name, panels in PLOTS.items():
+        panels = [(title, [(c, lab) for c, lab in cols if c in df.columns]) for title, cols in panels]
+        panels = [p for p in panels if p[1]]
+        ncol = 2
+        nrow = (len(panels) + 1) // 2
+        fig = Figure(figsize=(11, 2.9 * nrow))
+        FigureCanvasAgg(fig)
+        axes = fig.subplots(nrow, ncol, squeeze=False, sharex=True)
+        for ax, (title, cols) in zip(axes.flat, panels):
+            unit, sc, off = _display(cols[0][0])
+            for c, lab in cols:
+                u2, sc2, off2 = _display(c)
+                style = "--" if "set" in lab else "-"
+                ax.plot(t / t_div, df[c].to_numpy(float) * sc2 + off2, style, lw=1.2, label=lab)
+            if name == "lox_vessel" and title == "LOX vessel pressure" and res.params is not None:
+                half = 0.5 * res.params.controllers.dp_so_band
+                for sgn in (-1.0, 1.0):
+                    ax.plot(t / t_div, (df["p_so_set"].to_numpy(float) + sgn * half) * sc + off, ":",
+                            color="grey", lw=1.0, label="band" if sgn > 0 else None)
+            ax.set_title(title, fontsize=10)
+            ax.set_ylabel(unit)
+            ax.grid(True, alpha=0.3)
+            if len(cols) > 1:
+                ax.legend(fontsize=8)
+        for ax in axes.flat[len(panels):]:
+            ax.set_visible(False)
+        for ax in axes[-1]:
+            ax.set_xlabel(f"t [{t_unit}]")
+        status = "" if res.status == "completed" else f" - stopped at t = {t[-1]:.4g} s"
+        fig.suptitle(f"{res.scenario.name}{status}", fontsize=11)
+        fig.subplots_adjust(left=0.08, right=0.98, bottom=0.5 / nrow / 2.9 + 0.06 / nrow,
+                            top=1.0 - 0.7 / (2.9 * nrow), hspace=0.4, wspace=0.18)
+        path = folder / f"{name}.png"
+        atomic_write_bytes(path, figure_png(fig, 90))
+        files.append(path)
+    return files
+
+__all__ = ["MAP_FIGURES", "PLOTS", "SWEEP_FIGURES", "FigureSpec", "RenderedFigure", "axis_label",
+           "compare", "draw", "map_figures", "plot_run", "render_item", "sweep_figures", "write_figures"]

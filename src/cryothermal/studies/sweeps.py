@@ -36,6 +36,7 @@ from ..errors import InputError
 from ..parameters import Parameters, design_case
 from ..plant import engine
 from ..progress import ProgressBar
+from ..units import rpm_to_rad_s
 from . import validate as check
 from .checkpoint import Checkpoint, ResumeStats
 from .defaults import F_COUNT, F_MAX, F_MIN, SWEEP_POINTS, TORQUE_COUNT, TORQUE_MIN_FRACTION
@@ -184,7 +185,7 @@ def plan_sweep_f(params: Parameters, f: Sequence[float] | None = None, *,
 def min_useful_torque(params: Parameters, n: float) -> float:
     """Torque [N m] of the mission's minimum continuous useful power at speed `n` [rpm]."""
     P_shaft = params.mission.P_useful_min / params.mission.eta_gen
-    return P_shaft / (n * 2.0 * math.pi / 60.0)
+    return P_shaft / rpm_to_rad_s(n)
 
 
 def plan_map(params: Parameters, speeds: Sequence[float] | None = None, *,

@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .. import units
 from ..io import atomic_write_text, write_table_csv
 from ..nomenclature import SYMBOLS
 from .executor import FAILED, INTERRUPTED, OK, PointResult, PointTask
@@ -43,15 +44,12 @@ UNITS_ROW = "units"
 
 def unit(column: str) -> str:
     """SI unit of a table column ('-' for a fraction, '' for a label)."""
-    if column in SYMBOLS:
-        return SYMBOLS[column].unit
-    return EXTRA_COLUMNS.get(column, ("", ""))[0]
+    return units.unit_of(column, EXTRA_COLUMNS)
 
 
 def meaning(column: str) -> str:
-    if column in SYMBOLS:
-        return SYMBOLS[column].meaning
-    return EXTRA_COLUMNS.get(column, ("", ""))[1]
+    """Meaning of a table column."""
+    return units.meaning_of(column, EXTRA_COLUMNS)
 
 
 def build_frame(tasks: Sequence[PointTask], results: Sequence[PointResult | None]) -> pd.DataFrame:

@@ -1,11 +1,10 @@
 """Adaptive stiff integrators of scipy (BDF, LSODA, Radau) with error control, driven step by
-step so that events are located on the dense output between steps and the run restarts at a
-valve switch or an input discontinuity."""
+step by the one event loop (:mod:`.loop`): events are located on the dense output of the
+step, and the integrator restarts at a valve switch and at every input discontinuity."""
 
 from __future__ import annotations
 
 import math
-import time
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -13,8 +12,8 @@ from scipy.integrate import BDF, LSODA, Radau
 from scipy.optimize import brentq
 
 from ...errors import CryothermalError
-from ...events import I_PSO
-from .common import Event, Recorder, Trajectory, Watch, segments, stop_message
+from .common import Trajectory, segments
+from .loop import Step, Stepper, Stopped, run
 
 if TYPE_CHECKING:
     from ..dynamic import PlantODE
@@ -41,6 +40,139 @@ class _JacCache:
         self.offer_cached = False
         self.J = self.ode.jacobian(t, y, self.valve, self.left, self.scale)
         return self.J
+
+
+class _DenseStep(Step):
+    """A step of a scipy solver, with its dense output made on first use."""
+
+    def __init__(self, solver, t, y, b):
+        super().__init__(solver.t_old, y, solver.t, solver.y, solver.t >= b)
+        self.solver, self.b, self._dense = solver, b, None
+
+    def dense(self):
+        if self._dense is None:
+            self._dense = self.solver.dense_output()
+        return self._dense
+
+
+class AdaptiveStepper(Stepper):
+    """A scipy ``OdeSolver`` class stepped through each segment, restarted at every switch."""
+
+    limits_from_start = False
+
+    def __init__(self, cls, rtol, atol, max_step, first_step, output_interval):
+        self.cls, self.rtol, self.atol, self.max_step = cls, rtol, atol, max_step
+        self.first_step, self.out_int = first_step, output_interval
+
+    def start(self, ode, rec, y, t0, valve, stats):
+        self.ode, self.rec, self.stats = ode, rec, stats
+        a0 = ode.evaluate(t0, y, valve)
+        scale = ode.scales(y, a0)
+        if self.atol is None:
+            self.atol = self.rtol * scale
+        rec.add(t0, y, valve, False, a0)
+        self.jac = _JacCache(ode, scale)
+        self.last_exc: list = []
+        self.next_out = t0 + self.out_int if self.out_int else None
+
+    def segments(self, t0, t_end):
+        return segments(t0, t_end, self.ode.schedule.breakpoints())
+
+    def enter(self, seg, t, y, valve):
+        self.seg, self.h_next, self.solver = seg, self.first_step, None
+        return t
+
+    def _new_solver(self, t, y, valve):
+        ode, stats, last_exc = self.ode, self.stats, self.last_exc
+        a, b = self.seg
+
+        def fun(tt, yy, _v=valve, _b=b):
+            try:
+                return ode.f(tt, yy, _v, tt >= _b)
+            except (CryothermalError, ArithmeticError, ValueError) as exc:
+                last_exc[:] = [exc]
+                stats["n_failed_evals"] += 1
+                return np.full(ode.size, np.nan)
+
+        self.jac.valve, self.jac.left = valve, False
+        self.jac.offer_cached = self.jac.J is not None
+        kw = dict(rtol=self.rtol, atol=self.atol, max_step=min(self.max_step, b - a))
+        if self.h_next is not None:
+            kw["first_step"] = min(self.h_next, b - t)
+        try:
+            return self.cls(fun, t, y, b, jac=self.jac, **kw)
+        except TypeError:  # LSODA accepts no callable jac in older scipy
+            return self.cls(fun, t, y, b, **kw)
+
+    def advance(self, t, y, valve):
+        b = self.seg[1]
+        if self.solver is None:
+            if not t < b:
+                return None
+            self.solver = self._new_solver(t, y, valve)
+        solver = self.solver
+        if solver.status != "running":
+            self.solver = None
+            return None
+        msg = solver.step()
+        if solver.status == "failed":
+            why = f"{self.last_exc[0]}" if self.last_exc else msg
+            raise Stopped(f"the simulation could not continue past t = {solver.t:.6g} s "
+                          f"({msg}): {why}", solver.t, failure=True)
+        self.stats["n_steps"] += 1
+        return _DenseStep(solver, t, y, b)
+
+    def valve_root(self, step, valve, g0, g1):
+        d, b, ode = step.dense(), step.b, self.ode
+        return brentq(lambda s: ode.valve_event(s, d(s), valve, s >= b), step.t_old, step.t_new,
+                      xtol=1e-12 * max(1.0, abs(step.t_new)), rtol=4 * np.finfo(float).eps)
+
+    def limit_root(self, step, kind, g0, g1):
+        d, ode = step.dense(), self.ode
+        return brentq(lambda s: ode.stop_events(d(s), s)[kind], step.t_old, step.t_new,
+                      xtol=1e-10 * max(1.0, abs(step.t_new)))
+
+    def state_at(self, step, t, stop):
+        return step.dense()(t)
+
+    def rows_before(self, step, t_stop, found, valve):
+        oi = self.out_int
+        if oi:
+            while self.next_out is not None and self.next_out < t_stop - 1e-9 * oi:
+                self.rec.add(self.next_out, step.dense()(self.next_out), valve)
+                self.next_out += oi
+        elif not found and step.t_new < step.b:
+            self.rec.add(step.t_new, step.y_new, valve)
+        if self.ode.progress is not None:
+            self.ode.progress(t_stop)
+
+    def event_row(self, t, y, valve):
+        self.rec.add(t, y, valve)
+
+    def switched(self, step, t, y, valve):
+        self.rec.add(t, y, valve)
+        self.h_next = RESTART_STEP * step.solver.step_size if RESTART_STEP else None
+        self.solver = None  # restart from the event with the valve switched
+        return t, y
+
+    def leave(self, seg, t, y, valve, t_end):
+        b = seg[1]
+        if b < t_end:
+            # row at the segment end with the inputs before the discontinuity, and after it
+            self.rec.add(b, y, valve, True)
+            self.rec.add(b, y, valve, False)
+            self.stats["n_restarts"] += 1
+            oi = self.out_int
+            if oi:
+                while self.next_out is not None and self.next_out <= b + 1e-9 * oi:
+                    self.next_out += oi
+
+    def finish(self, t, y, valve, t_end):
+        if not self.rec.t or self.rec.t[-1] < t_end:
+            self.rec.add(t_end, y, valve)
+
+    def final_stats(self, ode):
+        return {"n_eval": ode.n_eval, "n_jac": ode.n_jac}
 
 
 def integrate_adaptive(ode: PlantODE, y0, t0: float, t_end: float, method: str = "bdf",
@@ -81,125 +213,6 @@ def integrate_adaptive(ode: PlantODE, y0, t0: float, t_end: float, method: str =
     cls = ADAPTIVE.get(method)
     if cls is None:
         raise ValueError(f"method {method!r}: allowed {tuple(ADAPTIVE)}")
-    wall = time.perf_counter()
-    y = np.zeros(ode.size)
-    y[:len(y0)] = y0
-    valve = ode.valve_for(t0, y[I_PSO], valve0)
-    rec = Recorder(ode.lox_valve)
-    watch = Watch(ode, rec)
-    a0 = ode.evaluate(t0, y, valve)
-    scale = ode.scales(y, a0)
-    if atol is None:
-        atol = rtol * scale
-    rec.add(t0, y, valve, False, a0)
-    jac = _JacCache(ode, scale)
-    stats = {"method": method, "n_steps": 0, "n_restarts": 0, "n_failed_evals": 0,
-             "warnings": watch.warnings}
-    last_exc: list = []
-    status, message = "completed", ""
-    t = t0
-    next_out = t0 + output_interval if output_interval else None
-
-    for a, b in segments(t0, t_end, ode.schedule.breakpoints()):
-        h_next = first_step
-        while t < b and status == "completed":
-            v_now = valve
-
-            def fun(tt, yy, _v=v_now, _b=b):
-                try:
-                    return ode.f(tt, yy, _v, tt >= _b)
-                except (CryothermalError, ArithmeticError, ValueError) as exc:
-                    last_exc[:] = [exc]
-                    stats["n_failed_evals"] += 1
-                    return np.full(ode.size, np.nan)
-
-            jac.valve, jac.left = v_now, False
-            jac.offer_cached = jac.J is not None
-            kw = dict(rtol=rtol, atol=atol, max_step=min(max_step, b - a))
-            if h_next is not None:
-                kw["first_step"] = min(h_next, b - t)
-            try:
-                solver = cls(fun, t, y, b, jac=jac, **kw)
-            except TypeError:  # LSODA accepts no callable jac in older scipy
-                solver = cls(fun, t, y, b, **kw)
-            g_old = ode.valve_event(t, y, valve) if ode.lox_valve == "on_off" else None
-            restarted = False
-            while solver.status == "running":
-                msg = solver.step()
-                if solver.status == "failed":
-                    why = f"{last_exc[0]}" if last_exc else msg
-                    status = "stopped"
-                    message = (f"the simulation could not continue past t = {solver.t:.6g} s "
-                               f"({msg}): {why}")
-                    rec.events.append(Event(solver.t, "failure"))
-                    t, y = solver.t, solver.y
-                    break
-                stats["n_steps"] += 1
-                t_old, t_new, y_new = solver.t_old, solver.t, solver.y
-                dense = None
-                # events, earliest first
-                found = []
-                if ode.lox_valve == "on_off":
-                    g_new = ode.valve_event(t_new, y_new, valve, t_new >= b)
-                    if g_old <= 0.0 < g_new:
-                        dense = dense or solver.dense_output()
-                        te = brentq(lambda s, d=dense, v=valve, e=b: ode.valve_event(s, d(s), v, s >= e),
-                                    t_old, t_new,
-                                    xtol=1e-12 * max(1.0, abs(t_new)), rtol=4 * np.finfo(float).eps)
-                        found.append((te, "vlox_shut" if valve else "vlox_open"))
-                    g_old = g_new
-                e_new = ode.stop_events(y_new, t_new)
-                for kind in watch.kinds():
-                    if e_new[kind] > 0.0:
-                        dense = dense or solver.dense_output()
-                        te = brentq(lambda s, k=kind, d=dense: ode.stop_events(d(s), s)[k], t_old, t_new,
-                                    xtol=1e-10 * max(1.0, abs(t_new)))
-                        if watch.stops(kind):
-                            found.append((te, kind))
-                        else:  # a warning: recorded, the run goes on
-                            watch.warn(kind, te, dense(te))
-                t_stop = min(found)[0] if found else t_new
-                # output rows up to the event (or the step end)
-                if output_interval:
-                    while next_out is not None and next_out < t_stop - 1e-9 * output_interval:
-                        dense = dense or solver.dense_output()
-                        rec.add(next_out, dense(next_out), valve)
-                        next_out += output_interval
-                elif not found and t_new < b:
-                    rec.add(t_new, y_new, valve)
-                if ode.progress is not None:
-                    ode.progress(t_stop)
-                if found:
-                    te, kind = min(found)
-                    dense = dense or solver.dense_output()
-                    ye = dense(te)
-                    rec.events.append(Event(te, kind))
-                    rec.add(te, ye, valve)
-                    t, y = te, ye
-                    if kind not in ("vlox_open", "vlox_shut"):
-                        status, message = "stopped", stop_message(ode, kind, te, ye)
-                        break
-                    valve = not valve
-                    rec.add(te, ye, valve)
-                    stats["n_restarts"] += 1
-                    h_next = RESTART_STEP * solver.step_size if RESTART_STEP else None
-                    restarted = True
-                    break
-                t, y = t_new, y_new
-            if status != "completed" or restarted:
-                continue
-            h_next = solver.step_size if solver.step_size else None
-        if status != "completed":
-            break
-        if b < t_end:
-            # row at the segment end with the inputs before the discontinuity, and after it
-            rec.add(b, y, valve, True)
-            rec.add(b, y, valve, False)
-            stats["n_restarts"] += 1
-            if output_interval:
-                while next_out is not None and next_out <= b + 1e-9 * output_interval:
-                    next_out += output_interval
-    if status == "completed" and (not rec.t or rec.t[-1] < t_end):
-        rec.add(t_end, y, valve)
-    stats.update(n_eval=ode.n_eval, n_jac=ode.n_jac, wall_time=time.perf_counter() - wall, t_end=t)
-    return rec.result(status, message, stats)
+    stats = {"method": method, "n_steps": 0, "n_restarts": 0, "n_failed_evals": 0, "warnings": None}
+    stepper = AdaptiveStepper(cls, rtol, atol, max_step, first_step, output_interval)
+    return run(ode, stepper, y0, t0, t_end, valve0, stats)

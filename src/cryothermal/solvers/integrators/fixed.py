@@ -1,28 +1,18 @@
 """Fixed-step integrators: RK4 and Milne's predictor-corrector (RK4-started), through a
-user-given vector of time steps; events located inside a step (Hermite interpolant for the
-valve, linear for the slow limits)."""
+user-given vector of time steps.  Events are located inside a step (the cubic Hermite
+interpolant for the valve, linear for the slowly moving limits) by the one event loop
+(:mod:`.loop`); after a valve switch the rest of the step is taken by RK4 and Milne restarts."""
 
 from __future__ import annotations
 
-import time
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ...errors import CryothermalError
 from ...events import I_PSO
 from ...states import N_STATES
-from .common import (
-    Event,
-    Recorder,
-    Trajectory,
-    Watch,
-    failure_message,
-    hermite_root,
-    refine,
-    step_grid,
-    stop_message,
-)
+from .common import Trajectory, hermite_root, refine, step_grid
+from .loop import Step, Stepper, Stopped, run
 
 if TYPE_CHECKING:
     from ..dynamic import PlantODE
@@ -36,6 +26,139 @@ def _rk4_step(ode: PlantODE, t, y, h, k1, valve, left_end):
     k3 = ode.f(t + 0.5 * h, y + 0.5 * h * k2, valve)
     k4 = ode.f(t + h, y + h * k3, valve, left_end)
     return y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+class _FixedStep(Step):
+    """A grid step with what event location and acceptance need."""
+
+    def __init__(self, t, y, t_new, y_new, at_end, h, f_old, a_new, valve):
+        super().__init__(t, y, t_new, y_new, at_end)
+        self.h, self.f_old, self.a_new, self.f_new = h, f_old, a_new, a_new["dydt"]
+        self.valve, self.restart = valve, False
+        self.theta: dict[float, float] = {}  # event time -> its fraction of the step
+
+    def at(self, theta: float) -> float:
+        t = self.t_old + theta * self.h
+        self.theta[t] = theta
+        return t
+
+
+class FixedStepper(Stepper):
+    """RK4 (``method="rk4"``) or Milne PECE started by RK4 (``"milne"``) on a grid of times."""
+
+    limits_from_start = True
+
+    def __init__(self, method: str, grids: list, t_end: float, output_interval: float | None):
+        self.method, self.grids, self.t_end, self.out_int = method, grids, t_end, output_interval
+
+    def start(self, ode, rec, y, t0, valve, stats):
+        self.ode, self.rec, self.stats = ode, rec, stats
+        self.next_out = t0 + (self.out_int or 0.0)
+        a = ode.evaluate(t0, y, valve)
+        self.scale = ode.scales(y, a)
+        rec.add(t0, y, valve, False, a)
+        self.f_cur = a["dydt"]
+
+    def segments(self, t0, t_end):
+        return self.grids
+
+    def enter(self, grid, t, y, valve):
+        self.grid, self.k = grid, 0
+        # Milne history: (y, f) at equally spaced times ending at t, spacing h_hist
+        self.hist, self.h_hist = [(y, self.f_cur)], None
+        return grid[0]
+
+    def advance(self, t, y, valve):
+        grid, k, ode = self.grid, self.k, self.ode
+        if k >= len(grid) - 1:
+            return None
+        self.k += 1
+        t_next = grid[k + 1]
+        h = t_next - t
+        at_end = k + 1 == len(grid) - 1
+        if self.h_hist is None or abs(h - self.h_hist) > 1e-9 * h:
+            self.hist, self.h_hist = [(y, self.f_cur)], h
+        if self.method == "milne" and len(self.hist) >= 4:
+            y_new = self._milne(t, t_next, h, valve, at_end)
+        else:
+            y_new = _rk4_step(ode, t, y, h, self.f_cur, valve, at_end)
+        if not np.all(np.isfinite(y_new)):
+            raise FloatingPointError("the solution became non-finite (step too large?)")
+        a_new = ode.evaluate(t_next, y_new, valve, at_end)
+        return _FixedStep(t, y, t_next, y_new, at_end, h, self.f_cur, a_new, valve)
+
+    def _milne(self, t, t_next, h, valve, at_end):
+        """Milne's 4-step predictor, Simpson's-rule corrector; stops when it goes unstable."""
+        (y3, _), (_, f2), (y1, f1), (_, f0) = self.hist[-4:]
+        y_p = y3 + 4.0 * h / 3.0 * (2.0 * f0 - f1 + 2.0 * f2)
+        f_p = self.ode.f(t_next, y_p, valve, at_end)
+        y_new = y1 + h / 3.0 * (f_p + 4.0 * f0 + f1)
+        err = np.max(np.abs(y_new[:N_STATES] - y_p[:N_STATES]) / self.scale[:N_STATES]) / 29.0
+        self.stats["milne_error_max"] = max(self.stats["milne_error_max"], float(err))
+        if not err <= MILNE_LIMIT:
+            raise Stopped(f"Milne's method became unstable at t = {t:.6g} s: its error estimate "
+                          f"reached {err:.1e} (relative; limit {MILNE_LIMIT:g}); it is weakly "
+                          f"unstable on the plant's damped modes, whatever the step - use rk4 "
+                          f"or bdf for runs longer than a second or two", t, failure=True)
+        return y_new
+
+    def valve_root(self, step, valve, g0, g1):
+        sgn = 1.0 if valve else -1.0
+        return step.at(hermite_root(g0, g1, sgn * step.f_old[I_PSO], sgn * step.f_new[I_PSO], step.h))
+
+    def limit_root(self, step, kind, g0, g1):
+        return step.at(g0 / (g0 - g1))  # linear in the step: the limits move slowly
+
+    def state_at(self, step, t, stop):
+        th = step.theta[t]
+        if not stop:
+            return step.y_old + th * (step.y_new - step.y_old)
+        if th > 0:
+            return _rk4_step(self.ode, step.t_old, step.y_old, th * step.h, step.f_old, step.valve, False)
+        return step.y_old
+
+    def event_row(self, t, y, valve):
+        self.rec.add(t, y, valve, False, self.ode.evaluate(t, y, valve))
+
+    def switched(self, step, t, y, valve):
+        ode = self.ode
+        a_e = ode.evaluate(t, y, valve)
+        self.rec.add(t, y, valve, False, a_e)
+        # the rest of the grid step by RK4 with the valve switched; Milne restarts
+        step.y_new = _rk4_step(ode, t, y, step.t_new - t, a_e["dydt"], valve, step.left)
+        step.a_new = ode.evaluate(step.t_new, step.y_new, valve, step.left)
+        step.f_new, step.restart = step.a_new["dydt"], True
+        return step.t_new, step.y_new
+
+    def accepted(self, step, t, y, valve):
+        self.stats["n_steps"] += 1
+        self.f_cur = step.f_new
+        self.hist = [(y, self.f_cur)] if step.restart else (self.hist + [(y, self.f_cur)])[-4:]
+        if self.ode.progress is not None:
+            self.ode.progress(t)
+        oi = self.out_int
+        if step.left or oi is None or t >= self.next_out - 1e-9 * oi:
+            self.rec.add(t, y, valve, step.left and t < self.t_end, step.a_new)
+            if oi:
+                while self.next_out <= t + 1e-9 * oi:
+                    self.next_out += oi
+
+    def leave(self, grid, t, y, valve, t_end):
+        seg_end = grid[-1]
+        if seg_end < t_end:
+            # inputs jump at the segment end: restart from the right limit
+            self.stats["n_restarts"] += 1
+            a = self.ode.evaluate(seg_end, y, valve)
+            self.rec.add(seg_end, y, valve, False, a)
+            self.f_cur = a["dydt"]
+
+    def failure_text(self, exc, t):
+        message = super().failure_text(exc, t)
+        err = self.stats.get("milne_error_max", 0.0)
+        if self.method == "milne" and err > 1e-5:
+            message += (f" (Milne's error estimate had reached {err:.1e}: the "
+                        f"method may have gone unstable; try rk4 or bdf)")
+        return message
 
 
 def integrate_fixed(ode: PlantODE, y0, t0: float, t_end: float, time_steps, method: str = "rk4",
@@ -67,119 +190,7 @@ def integrate_fixed(ode: PlantODE, y0, t0: float, t_end: float, time_steps, meth
     """
     if method not in ("rk4", "milne"):
         raise ValueError(f"method {method!r}: allowed 'rk4', 'milne'")
-    wall = time.perf_counter()
-    y = np.zeros(ode.size)
-    y[:len(y0)] = y0
-    valve = ode.valve_for(t0, y[I_PSO], valve0)
-    rec = Recorder(ode.lox_valve)
-    watch = Watch(ode, rec)
     grids = refine(step_grid(t0, t_end, time_steps), ode.schedule.breakpoints())
     stats = {"method": method, "n_steps": 0, "n_restarts": 0, "milne_error_max": 0.0,
-             "warnings": watch.warnings}
-    next_out = t0 + (output_interval or 0.0)
-    status, message = "completed", ""
-    t = t0
-    try:
-        a = ode.evaluate(t, y, valve)
-        scale = ode.scales(y, a)
-        rec.add(t, y, valve, False, a)
-        f_cur = a["dydt"]
-        for grid in grids:
-            seg_end = grid[-1]
-            t = grid[0]
-            # Milne history: (y, f) at equally spaced times ending at t, spacing h_hist
-            hist, h_hist = [(y, f_cur)], None
-            for k in range(len(grid) - 1):
-                t_next = grid[k + 1]
-                h = t_next - t
-                at_end = k + 1 == len(grid) - 1
-                if h_hist is None or abs(h - h_hist) > 1e-9 * h:
-                    hist, h_hist = [(y, f_cur)], h
-                if method == "milne" and len(hist) >= 4:
-                    (y3, _), (_, f2), (y1, f1), (_, f0) = hist[-4:]
-                    y_p = y3 + 4.0 * h / 3.0 * (2.0 * f0 - f1 + 2.0 * f2)
-                    f_p = ode.f(t_next, y_p, valve, at_end)
-                    y_new = y1 + h / 3.0 * (f_p + 4.0 * f0 + f1)
-                    err = np.max(np.abs(y_new[:N_STATES] - y_p[:N_STATES]) / scale[:N_STATES]) / 29.0
-                    stats["milne_error_max"] = max(stats["milne_error_max"], float(err))
-                    if not err <= MILNE_LIMIT:
-                        status = "stopped"
-                        message = (f"Milne's method became unstable at t = {t:.6g} s: its error estimate "
-                                   f"reached {err:.1e} (relative; limit {MILNE_LIMIT:g}); it is weakly "
-                                   f"unstable on the plant's damped modes, whatever the step - use rk4 "
-                                   f"or bdf for runs longer than a second or two")
-                        rec.events.append(Event(t, "failure"))
-                        raise StopIteration
-                else:
-                    y_new = _rk4_step(ode, t, y, h, f_cur, valve, at_end)
-                if not np.all(np.isfinite(y_new)):
-                    raise FloatingPointError("the solution became non-finite (step too large?)")
-                a_new = ode.evaluate(t_next, y_new, valve, at_end)
-                f_new = a_new["dydt"]
-                # ---- events inside the step: the first zero of the Hermite interpolant ------
-                ev = None
-                if ode.lox_valve == "on_off":
-                    g0, g1 = ode.valve_event(t, y, valve), ode.valve_event(t_next, y_new, valve, at_end)
-                    if g0 <= 0.0 < g1:
-                        sgn = 1.0 if valve else -1.0
-                        th = hermite_root(g0, g1, sgn * f_cur[I_PSO], sgn * f_new[I_PSO], h)
-                        ev = (th, "vlox_shut" if valve else "vlox_open")
-                e0, e1 = ode.stop_events(y, t), ode.stop_events(y_new, t_next)
-                for kind in watch.kinds():
-                    g0, g1 = e0[kind], e1[kind]
-                    if g0 <= 0.0 < g1:
-                        th = g0 / (g0 - g1)  # linear in the step: the limits move slowly
-                        if not watch.stops(kind):  # a warning: recorded, the run goes on
-                            watch.warn(kind, t + th * h, y + th * (y_new - y))
-                        elif ev is None or th < ev[0]:
-                            ev = (th, kind)
-                restart = False
-                if ev is not None:
-                    th, kind = ev
-                    t_e = t + th * h
-                    y_e = _rk4_step(ode, t, y, th * h, f_cur, valve, False) if th > 0 else y
-                    rec.events.append(Event(t_e, kind))
-                    rec.add(t_e, y_e, valve, False, ode.evaluate(t_e, y_e, valve))
-                    if kind not in ("vlox_open", "vlox_shut"):
-                        t, y = t_e, y_e
-                        status, message = "stopped", stop_message(ode, kind, t_e, y_e)
-                        raise StopIteration
-                    valve = not valve
-                    stats["n_restarts"] += 1
-                    a_e = ode.evaluate(t_e, y_e, valve)
-                    rec.add(t_e, y_e, valve, False, a_e)
-                    # the rest of the grid step by RK4 with the valve switched; Milne restarts
-                    y_new = _rk4_step(ode, t_e, y_e, t_next - t_e, a_e["dydt"], valve, at_end)
-                    a_new = ode.evaluate(t_next, y_new, valve, at_end)
-                    f_new = a_new["dydt"]
-                    restart = True
-                # ---- accept ---------------------------------------------------------------
-                stats["n_steps"] += 1
-                t, y, f_cur = t_next, y_new, f_new
-                if restart:
-                    hist = [(y, f_cur)]
-                else:
-                    hist = (hist + [(y, f_cur)])[-4:]
-                if ode.progress is not None:
-                    ode.progress(t)
-                if at_end or output_interval is None or t >= next_out - 1e-9 * output_interval:
-                    rec.add(t, y, valve, at_end and t < t_end, a_new)
-                    if output_interval:
-                        while next_out <= t + 1e-9 * output_interval:
-                            next_out += output_interval
-            if seg_end < t_end:
-                # inputs jump at the segment end: restart from the right limit
-                stats["n_restarts"] += 1
-                a = ode.evaluate(seg_end, y, valve)
-                rec.add(seg_end, y, valve, False, a)
-                f_cur = a["dydt"]
-    except StopIteration:
-        pass
-    except (CryothermalError, ArithmeticError, ValueError) as exc:
-        status, message = "stopped", failure_message(exc, t)
-        if method == "milne" and stats["milne_error_max"] > 1e-5:
-            message += (f" (Milne's error estimate had reached {stats['milne_error_max']:.1e}: the "
-                        f"method may have gone unstable; try rk4 or bdf)")
-        rec.events.append(Event(t, "failure"))
-    stats.update(n_eval=ode.n_eval, wall_time=time.perf_counter() - wall, t_end=t)
-    return rec.result(status, message, stats)
+             "warnings": None}
+    return run(ode, FixedStepper(method, grids, t_end, output_interval), y0, t0, t_end, valve0, stats)

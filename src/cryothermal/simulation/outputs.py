@@ -1,0 +1,68 @@
+"""The files of a simulation run: time series with units, stationary states, events, summary, plots."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+
+from ..errors import CryothermalError
+from ..io import atomic_write_text
+from .result import meaning_of, unit_of
+
+
+def write_results(res, out_dir: str | Path, plots: bool | None = None) -> list[Path]:
+    """Write the results into `out_dir` (created if needed).
+
+    Files
+    -----
+    ``timeseries.csv``
+        One row per output time, column ``t`` [s] then one column per
+        symbol, SI units (speeds in rpm).
+    ``units.csv``
+        ``symbol, unit, meaning`` of every column of ``timeseries.csv``.
+    ``stationary.csv``
+        ``symbol, unit, start, end_simulated, end_stationary,
+        relative_difference, meaning``: the stationary state the run started
+        from, the simulated end state and the stationary solution for the
+        final inputs.
+    ``events.csv``
+        ``t, kind``: LOX valve switches and the stop, if any.
+    ``summary.json``
+        Status, message, counts, wall time, conservation checks.
+    ``plots/*.png``
+        Engine, gas loop, CO2 vessel, LOX vessel and inventories over time.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+    """
+    out = Path(out_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise CryothermalError(f"cannot create the output directory '{out}': {exc}") from None
+    files = []
+    ts = out / "timeseries.csv"
+    atomic_write_text(ts, res.data.to_csv(index=True, index_label="t", float_format="%.10g"))
+    files.append(ts)
+    un = out / "units.csv"
+    atomic_write_text(un, pd.DataFrame([{"symbol": c, "unit": unit_of(c), "meaning": meaning_of(c)}
+                                        for c in ["t"] + list(res.data.columns)]).to_csv(index=False))
+    files.append(un)
+    st = out / "stationary.csv"
+    atomic_write_text(st, res.stationary_table().to_csv(index=False, float_format="%.10g"))
+    files.append(st)
+    ev = out / "events.csv"
+    atomic_write_text(ev, pd.DataFrame([{"t": e.t, "kind": e.kind} for e in res.trajectory.events],
+                                       columns=["t", "kind"]).to_csv(index=False, float_format="%.10g"))
+    files.append(ev)
+    sm = out / "summary.json"
+    atomic_write_text(sm, json.dumps(res.summary(), indent=1, default=float))
+    files.append(sm)
+    if res.scenario.plots if plots is None else plots:
+        from ..studies.figures import plot_run
+        files += plot_run(res, out / "plots")
+    return files

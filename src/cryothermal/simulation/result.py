@@ -1,0 +1,244 @@
+"""The result of a simulation run: the time series, the stationary states, the balances."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .. import units
+from ..auxiliaries import useful_power
+from ..experiments import Scenario
+from ..model import STATE_UNITS, STATES, CryothermalModel
+from ..parameters import Parameters
+from ..solvers.dynamic import QUAD_NAMES, QUADRATURES, PlantODE, Trajectory
+from ..solvers.stationary import StationaryResult
+
+#: units and meanings of the columns that are not in :data:`cryothermal.nomenclature.SYMBOLS`
+EXTRA_COLUMNS = {
+    "t": ("s", "time since the start"),
+    "vlox_state": ("-", "LOX valve state: 1 open, 0 shut (NaN with the averaged valve)"),
+    "g_sox_set": ("-", "set point of the O2 mass fraction at the engine inlet"),
+    "p_c_set": ("Pa", "set point of the closed-loop pressure"),
+    "p_so_set": ("Pa", "set point (band centre) of the LOX vessel pressure"),
+    **{q[0]: (q[2], q[3]) for q in QUADRATURES},
+    **{f"d{s}_dt": ("1/s" if u == "-" else f"{u}/s", f"time derivative of the state {s}")
+       for s, u in zip(STATES, STATE_UNITS)},
+}
+#: columns that lead the time series, in this order (the states first)
+LEADING = STATES + ("n_set", "C_r", "C_m", "g_r", "P_engine", "P_useful", "P_comp", "CLF", "m_fuel",
+                    "m_ox", "m_de", "f", "m_i", "m_lcd", "x_OCV", "x_VI", "V_c", "vlox", "vlox_state",
+                    "T_3", "T_ex", "p_pcd", "p_sc_set", "g_iox", "g_deox", "T_e")
+
+
+def unit_of(col: str) -> str:
+    """SI unit of a time-series column."""
+    return units.unit_of(col, EXTRA_COLUMNS)
+
+
+def meaning_of(col: str) -> str:
+    """Meaning of a time-series column."""
+    return units.meaning_of(col, EXTRA_COLUMNS)
+
+
+@dataclass
+class SimulationResult:
+    """A finished (or stopped) run.
+
+    Attributes
+    ----------
+    scenario : Scenario
+        What was run.
+    data : pandas.DataFrame
+        The time series, one row per output time (index ``t`` [s]; a
+        discontinuity gives two rows at one time), one column per symbol, SI
+        units (speeds in rpm): the 12 states, the auxiliaries, the inventories.
+    start : StationaryResult
+        The stationary state the run started from.
+    end : StationaryResult or None
+        The stationary solution computed directly for the inputs at the end
+        (None if there is none; `end_note` says why).
+    end_note : str
+        How `end` was computed, or why it is missing.
+    status : str
+        ``"completed"`` or ``"stopped"``.
+    message : str
+        Why the run stopped ("" if completed).
+    trajectory : Trajectory
+        The integrator's raw output (states and quadratures, events, counts).
+    balances : dict
+        Conservation checks (see :func:`inventory_balances`).
+    wall_time : float
+        Wall-clock time of the run [s].
+    params : Parameters or None
+        The parameter set of the run (overrides applied, environment and set
+        points of the start).
+    model : CryothermalModel or None
+        The model the run used.
+    """
+
+    scenario: Scenario
+    data: pd.DataFrame
+    start: StationaryResult
+    end: StationaryResult | None
+    end_note: str
+    status: str
+    message: str
+    trajectory: Trajectory
+    balances: dict = field(default_factory=dict)
+    wall_time: float = 0.0
+    params: Parameters | None = None
+    model: CryothermalModel | None = None
+
+    @property
+    def units(self) -> dict[str, str]:
+        """SI unit of every column."""
+        return {c: unit_of(c) for c in ["t"] + list(self.data.columns)}
+
+    @property
+    def final(self) -> pd.Series:
+        """The last row of the time series."""
+        return self.data.iloc[-1]
+
+    def stationary_table(self) -> pd.DataFrame:
+        """Stationary state before (the start) and after (direct solution for the final
+        inputs), beside the simulated end state; SI units."""
+        rows = []
+        last = self.final
+        names = [c for c in self.data.columns if c in self.start.values]
+        for k in names:
+            st = self.start.values.get(k)
+            if not isinstance(st, (int, float)):
+                continue
+            en = self.end.values.get(k) if self.end is not None else math.nan
+            sim = float(last[k])
+            rel = (sim - en) / max(abs(en), 1e-30) if en is not None and math.isfinite(en) else math.nan
+            rows.append({"symbol": k, "unit": unit_of(k), "start": float(st), "end_simulated": sim,
+                         "end_stationary": float(en) if en is not None else math.nan,
+                         "relative_difference": rel, "meaning": meaning_of(k)})
+        return pd.DataFrame(rows)
+
+    def settling_error(self) -> dict[str, float]:
+        """Relative difference of each state at the end from the direct stationary solution."""
+        if self.end is None:
+            return {}
+        x = self.trajectory.y[-1, :len(STATES)]
+        return {s: float((x[k] - self.end.x[k]) / max(abs(self.end.x[k]), 1e-3))
+                for k, s in enumerate(STATES)}
+
+    def summary(self) -> dict:
+        """What the run did, as plain data (written to ``summary.json``)."""
+        tr = self.trajectory
+        ev = {}
+        for e in tr.events:
+            ev[e.kind] = ev.get(e.kind, 0) + 1
+        settle = self.settling_error()
+        return {
+            "scenario": self.scenario.name, "source": self.scenario.source,
+            "description": self.scenario.description,
+            "status": self.status, "message": self.message,
+            "t_start": 0.0, "t_end": float(self.data.index[-1]), "duration": self.scenario.duration,
+            "method": self.scenario.solver.method, "lox_valve": self.scenario.lox_valve,
+            "vent_law": self.scenario.vent_law,
+            "events": ev, "first_events": [[e.t, e.kind] for e in tr.events[:20]],
+            "stats": {k: (int(v) if isinstance(v, (int, np.integer)) else
+                          float(v) if isinstance(v, (float, np.floating)) else v)
+                      for k, v in tr.stats.items()},
+            "wall_time": self.wall_time,
+            "end_stationary": self.end_note,
+            "settling_error_max": max((abs(v) for v in settle.values()), default=None),
+            "balances": self.balances,
+        }
+
+    def write(self, out_dir: str | Path, plots: bool | None = None) -> list[Path]:
+        """Write the results into `out_dir` (see :func:`cryothermal.simulation.outputs.write_results`)."""
+        from .outputs import write_results
+        return write_results(self, out_dir, plots)
+
+
+def inventory_balances(model: CryothermalModel, traj: Trajectory, data: pd.DataFrame) -> dict:
+    """Conservation checks over a run: inventories against the integrals of the flows.
+
+    For each gas volume, the change of its inventory computed from the state
+    at the end and at the start (:meth:`CryothermalModel.inventories`) is
+    compared with the integral of its net inflow; plant-wide, the O2 fed from
+    the LOX vessel, the CO2 stored and the water drained are compared with
+    what the fuel burnt forms and the gas inventories took up.  Each error is
+    given relative to the gross amount that passed (the scale).
+
+    Returns
+    -------
+    dict
+        ``{check: {"error": kg, "scale": kg, "relative": -}}``.
+    """
+    fu = model.fuel
+    if len(data) < 2:
+        return {}
+    u = {}
+    inv = []
+    for k in (0, len(traj.t) - 1):
+        row = data.iloc[k]
+        aux = {"g_deox": float(row["g_deox"]), "M_ws": float(row["M_ws"])}
+        inv.append(model.inventories(traj.y[k, :len(STATES)], aux))
+    d = {k: inv[1][k] - inv[0][k] for k in inv[0]}
+    q = dict(zip(QUAD_NAMES, traj.y[-1, len(STATES):] - traj.y[0, len(STATES):]))
+    t = data.index.to_numpy(float)
+
+    def integral(col):
+        v = data[col].to_numpy(float)
+        return float(np.sum(0.5 * (v[1:] + v[:-1]) * np.diff(t)))
+
+    m_s, m_e1, m_de, m_ox = (integral(c) for c in ("m_s", "m_e1", "m_de", "m_ox"))
+    checks = {
+        "OMM gas": (d["M_b"] - q["I_b"], m_s),
+        "OMM O2": (d["M_box"] - q["I_box"], m_s),
+        "separator gas": (d["M_ws"] - q["I_ws"], m_e1),
+        "CO2 vessel O2": (d["M_vox"] - q["I_vox"], m_de),
+        "CO2 vessel CO2 vapour": (d["M_vcd"] - q["I_vcd"], m_de),
+        "LOX vessel vapour": (d["M_oxg"] - q["I_oxg"], m_ox),
+        "LOX used (O2)": (q["M_ox_evap"] - d["M_oxg"] - fu.a_O2 * q["M_fuel"] - d["O2_gas"]
+                          + q["I_ws_defect"], q["M_ox_evap"]),
+        "CO2 stored": (fu.b_CO2 * q["M_fuel"] - q["M_lcd"] - d["CO2_gas"] - q["I_ws_defect"],
+                       fu.b_CO2 * q["M_fuel"]),
+        "water drained": (q["M_H2O"] - fu.c_H2O * q["M_fuel"], fu.c_H2O * q["M_fuel"]),
+        "total mass": (q["M_fuel"] + q["M_ox_evap"] - d["M_oxg"] - q["M_lcd"] - q["M_H2O"]
+                       - (d["M_b"] + d["M_ws"] + d["M_vox"] + d["M_vcd"]), q["M_fuel"] + q["M_ox_evap"]),
+    }
+    u = {k: {"error": float(e), "scale": float(s), "relative": float(e / s) if s > 0 else math.nan}
+         for k, (e, s) in checks.items()}
+    u["separator composition defect"] = {"error": float(q["I_ws_defect"]), "scale": float(m_e1),
+                                         "relative": float(q["I_ws_defect"] / m_e1) if m_e1 else math.nan}
+    return u
+
+
+def _frame(ode: PlantODE, traj: Trajectory, params: Parameters) -> pd.DataFrame:
+    """The time series: auxiliaries at every row (captured or evaluated), quadratures."""
+    rows = []
+    ode.progress = None
+    for k, t in enumerate(traj.t):
+        aux = traj.aux[k] if traj.aux and traj.aux[k] is not None else None
+        valve = bool(traj.valve[k] == 1.0) if np.isfinite(traj.valve[k]) else True
+        if aux is None:
+            aux = ode.evaluate(float(t), traj.y[k], valve, bool(traj.left[k]))
+        u = ode.schedule.at(float(t), bool(traj.left[k]))
+        row = {s: float(traj.y[k, j]) for j, s in enumerate(STATES)}
+        row.update({f"d{s}_dt": float(aux["dxdt"][j]) for j, s in enumerate(STATES)})
+        for key, v in aux.items():
+            if key in row or key in ("dxdt", "dydt", "balances"):
+                continue
+            if isinstance(v, (int, float, np.floating)):
+                row[key] = float(v)
+        row.update(g_sox_set=u.g_sox_set, p_c_set=u.p_c_set, p_so_set=u.p_so_set,
+                   vlox_state=float(traj.valve[k]))
+        row["P_useful"] = useful_power(params, row["P_engine"], row["P_comp"])
+        for j, name in enumerate(QUAD_NAMES):
+            row[name] = float(traj.y[k, len(STATES) + j] - traj.y[0, len(STATES) + j])
+        rows.append(row)
+    df = pd.DataFrame(rows, index=pd.Index(traj.t, name="t"))
+    lead = [c for c in LEADING if c in df.columns]
+    rates = [f"d{s}_dt" for s in STATES]
+    rest = [c for c in df.columns if c not in lead and c not in QUAD_NAMES and c not in rates]
+    return df[lead + rest + list(QUAD_NAMES) + rates]

@@ -1,0 +1,193 @@
+"""Time-domain simulation of a scenario: model + scenario + integrator, and its outputs.
+
+:func:`simulate` runs a :class:`~cryothermal.experiments.Scenario` (or a TOML
+file, or the name of a shipped example):
+
+1. the parameter set with the scenario's overrides, its environment and set
+   points taken from the inputs at ``t = 0``;
+2. the initial state: the stationary solution for the inputs at ``t = 0``
+   (:func:`~cryothermal.solvers.solve_stationary`), with the controller
+   states and biases that make it stationary;
+3. the integration (:mod:`cryothermal.solvers.dynamic`) with the scenario's
+   method and options;
+4. the auxiliaries at every output row, the inventories, and the stationary
+   solution computed directly for the inputs at the end, to compare with.
+
+The result holds the time series as a pandas DataFrame (SI, speeds in rpm,
+one column per symbol) and writes it with its units, the stationary states
+and PNG plots (:meth:`SimulationResult.write`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import replace
+from pathlib import Path
+
+from ..errors import CryothermalError
+from ..experiments import INPUTS, Scenario, load_scenario
+from ..model import CryothermalModel, Inputs
+from ..parameters import Parameters
+from ..progress import ProgressBar
+from ..solvers.dynamic import PlantODE, integrate
+from ..solvers.integrators import FIXED_STEP
+from ..solvers.stationary import solve_stationary, stationary_fixed_vent
+from .result import SimulationResult, _frame, inventory_balances
+
+
+class SimulationProgress(ProgressBar):
+    """The progress bar over simulated time: ``bar(t)`` moves it to time `t` [s]."""
+
+    def __init__(self, t_end: float, enabled: bool | None = None, stream=None):
+        super().__init__(t_end, "simulate", None if enabled is None else bool(enabled), stream)
+
+    def __call__(self, t: float) -> None:
+        self.set(t, f"t = {t:.5g} / {self.total:.5g} s")
+
+
+
+class ScenarioSchedule:
+    """The scenario's inputs as :class:`~cryothermal.model.Inputs` over time.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The run.
+    params : Parameters
+        Parameter set (defaults of the inputs the scenario does not give).
+    base : Inputs
+        Inputs with the controller biases of the initial stationary state.
+    """
+
+    def __init__(self, scenario: Scenario, params: Parameters, base: Inputs):
+        self.signals = {k: scenario.signal(k, params) for k in INPUTS}
+        self.base = base
+        self._bp = scenario.breakpoints()
+
+    def at(self, t: float, left: bool = False) -> Inputs:
+        """Inputs at time `t` [s] (the values before a jump if `left`)."""
+        s = self.signals
+        return replace(self.base, n_set=s["n_set"].value(t, left), C_r=s["C_r"].value(t, left),
+                       T_e=s["T_e"].value(t, left), g_sox_set=s["g_sox_set"].value(t, left),
+                       p_c_set=s["p_c_set"].value(t, left), p_so_set=s["p_so_set"].value(t, left),
+                       dn_set_dt=s["n_set"].slope(t, left), dT_e_dt=s["T_e"].slope(t, left))
+
+    def breakpoints(self) -> list[float]:
+        return list(self._bp)
+
+
+def params_at(params: Parameters, schedule: ScenarioSchedule, t: float, left: bool = False) -> Parameters:
+    """The parameter set with the environment and set points of the inputs at time `t`."""
+    s = schedule.signals
+    return params.replace(environment={"T_e": s["T_e"].value(t, left)},
+                          setpoints={"g_sox": s["g_sox_set"].value(t, left),
+                                     "p_c": s["p_c_set"].value(t, left),
+                                     "p_so": s["p_so_set"].value(t, left)})
+
+
+
+def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
+             model: CryothermalModel | None = None, **solver) -> SimulationResult:
+    """Run a scenario.
+
+    Parameters
+    ----------
+    scenario : Scenario, str or Path
+        The scenario, a TOML file, or the name of a shipped example.
+    progress : bool, optional
+        Draw a progress bar on standard error; by default only if it is a terminal.
+    model : CryothermalModel, optional
+        A model to reuse for its property backend (its parameters are not used:
+        the scenario's are).
+    **solver
+        Overrides of the scenario's solver options (``method``, ``rtol``,
+        ``max_step``, ``time_steps``, ``output_interval``).
+
+    Returns
+    -------
+    SimulationResult
+        Also when the run stopped early (``status == "stopped"``, ``message``
+        says why): the data up to that time are in it.
+
+    Raises
+    ------
+    InputError
+        Invalid scenario, or a start outside what the plant can do.
+    """
+    wall = time.perf_counter()
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
+    if solver:
+        scenario = scenario.replace(solver=solver)
+    params = scenario.validate()
+    f = scenario.f if scenario.f is not None else params.case.f
+    fluids = model.fl if model is not None else None
+    dummy = ScenarioSchedule(scenario, params, None)
+    p0 = params_at(params, dummy, 0.0)
+    model = CryothermalModel(p0, fluids)
+    s0 = dummy.signals
+    n0, C0 = s0["n_set"].value(0.0), s0["C_r"].value(0.0)
+    try:
+        start = solve_stationary(model, n0, C0, f)
+    except CryothermalError as exc:
+        raise type(exc)(f"{scenario.source or scenario.name}: no stationary state to start from at "
+                        f"n_set = {n0:g} rpm, C_r = {C0:g} N m: {exc}") from None
+    base = replace(start.inputs, f_set=f if scenario.vent_law == "scheduled" else None)
+    schedule = ScenarioSchedule(scenario, params, base)
+    T = scenario.duration
+    bar = SimulationProgress(T, progress)
+    ode = PlantODE(model, schedule, scenario.lox_valve, progress=bar, limits=scenario.limits)
+    so = scenario.solver
+    out_int = so.output_interval or _default_interval(T)
+    kw = dict(valve0=scenario.lox_valve_initial == "open", output_interval=out_int)
+    if so.method in FIXED_STEP:
+        kw["time_steps"] = so.time_steps
+    else:
+        kw.update(rtol=so.rtol, max_step=so.max_step)
+    try:
+        traj = integrate(ode, start.x, 0.0, T, method=so.method, **kw)
+    finally:
+        bar.close()
+    data = _frame(ode, traj, params)
+    end, note = _end_stationary(scenario, params, schedule, model, base, f, float(traj.t[-1]))
+    res = SimulationResult(scenario, data, start, end, note, traj.status, traj.message, traj,
+                           params=p0, model=model)
+    res.balances = inventory_balances(model, traj, data)
+    res.wall_time = time.perf_counter() - wall
+    return res
+
+
+def _end_stationary(scenario: Scenario, params: Parameters, schedule: ScenarioSchedule,
+                    model: CryothermalModel, base: Inputs, f: float, t_last: float):
+    """The stationary solution for the inputs at the end of a run, and how it was found."""
+    end, note = None, ""
+    try:
+        p_end = params_at(params, schedule, t_last, left=True)
+        m_end = CryothermalModel(p_end, model.fl)
+        u_end = schedule.at(t_last, left=True)
+        if scenario.vent_law == "scheduled":
+            end = solve_stationary(m_end, u_end.n_set, u_end.C_r, f)
+            note = (f"stationary solution for the inputs at t = {t_last:g} s (n_set = {u_end.n_set:g} rpm, "
+                    f"C_r = {u_end.C_r:g} N m, f = {f:g})")
+        else:
+            end = stationary_fixed_vent(m_end, u_end.n_set, u_end.C_r, base.y_iox_set, base.x0_VI, f)
+            # the vent loop's set point and bias there are the fixed constants of the start
+            a = m_end.evaluate(end.x, replace(end.inputs, y_iox_set=base.y_iox_set, x0_VI=base.x0_VI),
+                               m_ox_guess=end["m_ox"])
+            end.values.update({k: a[k] for k in ("p_sc_set", "y_iox_set", "x0_VI")})
+            note = (f"stationary solution for the inputs at t = {t_last:g} s with the vent loop's "
+                    f"constants of the start (f = {end['f']:.6g} there)")
+    except CryothermalError as exc:
+        note = f"no stationary solution for the inputs at t = {t_last:g} s: {exc}"
+    return end, note
+
+
+def _default_interval(T: float) -> float:
+    """About 500 rows, at a round interval [s]."""
+    raw = T / 500.0
+    mag = 10.0 ** math.floor(math.log10(raw))
+    for m in (1.0, 2.0, 5.0, 10.0):
+        if raw <= m * mag:
+            return m * mag
+    return 10.0 * mag
