@@ -121,7 +121,7 @@ from .plant import (
 )
 from .properties import Fluids, Fuel, default_fluids
 from .properties import mixtures as mx
-from .states import EQUATIONS, STATE_UNITS, STATES
+from .states import EQUATIONS, N_STATES, STATE_UNITS, STATES, as_dict
 from .units import RPM
 from .wiring import M_DE_MIN
 
@@ -420,7 +420,8 @@ class CryothermalModel:
             ``CO2_gas``, the O2 and CO2 in all these volumes.
         """
         P, fl = self.p, self.fl
-        n, p_b, T_b, g_sox, p_c, n_c, T_sc, p_sc, p_so = (float(v) for v in x[:9])
+        s = as_dict(x[:N_STATES])
+        p_b, T_b, g_sox, T_sc, p_sc, p_so = (s[k] for k in ("p_b", "T_b", "g_sox", "T_sc", "p_sc", "p_so"))
         M_b = mx.gas(fl, T_b, p_b, mx.dry(g_sox), "OMM").rho * P.omm.V_b
         g_deox = aux["g_deox"]
         M_ws = aux["M_ws"]

@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq, root
 
-from .. import wiring
+from .. import states, wiring
 from ..auxiliaries import useful_power
 from ..errors import ConvergenceError, CryothermalError, InputError, OperatingPointError, as_number
 from ..model import STATES, CryothermalModel, Inputs
@@ -282,8 +282,9 @@ def _assemble(model: CryothermalModel, u, n: float, C_r: float, f: float) -> Sta
                 f"the {what} {name} would need an opening of {x:.3f} (allowed (0, 1]) at this "
                 f"point: its fully-open area is too small")
     inputs = model.default_inputs(n, C_r, y_iox_set=gas.y_iox, x0_VI=x_vi, vlox=duty)
-    x = np.array([n, p_b, T_b, sp.g_sox, p_c, d["comp"].n_c, T_sc, d["p_sc"], sp.p_so,
-                  x_ocv, sp.g_sox, d["g_r"]])
+    x = states.vector(dict(n=n, p_b=p_b, T_b=T_b, g_sox=sp.g_sox, p_c=p_c, n_c=d["comp"].n_c,
+                           T_sc=T_sc, p_sc=d["p_sc"], p_so=sp.p_so, z_ox=x_ocv, z_f=sp.g_sox,
+                           z_n=d["g_r"]))
     full = model.evaluate(x, inputs, m_ox_guess=d["m_ox"])
     bal = full.pop("balances")
     full.pop("dxdt")
