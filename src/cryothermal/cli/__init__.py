@@ -20,9 +20,11 @@ import sys
 from .._version import __version__
 
 EXIT_USER = 2
-#: modules that add subcommands (``add_parser(subparsers)``): this package's (".name") or
-#: the package root's ("..name")
+#: this package's modules that add subcommands (``add_parser(subparsers)``)
 COMMANDS = (".point", ".studies", ".simulate")
+#: modules of the package root that add subcommands too (``"cli_name"``: ``cryothermal.cli_name``);
+#: a missing one is skipped
+EXTRA_COMMANDS: tuple[str, ...] = ()
 
 
 class _Parser(argparse.ArgumentParser):
@@ -40,6 +42,15 @@ def build_parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True)
     for name in COMMANDS:
         importlib.import_module(name, __name__).add_parser(sub)
+    root = __name__.rpartition(".")[0]
+    for name in EXTRA_COMMANDS:
+        try:
+            mod = importlib.import_module(f"{root}.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"{root}.{name}":
+                raise
+            continue
+        mod.add_parser(sub)
     return ap
 
 
