@@ -77,6 +77,20 @@ def as_number(name: str, value, unit: str = "") -> float:
     return v
 
 
+class StudyInputError(InputError):
+    """An invalid argument of an API function (a study, the progress bar).
+
+    Attributes
+    ----------
+    argument : str or tuple of str
+        The argument(s) of the API at fault (``"f_count"``, ``("f_min", "f_max")``).
+    """
+
+    def __init__(self, argument: str | tuple[str, ...], message: str):
+        super().__init__(message)
+        self.argument = argument
+
+
 def model_error_names() -> set[str]:
     """Names of every error type raised on purpose (a failure of the model, not of the run)."""
     out, todo = set(), [CryothermalError]

@@ -56,16 +56,18 @@ its error (:class:`~cryothermal.errors.InputError`).
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from ..events import LIMIT_ACTIONS, LIMITS
 from ..io import read_toml
 from ..parameters import Parameters, load_parameters
 from ..plant import engine
+from ..solvers.integrators import FIXED_STEP, METHODS
+from ..text import suggest
 from .signals import Signal
 
 EXAMPLES = Path(__file__).parent / "examples"
@@ -79,7 +81,6 @@ INPUTS = {
     "p_c_set": ("Pa", "set point of the closed-loop pressure", ("setpoints", "p_c")),
     "p_so_set": ("Pa", "set point of the LOX vessel pressure", ("setpoints", "p_so")),
 }
-METHODS = ("rk4", "milne", "bdf", "lsoda", "radau")
 VENT_LAWS = ("scheduled", "fixed")
 LOX_VALVES = ("on_off", "average")
 SECTIONS = {
@@ -89,10 +90,8 @@ SECTIONS = {
     "control": ("f", "vent_law", "lox_valve", "lox_valve_initial"),
     "solver": ("method", "rtol", "max_step", "time_steps", "output_interval"),
     "output": ("plots",),
-    "limits": ("lox_exhausted", "co2_full", "co2_freeze", "compressor_limit", "ocv_saturated"),
+    "limits": LIMITS,
 }
-#: what a physical limit does when reached: end the run, or be reported and passed
-LIMIT_ACTIONS = ("stop", "warn")
 
 
 @dataclass(frozen=True)
@@ -258,11 +257,6 @@ class Scenario:
 
 
 # ---------------------------------------------------------------------------------
-def _suggest(name: str, choices) -> str:
-    close = difflib.get_close_matches(name, list(choices), n=1)
-    return f" (did you mean '{close[0]}'?)" if close else ""
-
-
 def _num(v, where: str, lo=None, hi=None, lo_open=False, unit="") -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise InputError(f"{where} must be a number, got {v!r}")
@@ -289,7 +283,7 @@ def _num(v, where: str, lo=None, hi=None, lo_open=False, unit="") -> float:
 def _choice(v, where: str, allowed) -> str:
     if not isinstance(v, str) or v not in allowed:
         raise InputError(f"{where} = {v!r} is not allowed; choose one of {', '.join(allowed)}"
-                         + (_suggest(v, allowed) if isinstance(v, str) else ""))
+                         + (suggest(v, allowed) if isinstance(v, str) else ""))
     return v
 
 
@@ -315,7 +309,7 @@ def _signal(name: str, v, where: str) -> Signal:
     keys = ("initial", "steps", "ramps", "table", "interpolation")
     for k in v:
         if k not in keys:
-            raise InputError(f"{w}: unknown key '{k}'{_suggest(k, keys)}; allowed {', '.join(keys)}")
+            raise InputError(f"{w}: unknown key '{k}'{suggest(k, keys)}; allowed {', '.join(keys)}")
     try:
         if "table" in v:
             if any(k in v for k in ("initial", "steps", "ramps")):
@@ -366,7 +360,7 @@ def solver_options(so: dict, duration: float, label=lambda k: f"[solver] {k}") -
             _num(h, f"{label('time_steps')}[{k}] step", lo=0.0, lo_open=True, hi=1.0, unit="s")
     elif steps is not None:
         steps = _num(steps, label("time_steps"), lo=0.0, lo_open=True, hi=1.0, unit="s")
-    if method in ("rk4", "milne") and steps is None:
+    if method in FIXED_STEP and steps is None:
         raise InputError(f"{label('method')} = '{method}' needs {label('time_steps').rsplit(' ', 1)[-1]} "
                          f"(a step [s], or [[t_until, step], ...] in a scenario file)")
     out_int = so.get("output_interval")
@@ -392,7 +386,7 @@ def scenario_from_dict(d: dict, source: str = "", base_dir: Path | None = None) 
     src = source or "scenario"
     for sec in d:
         if sec not in SECTIONS:
-            raise InputError(f"{src}: unknown section [{sec}]{_suggest(sec, SECTIONS)}")
+            raise InputError(f"{src}: unknown section [{sec}]{suggest(sec, SECTIONS)}")
         if not isinstance(d[sec], dict):
             raise InputError(f"{src}: [{sec}] must be a table")
         keys = SECTIONS[sec]
@@ -400,7 +394,7 @@ def scenario_from_dict(d: dict, source: str = "", base_dir: Path | None = None) 
             continue
         for k in d[sec]:
             if k not in keys:
-                raise InputError(f"{src}: unknown key '{k}' in [{sec}]{_suggest(k, keys)}")
+                raise InputError(f"{src}: unknown key '{k}' in [{sec}]{suggest(k, keys)}")
     sc = d.get("scenario")
     if sc is None:
         raise InputError(f"{src}: section [scenario] is missing")
@@ -456,7 +450,7 @@ def example_path(name: str) -> Path:
     """Path of a shipped example scenario by name (e.g. ``"torque_step"``)."""
     p = EXAMPLES / f"{name}.toml"
     if not p.is_file():
-        raise InputError(f"no example scenario '{name}'{_suggest(name, example_names())}; "
+        raise InputError(f"no example scenario '{name}'{suggest(name, example_names())}; "
                          f"the examples are: {', '.join(example_names())}")
     return p
 

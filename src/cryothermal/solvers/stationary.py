@@ -38,27 +38,16 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import root
+from scipy.optimize import brentq, root
 
+from .. import states, wiring
+from ..auxiliaries import useful_power
 from ..errors import ConvergenceError, CryothermalError, InputError, OperatingPointError, as_number
 from ..model import STATES, CryothermalModel, Inputs
-from ..plant import (
-    bypass,
-    co2_vessel,
-    compressor,
-    engine,
-    evaporator,
-    heat_leaks,
-    lox_vessel,
-    motor,
-    osh,
-    post_cooler,
-    separator,
-    valves,
-)
+from ..plant import bypass, co2_vessel, compressor, engine, motor, omm, osh, valves
 from ..properties import mixtures as mx
+from ..units import RPM
 
-RPM = 2.0 * math.pi / 60.0
 UNKNOWNS = ("p_b", "T_b", "p_c", "T_sc")
 REDUCED_EQUATIONS = ("recirculation pipe (p_b)", "OMM energy (2.2)", "compressor P loop (p_c)",
                      "cold-system energy (9.1)")
@@ -95,24 +84,22 @@ class StationaryResult:
 
 
 def _residuals(model: CryothermalModel, u, n: float, C_r: float, f: float, out: dict | None = None):
-    """Reduced residuals at u = (p_b, T_b, p_c, T_sc) scaled; fills `out` with the point."""
-    P, fl, fu = model.p, model.fl, model.fuel
+    """Reduced residuals at u = (p_b, T_b, p_c, T_sc) scaled; fills `out` with the point.
+
+    The blocks are the model's own steps (:mod:`cryothermal.wiring`); what is
+    stationary here is the closure: the flows from the species balances (module
+    docstring) instead of the valves and shafts.
+    """
+    P, fu = model.p, model.fuel
     p_b, T_b, p_c, T_sc = (float(v) for v in u)
     em, sp = P.engine_map, P.setpoints
     T_e = P.environment.T_e
     g_sox = sp.g_sox
     g_r = C_r / engine.C_max(em, n)
-    C_m = engine.torque(em, n, g_r)
-    P_engine = C_m * n * RPM
-    m_fuel = engine.fuel_flow(em, n, C_m)
-    st_b = mx.gas(fl, T_b, p_b, mx.dry(g_sox), "OMM")
-    m_s = engine.intake_flow(em, n, st_b.rho)
-    ex = engine.exhaust(fl, em, fu, m_s, g_sox, st_b.h, m_fuel, P_engine,
-                        p_c + P.separator.dp_ex, P.engine.lambda_min)
-    T_ws = T_e + P.separator.dT_ws
-    ws = separator.separate(fl, ex.m_e, ex.w, ex.h_ex, p_c, T_ws)
-    g_deox = ws.g_deox
-    m_ox = fu.a_O2 * m_fuel
+    eng = wiring.engine_step(model, n, g_r, p_b, T_b, g_sox, p_c)
+    sep = wiring.separator_step(model, eng.ex, p_c, T_e)
+    ws, g_deox, T_ws = sep.ws, sep.g_deox, sep.T_ws
+    m_ox = fu.a_O2 * eng.m_fuel
     m_de = f * fu.Bf * m_ox / (1.0 - g_deox)
     g_iox = f * g_deox / (f - 1.0 + g_deox)
     m_i = m_de * g_deox / g_iox
@@ -122,36 +109,33 @@ def _residuals(model: CryothermalModel, u, n: float, C_r: float, f: float, out: 
             f"the compressor would take m_de = {m_de * 1e3:.3f} g/s, more than the "
             f"{ws.m_e1 * 1e3:.3f} g/s the separator delivers (f = {f:g}); lower f")
     m_lcd = m_de - m_i
-    p_sc = co2_vessel.total_pressure(fl, T_sc, g_iox)
-    gas = co2_vessel.vapour_space(fl, T_sc, p_sc)
-    T_1 = post_cooler.outlet_temperature(T_e, P.post_cooler.dT_pc)
-    dp_hot = osh.hot_side_dp(fl, P.osh, m_de, p_sc, T_1, g_deox)
+    p_sc = co2_vessel.total_pressure(model.fl, T_sc, g_iox)
+    ce = wiring.cold_end(model, sp.p_so, T_sc)
+    gas = wiring.vessel_gas(model, T_sc, p_sc)
+    T_1 = wiring.post_cooler_outlet(model, T_e)
+    dp_hot = osh.hot_side_dp(model.fl, P.osh, m_de, p_sc, T_1, g_deox)
     p_1 = p_sc + dp_hot
     p_out = p_1 + P.post_cooler.dp
-    comp = compressor.compress(fl, P.compressor, m_de, p_c, T_ws, p_out, g_deox, T_e)
+    comp = compressor.compress(model.fl, P.compressor, m_de, p_c, T_ws, p_out, g_deox, T_e)
     V_c, P_comp = motor.voltage_for(P.motor.k_t, P.motor.R_a, P.motor.I_0, comp.C_rc, comp.n_c * RPM)
     c = P.controllers
-    so = lox_vessel.saturation(fl, sp.p_so)
-    sh = osh.solve_osh(fl, P.osh, m_de, g_deox, T_1, p_1, m_ox, sp.p_so, so.T_so, so.h_v,
-                       model.T_triple_CO2)
-    Q_ox_s = heat_leaks.heat_leak(P.lox_vessel.UA_leak, P.environment.T_amb, so.T_so)
-    Q_cd_s = heat_leaks.heat_leak(P.co2_vessel.UA_leak, P.environment.T_amb, T_sc)
-    Q_ev = m_ox * so.h_fg - Q_ox_s
-    Q_ev_open = evaporator.duty(P.evaporator.UA, T_sc, so.T_so)
-    E_cd = m_de * sh.h_cs - m_i * gas.h_4 - m_lcd * gas.h_l - Q_ev + Q_cd_s
-    rho_r = mx.gas(fl, T_ws, p_c, mx.dry(g_deox), "recirculation").rho
-    dp_pipe = bypass.pipe_dp(m_r, rho_r, P.recirculation.D, P.recirculation.K)
-    dU = m_ox * sh.h_3 + m_i * gas.h_4 + m_r * ws.h_e1 - m_s * st_b.h
+    so = ce.so
+    sh = wiring.osh_step(model, m_de, g_deox, T_1, p_1, math.nan, m_ox, sp.p_so, so)
+    Q_ev = m_ox * so.h_fg - ce.Q_ox_s
+    E_cd = wiring.cold_system_energy(m_de, sh.h_cs, m_i, gas.h_4, Q_ev, ce.Q_cd_s, m_lcd * gas.h_l)
+    dp_pipe = bypass.pipe_dp(m_r, sep.rho_r, P.recirculation.D, P.recirculation.K)
+    _, dU, _ = omm.balances(m_ox, sh.h_3, m_i, g_iox, gas.h_4, m_r, g_deox, ws.h_e1, eng.m_s,
+                            g_sox, eng.st_b.h)
     r = np.array([
         (p_c - p_b - dp_pipe) / sp.p_c,
-        dU / (m_s * 3.0e5),
+        dU / (eng.m_s * 3.0e5),
         (V_c - (c.V0_c + c.Kp_c * (p_c - sp.p_c))) / P.motor.V_max,
         E_cd / (m_lcd * 3.0e5),
     ])
     if out is not None:
-        out.update(dict(g_r=g_r, m_fuel=m_fuel, m_ox=m_ox, m_de=m_de, m_i=m_i, m_r=m_r,
+        out.update(dict(g_r=g_r, m_fuel=eng.m_fuel, m_ox=m_ox, m_de=m_de, m_i=m_i, m_r=m_r,
                         p_sc=p_sc, gas=gas, comp=comp, V_c=V_c, P_comp=P_comp, so=so, sh=sh,
-                        Q_ev=Q_ev, Q_ev_open=Q_ev_open, g_deox=g_deox, g_iox=g_iox, p_1=p_1,
+                        Q_ev=Q_ev, Q_ev_open=ce.Q_ev_open, g_deox=g_deox, g_iox=g_iox, p_1=p_1,
                         dp_hot=dp_hot, T_ws=T_ws))
     return r
 
@@ -298,8 +282,9 @@ def _assemble(model: CryothermalModel, u, n: float, C_r: float, f: float) -> Sta
                 f"the {what} {name} would need an opening of {x:.3f} (allowed (0, 1]) at this "
                 f"point: its fully-open area is too small")
     inputs = model.default_inputs(n, C_r, y_iox_set=gas.y_iox, x0_VI=x_vi, vlox=duty)
-    x = np.array([n, p_b, T_b, sp.g_sox, p_c, d["comp"].n_c, T_sc, d["p_sc"], sp.p_so,
-                  x_ocv, sp.g_sox, d["g_r"]])
+    x = states.vector(dict(n=n, p_b=p_b, T_b=T_b, g_sox=sp.g_sox, p_c=p_c, n_c=d["comp"].n_c,
+                           T_sc=T_sc, p_sc=d["p_sc"], p_so=sp.p_so, z_ox=x_ocv, z_f=sp.g_sox,
+                           z_n=d["g_r"]))
     full = model.evaluate(x, inputs, m_ox_guess=d["m_ox"])
     bal = full.pop("balances")
     full.pop("dxdt")
@@ -311,9 +296,62 @@ def _assemble(model: CryothermalModel, u, n: float, C_r: float, f: float) -> Sta
     values = dict(full)
     values["Bf"] = model.fuel.Bf
     values["f_set"] = f
-    values["P_useful"] = values["P_engine"] * P.mission.eta_gen - values["P_comp"]
+    values["P_useful"] = useful_power(P, values["P_engine"], values["P_comp"])
     prof = {"T_hot": sh.T_hot, "T_cold": sh.T_cold}
     return StationaryResult(values, x, inputs, bal, prof)
 
 
-__all__ = ["StationaryResult", "solve_stationary", "first_guess", "STATES", "UNKNOWNS"]
+def stationary_fixed_vent(model: CryothermalModel, n: float, C_r: float, y_iox_set: float,
+                          x0_VI: float, f_guess: float) -> StationaryResult:
+    """Stationary state with the vent loop's set point and bias held constant.
+
+    With ``vent_law = "fixed"`` the flow coefficient is an outcome: the
+    stationary state is the one at the f whose vent opening satisfies the P
+    law with the given constants, ``x_VI = x0_VI + Kp_sc (p_sc - p_pcd / (1 -
+    y_iox_set))``.  It is found by a root search on f, one stationary solution
+    per trial.
+
+    Parameters
+    ----------
+    model : CryothermalModel
+        The plant (set points and environment of the point).
+    n, C_r : float
+        Speed [rpm] and load torque [N m].
+    y_iox_set, x0_VI : float
+        The vent loop's constants [-].
+    f_guess : float
+        Where to start the search [-].
+    """
+    Kp = model.p.controllers.Kp_sc
+    cache: dict = {}
+
+    def resid(f):
+        r = solve_stationary(model, n, C_r, f)
+        cache[f] = r
+        law = x0_VI + Kp * (r["p_sc"] - r["p_pcd"] / (1.0 - y_iox_set))
+        return r["x_VI"] - min(max(law, 0.0), 1.0)
+
+    a = f_guess
+    ra = resid(a)
+    if ra == 0.0:
+        return cache[a]
+    step = 0.05
+    for _ in range(40):
+        b = a + (step if ra < 0 else -step)
+        b = max(b, 1.0 + 1e-3)
+        try:
+            rb = resid(b)
+        except CryothermalError:
+            step /= 2.0
+            continue
+        if ra * rb <= 0.0:
+            f_star = brentq(resid, min(a, b), max(a, b), xtol=1e-12, rtol=1e-12)
+            return cache.get(f_star) or solve_stationary(model, n, C_r, f_star)
+        a, ra = b, rb
+        step *= 1.6
+    raise OperatingPointError(f"no stationary state with the fixed vent-loop constants at n = {n:g} rpm, "
+                              f"C_r = {C_r:g} N m (no flow coefficient f satisfies the P law)")
+
+
+__all__ = ["StationaryResult", "solve_stationary", "first_guess", "stationary_fixed_vent", "STATES",
+           "UNKNOWNS"]

@@ -20,29 +20,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputError, as_number
-
-
-class StudyInputError(InputError):
-    """An invalid argument of a study.
-
-    Attributes
-    ----------
-    argument : str or tuple of str
-        The argument(s) of the API at fault (``"f_count"``, ``("f_min", "f_max")``).
-    """
-
-    def __init__(self, argument: str | tuple[str, ...], message: str):
-        super().__init__(message)
-        self.argument = argument
+from ..errors import InputError, StudyInputError, as_number  # noqa: F401 - StudyInputError re-exported
+from ..text import range_text
 
 
 def _range_text(lo: float | None, hi: float | None, lo_open: bool, hi_open: bool, unit: str) -> str:
-    a = "(" if lo_open or lo is None else "["
-    b = ")" if hi_open or hi is None else "]"
-    lo_t = "-inf" if lo is None else f"{lo:g}"
-    hi_t = "inf" if hi is None else f"{hi:g}"
-    return f"{a}{lo_t}, {hi_t}{b}" + (f" {unit}" if unit else "")
+    return range_text(lo, hi, lo_open or lo is None, hi_open or hi is None, unit)
 
 
 def number(argument: str, value, what: str, *, lo: float | None = None, hi: float | None = None,
