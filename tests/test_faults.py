@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import cryothermal as ct
@@ -242,3 +243,71 @@ def test_second_run_into_a_locked_folder_is_refused(run, tmp_path):
         assert r.returncode == 2 and "in use by another cryothermal run" in r.stderr
     r = run("map", "--speeds", "3000", "--torque-count", "2", "--out", str(out), "--progress", "never")
     assert r.returncode == 0, r.stderr                 # free again once the first run ended
+
+
+STREAM_RUN = """
+import sys
+import cryothermal.simulation.stream as stream
+from cryothermal.simulation import simulate
+stream.CHUNK_ROWS = 10
+simulate(sys.argv[1], out_dir=sys.argv[2], plots=False)
+"""
+
+
+def _short_step(tmp_path) -> Path:
+    from cryothermal.experiments.scenario import EXAMPLES
+    text = (EXAMPLES / "torque_step.toml").read_text()
+    text = text.replace("duration = 60.0", "duration = 8.0").replace("[[5.0, 35.0]]", "[[2.0, 33.0]]")
+    text = text.replace("output_interval = 0.2", "output_interval = 0.05")
+    f = tmp_path / "step.toml"
+    f.write_text(text)
+    return f
+
+
+def test_simulate_killed_keeps_its_chunks_and_resumes(tmp_path):
+    """simulate killed (SIGKILL) halfway: the rows up to the last chunk are on disk and readable,
+    and --resume completes the run to the end state of an uninterrupted one."""
+    import pandas as pd
+
+    from cryothermal.simulation import simulate
+    from cryothermal.simulation.stream import PARTS, RESTART
+    sc = _short_step(tmp_path)
+    out = tmp_path / "run"
+    proc = subprocess.Popen([sys.executable, "-c", STREAM_RUN, str(sc), str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    parts = out / PARTS
+    t_end = time.monotonic() + 300
+    while proc.poll() is None and time.monotonic() < t_end:
+        if len(list(parts.glob("part-*.csv"))) >= 3:
+            proc.send_signal(signal.SIGKILL)
+            break
+        time.sleep(0.01)
+    proc.wait(timeout=60)
+    assert proc.returncode == -signal.SIGKILL, "the run ended before it could be killed"
+    assert not (out / "timeseries.csv").exists()
+    saved = pd.concat([pd.read_csv(p) for p in sorted(parts.glob("part-*.csv"))])
+    assert len(saved) >= 30 and saved["t"].is_monotonic_increasing and saved["n"].gt(1000).all()
+    assert (parts / RESTART).is_file()
+    resumed = simulate(sc, out_dir=out, resume=True, plots=False)
+    assert resumed.status == "completed" and resumed.trajectory.stats["resumed_at"] > 0
+    whole = simulate(sc)
+    assert resumed.data.index[-1] == whole.data.index[-1] == 8.0
+    t_saved = saved["t"].to_numpy()
+    assert resumed.data.index[:len(t_saved)].tolist() == t_saved.tolist()  # the saved rows kept
+    x_r, x_w = resumed.trajectory.y[-1, :12], whole.trajectory.y[-1, :12]
+    scale = np.maximum(np.abs(x_w), 1e-3)
+    assert np.max(np.abs(x_r - x_w) / scale) < 1e-4      # the integrators' tolerance (rtol 1e-6)
+    for q in ("M_fuel", "M_ox_evap", "M_lcd"):
+        assert resumed.data[q].iloc[-1] == pytest.approx(whole.data[q].iloc[-1], rel=1e-4)
+    assert not parts.exists()                            # the chunks removed once the run is written
+    ts = pd.read_csv(out / "timeseries.csv")
+    assert len(ts) == len(resumed.data)
+
+
+def test_streamed_run_equals_the_run_in_memory(tmp_path):
+    from cryothermal.simulation import simulate
+    sc = _short_step(tmp_path)
+    a = simulate(sc, out_dir=tmp_path / "a", plots=False)
+    b = simulate(sc)
+    pd_testing = pytest.importorskip("pandas.testing")
+    pd_testing.assert_frame_equal(a.data, b.data, check_exact=True)

@@ -55,6 +55,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--lox-valve", choices=("on_off", "average"), default=None,
                    help="LOX valve: discrete on/off or its time average (default: the scenario's)")
     p.add_argument("--no-plots", action="store_true", help="do not write the PNG plots")
+    p.add_argument("--resume", action="store_true",
+                   help="go on from where an interrupted or killed run of the same scenario into the "
+                        "same --out folder stopped (its saved chunks and state)")
     p.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="draw a progress bar (default: only on a terminal)")
     p.add_argument("--no-progress", dest="progress", action="store_false")
@@ -111,10 +114,16 @@ def cmd_simulate(args) -> int:
     except InputError as exc:
         raise InputError(f"--out: {exc}") from None
     try:
-        res = simulate(sc, progress=args.progress)
-        files = res.write(out, plots=False if args.no_plots else None)
+        res = simulate(sc, progress=args.progress, out_dir=out, resume=args.resume,
+                       plots=False if args.no_plots else None)
+    except KeyboardInterrupt:
+        print(f"cryothermal: interrupted; the time series up to the last saved chunk is in "
+              f"{out}/timeseries.parts; run the same command with --resume to go on from there",
+              file=sys.stderr)
+        return 130
     finally:
         lock.release()
+    files = res.files
     last = res.data.index[-1]
     st = res.trajectory.stats
     print(f"cryothermal simulate: '{sc.name}' - {res.status} at t = {last:g} s "

@@ -8,7 +8,7 @@ from pathlib import Path
 import pandas as pd
 
 from ..errors import CryothermalError
-from ..io import atomic_write_text
+from ..io import atomic_write_text, write_table_csv
 from .result import meaning_of, unit_of
 
 
@@ -46,7 +46,7 @@ def write_results(res, out_dir: str | Path, plots: bool | None = None) -> list[P
         raise CryothermalError(f"cannot create the output directory '{out}': {exc}") from None
     files = []
     ts = out / "timeseries.csv"
-    atomic_write_text(ts, res.data.to_csv(index=True, index_label="t", float_format="%.10g"))
+    write_table_csv(ts, res.data, index=True, index_label="t")
     files.append(ts)
     un = out / "units.csv"
     atomic_write_text(un, pd.DataFrame([{"symbol": c, "unit": unit_of(c), "meaning": meaning_of(c)}

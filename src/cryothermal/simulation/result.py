@@ -92,6 +92,8 @@ class SimulationResult:
     wall_time: float = 0.0
     params: Parameters | None = None
     model: CryothermalModel | None = None
+    #: the files the run wrote (a run given an output folder)
+    files: list = field(default_factory=list)
 
     @property
     def units(self) -> dict[str, str]:
@@ -214,30 +216,39 @@ def inventory_balances(model: CryothermalModel, traj: Trajectory, data: pd.DataF
     return u
 
 
-def _frame(ode: PlantODE, traj: Trajectory, params: Parameters) -> pd.DataFrame:
-    """The time series: auxiliaries at every row (captured or evaluated), quadratures."""
-    rows = []
-    ode.progress = None
-    for k, t in enumerate(traj.t):
-        aux = traj.aux[k] if traj.aux and traj.aux[k] is not None else None
-        valve = bool(traj.valve[k] == 1.0) if np.isfinite(traj.valve[k]) else True
-        if aux is None:
-            aux = ode.evaluate(float(t), traj.y[k], valve, bool(traj.left[k]))
-        u = ode.schedule.at(float(t), bool(traj.left[k]))
-        row = {s: float(traj.y[k, j]) for j, s in enumerate(STATES)}
-        row.update({f"d{s}_dt": float(aux["dxdt"][j]) for j, s in enumerate(STATES)})
-        for key, v in aux.items():
-            if key in row or key in ("dxdt", "dydt", "balances"):
-                continue
-            if isinstance(v, (int, float, np.floating)):
-                row[key] = float(v)
-        row.update(g_sox_set=u.g_sox_set, p_c_set=u.p_c_set, p_so_set=u.p_so_set,
-                   vlox_state=float(traj.valve[k]))
-        row["P_useful"] = useful_power(params, row["P_engine"], row["P_comp"])
-        for j, name in enumerate(QUAD_NAMES):
-            row[name] = float(traj.y[k, len(STATES) + j] - traj.y[0, len(STATES) + j])
-        rows.append(row)
-    df = pd.DataFrame(rows, index=pd.Index(traj.t, name="t"))
+def frame_row(ode: PlantODE, params: Parameters, t: float, y, valve_code: float, left: bool,
+              aux: dict | None) -> dict:
+    """One row of the time series: states, auxiliaries (captured or evaluated), quadratures.
+
+    `valve_code` is the recorded LOX valve (1 open, 0 shut, NaN averaged).  The
+    quadratures start at zero with the run, so their values are the amounts
+    since the start (also for a run resumed from a saved state).
+    """
+    valve = bool(valve_code == 1.0) if np.isfinite(valve_code) else True
+    if aux is None:
+        progress, ode.progress = ode.progress, None
+        try:
+            aux = ode.evaluate(float(t), y, valve, bool(left))
+        finally:
+            ode.progress = progress
+    u = ode.schedule.at(float(t), bool(left))
+    row = {s: float(y[j]) for j, s in enumerate(STATES)}
+    row.update({f"d{s}_dt": float(aux["dxdt"][j]) for j, s in enumerate(STATES)})
+    for key, v in aux.items():
+        if key in row or key in ("dxdt", "dydt", "balances"):
+            continue
+        if isinstance(v, (int, float, np.floating)):
+            row[key] = float(v)
+    row.update(g_sox_set=u.g_sox_set, p_c_set=u.p_c_set, p_so_set=u.p_so_set, vlox_state=float(valve_code))
+    row["P_useful"] = useful_power(params, row["P_engine"], row["P_comp"])
+    for j, name in enumerate(QUAD_NAMES):
+        row[name] = float(y[len(STATES) + j])
+    return row
+
+
+def order_columns(df: pd.DataFrame) -> pd.DataFrame:
+    """The time series' columns in the order of every table of a run: states, leading symbols,
+    the rest, the inventories, the state derivatives."""
     lead = [c for c in LEADING if c in df.columns]
     rates = [f"d{s}_dt" for s in STATES]
     rest = [c for c in df.columns if c not in lead and c not in QUAD_NAMES and c not in rates]

@@ -25,6 +25,8 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+import pandas as pd
+
 from ..errors import CryothermalError
 from ..experiments import INPUTS, Scenario, load_scenario
 from ..model import CryothermalModel, Inputs
@@ -32,8 +34,10 @@ from ..parameters import Parameters
 from ..progress import ProgressBar
 from ..solvers.dynamic import PlantODE, integrate
 from ..solvers.integrators import FIXED_STEP
+from ..solvers.integrators.common import Event
 from ..solvers.stationary import solve_stationary, stationary_fixed_vent
-from .result import SimulationResult, _frame, inventory_balances
+from .result import SimulationResult, frame_row, inventory_balances, order_columns
+from .stream import SeriesStream, fingerprint, load_restart
 
 
 class SimulationProgress(ProgressBar):
@@ -88,7 +92,8 @@ def params_at(params: Parameters, schedule: ScenarioSchedule, t: float, left: bo
 
 
 def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
-             model: CryothermalModel | None = None, **solver) -> SimulationResult:
+             model: CryothermalModel | None = None, out_dir: str | Path | None = None,
+             resume: bool = False, plots: bool | None = None, **solver) -> SimulationResult:
     """Run a scenario.
 
     Parameters
@@ -100,6 +105,15 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
     model : CryothermalModel, optional
         A model to reuse for its property backend (its parameters are not used:
         the scenario's are).
+    out_dir : str or Path, optional
+        Output folder: the time series is written there in chunks as it is
+        computed, with the state to restart from (:mod:`.stream`), and every
+        output file at the end (:meth:`SimulationResult.write`).
+    resume : bool
+        With `out_dir`: go on from the last chunk an earlier, interrupted run
+        of the same scenario and parameters left there (else start afresh).
+    plots : bool, optional
+        With `out_dir`: write the PNG plots (default: the scenario's choice).
     **solver
         Overrides of the scenario's solver options (``method``, ``rtol``,
         ``max_step``, ``time_steps``, ``output_interval``).
@@ -145,17 +159,74 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
         kw["time_steps"] = so.time_steps
     else:
         kw.update(rtol=so.rtol, max_step=so.max_step)
+    stream, restart = _open_stream(out_dir, resume, scenario, params)
+    y0, t0 = start.x, 0.0
+    if restart is not None:
+        y0, t0 = restart[0]["y"], float(restart[0]["t"])
+        kw["valve0"] = bool(restart[0]["valve"])
+    ode.row_sink = lambda rec, k: _stream_row(stream, ode, params, rec, k)
     try:
-        traj = integrate(ode, start.x, 0.0, T, method=so.method, **kw)
+        traj = integrate(ode, y0, t0, T, method=so.method, **kw)
+    except BaseException:
+        stream.save()  # an interrupt or a crash: keep every row computed so far
+        raise
     finally:
         bar.close()
-    data = _frame(ode, traj, params)
+    data = order_columns(stream.frame())
+    balances = inventory_balances(model, traj, data.iloc[len(data) - len(traj.t):])
+    if restart is not None:
+        saved = restart[1].reindex(columns=data.columns)
+        data = pd.concat([saved, data.iloc[1:]])  # the first row again is the restart's
+        traj.events[:0] = [Event(float(t), str(k)) for t, k in restart[0]["events"]]
+        traj.stats["resumed_at"] = t0
     end, note = _end_stationary(scenario, params, schedule, model, base, f, float(traj.t[-1]))
     res = SimulationResult(scenario, data, start, end, note, traj.status, traj.message, traj,
                            params=p0, model=model)
-    res.balances = inventory_balances(model, traj, data)
+    res.balances = balances
     res.wall_time = time.perf_counter() - wall
+    if out_dir is not None:
+        res.files = res.write(out_dir, plots)
+        stream.finish()
     return res
+
+
+def _open_stream(out_dir, resume: bool, scenario: Scenario, params: Parameters):
+    """The stream of a run's rows, and the saved run to resume (or None).
+
+    Without an output folder the rows are kept in memory only.
+    """
+    if out_dir is None:
+        return SeriesStream(None), None
+    from ..studies.executor import params_key
+    key = fingerprint(scenario, params_key(params))
+    stream = SeriesStream(out_dir, key)
+    restart = load_restart(out_dir, key) if resume else None
+    if restart is None:
+        stream.start_fresh()
+    else:
+        # the rows already on disk stay; the stream goes on numbering its chunks after them
+        stream.n_parts = int(restart[0]["parts"])
+        stream.n_rows = int(restart[0]["rows"])
+    return stream, restart
+
+
+def _stream_row(stream: SeriesStream, ode: PlantODE, params: Parameters, rec, k: int) -> None:
+    """Hand row `k` of the recorder to the stream, with the run's state at it.
+
+    A row whose auxiliaries were not captured is evaluated with the stream's own
+    warm start, so that evaluating rows never changes the integration.
+    """
+    t = rec.t[k]
+    run_warm, n_eval = ode.warm, ode.n_eval
+    ode.warm = stream.warm
+    try:
+        row = frame_row(ode, params, t, rec.y[k], rec.valve[k], rec.left[k], rec.aux[k])
+        stream.warm = ode.warm
+    finally:
+        ode.warm, ode.n_eval = run_warm, n_eval
+    state = {"t": t, "y": rec.y[k].tolist(), "valve": bool(rec.valve[k] != 0.0),
+             "events": [[e.t, e.kind] for e in rec.events]}
+    stream.add(t, row, state)
 
 
 def _end_stationary(scenario: Scenario, params: Parameters, schedule: ScenarioSchedule,

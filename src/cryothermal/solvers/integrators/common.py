@@ -77,10 +77,13 @@ class Trajectory:
 class Recorder:
     """Rows and events of a run as they come."""
 
-    def __init__(self, lox_mode: str):
+    def __init__(self, lox_mode: str, sink=None):
         self.t, self.y, self.valve, self.left, self.aux = [], [], [], [], []
         self.events: list[Event] = []
         self.avg = lox_mode == "average"
+        #: called with each row as it is recorded (``sink(rec, k)``): a run that streams
+        #: its time series to disk (:mod:`cryothermal.simulation.stream`)
+        self.sink = sink
 
     def add(self, t, y, valve, left=False, aux=None):
         self.t.append(float(t))
@@ -88,6 +91,8 @@ class Recorder:
         self.valve.append(math.nan if self.avg else (1.0 if valve else 0.0))
         self.left.append(bool(left))
         self.aux.append(aux)
+        if self.sink is not None:
+            self.sink(self, len(self.t) - 1)
 
     def result(self, status, message, stats) -> Trajectory:
         return Trajectory(np.array(self.t), np.array(self.y), np.array(self.valve),

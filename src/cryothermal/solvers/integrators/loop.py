@@ -154,7 +154,7 @@ def run(ode, stepper: Stepper, y0, t0: float, t_end: float, valve0: bool, stats:
     y = np.zeros(ode.size)
     y[:len(y0)] = y0
     valve = ode.valve_for(t0, y[I_PSO], valve0)
-    rec = Recorder(ode.lox_valve)
+    rec = Recorder(ode.lox_valve, getattr(ode, "row_sink", None))
     watch = Watch(ode, rec)
     stats["warnings"] = watch.warnings
     status, message = "completed", ""
