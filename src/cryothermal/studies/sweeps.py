@@ -36,6 +36,7 @@ from ..errors import InputError
 from ..parameters import Parameters, design_case
 from ..plant import engine
 from ..progress import ProgressBar
+from ..units import rpm_to_rad_s
 from . import validate as check
 from .checkpoint import Checkpoint, ResumeStats
 from .defaults import F_COUNT, F_MAX, F_MIN, SWEEP_POINTS, TORQUE_COUNT, TORQUE_MIN_FRACTION
@@ -178,13 +179,13 @@ def plan_sweep_f(params: Parameters, f: Sequence[float] | None = None, *,
             tasks.append(PointTask(len(tasks), params, key, p["n"], p["C_r"], v,
                                    {"case": case, "study": "sweep_f", "point": p["point"],
                                     "C_max": cmax}))
-    return tasks
+    return check.study_size(tasks, ("f", "f_count", "points"))
 
 
 def min_useful_torque(params: Parameters, n: float) -> float:
     """Torque [N m] of the mission's minimum continuous useful power at speed `n` [rpm]."""
     P_shaft = params.mission.P_useful_min / params.mission.eta_gen
-    return P_shaft / (n * 2.0 * math.pi / 60.0)
+    return P_shaft / rpm_to_rad_s(n)
 
 
 def plan_map(params: Parameters, speeds: Sequence[float] | None = None, *,
@@ -227,7 +228,7 @@ def plan_map(params: Parameters, speeds: Sequence[float] | None = None, *,
         for C in levels:
             tasks.append(PointTask(len(tasks), params, key, n, C, f,
                                    {"case": case, "study": "map", "point": f"{n:g} rpm", "C_max": cmax}))
-    return tasks
+    return check.study_size(tasks, ("speeds", "speed_count", "torque_count"))
 
 
 # ----------------------------------------------------------------------------- running

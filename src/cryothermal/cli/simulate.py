@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 
 def _positive(name):
@@ -40,7 +41,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("scenario", nargs="?", help="scenario file (TOML) or the name of a shipped example")
     p.add_argument("--out", default=None, help="output directory (default: ./simulation-<name>)")
     p.add_argument("--list", action="store_true", help="list the shipped example scenarios and exit")
-    p.add_argument("--method", choices=("rk4", "milne", "bdf", "lsoda", "radau"), default=None,
+    from ..solvers.integrators import METHODS
+    p.add_argument("--method", choices=METHODS, default=None,
                    help="integrator (default: the scenario's)")
     p.add_argument("--duration", type=_positive("--duration"), default=None,
                    help="simulated time [s] (default: the scenario's)")
@@ -53,20 +55,30 @@ def add_parser(subparsers) -> None:
     p.add_argument("--lox-valve", choices=("on_off", "average"), default=None,
                    help="LOX valve: discrete on/off or its time average (default: the scenario's)")
     p.add_argument("--no-plots", action="store_true", help="do not write the PNG plots")
+    p.add_argument("--resume", action="store_true",
+                   help="go on from where an interrupted or killed run of the same scenario into the "
+                        "same --out folder stopped (its saved chunks and state)")
     p.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="draw a progress bar (default: only on a terminal)")
     p.add_argument("--no-progress", dest="progress", action="store_false")
     p.set_defaults(func=cmd_simulate)
 
 
+#: the option that sets each scenario entry (for messages)
+OPTION_NAMES = {"method": "--method", "rtol": "--rtol", "time_steps": "--dt", "duration": "--duration",
+                "output_interval": "--output-interval", "max_step": "max_step"}
+
+
 def cmd_simulate(args) -> int:
-    from .errors import InputError
-    from .experiments import example_names, load_scenario
-    from .simulation import simulate
-    from .solvers.dynamic import SimulationStopped
+    from ..errors import InputError
+    from ..experiments import example_names, load_scenario
+    from ..io import FolderLock
+    from ..simulation import simulate
+    from ..solvers.dynamic import SimulationStopped
+    from ..studies.validate import output_dir
 
     if args.list:
-        from .experiments import example_path
+        from ..experiments import example_path
         for name in example_names():
             sc = load_scenario(example_path(name))
             print(f"{name:<14} {sc.duration:>8g} s  {sc.description or sc.name}")
@@ -91,12 +103,27 @@ def cmd_simulate(args) -> int:
     if solver:
         changes["solver"] = solver
     if changes:
-        sc = sc.replace(**changes)
-    if sc.solver.method in ("rk4", "milne") and sc.solver.time_steps is None:
-        raise InputError(f"method '{sc.solver.method}' needs a time step: give --dt")
-    out = args.out or f"simulation-{_slug(sc.name)}"
-    res = simulate(sc, progress=args.progress)
-    files = res.write(out, plots=False if args.no_plots else None)
+        sc = sc.replace(labels=OPTION_NAMES, **changes)
+    for w in sc.late_changes():
+        print(f"cryothermal: warning: {w}", file=sys.stderr)
+    out = f"simulation-{_slug(sc.name)}" if args.out is None else args.out
+    try:
+        # the folder is checked (and taken) before the run, not after it
+        output_dir(out, "out")
+        lock = FolderLock(out)
+    except InputError as exc:
+        raise InputError(f"--out: {exc}") from None
+    try:
+        res = simulate(sc, progress=args.progress, out_dir=out, resume=args.resume,
+                       plots=False if args.no_plots else None)
+    except KeyboardInterrupt:
+        print(f"cryothermal: interrupted; the time series up to the last saved chunk is in "
+              f"{out}/timeseries.parts; run the same command with --resume to go on from there",
+              file=sys.stderr)
+        return 130
+    finally:
+        lock.release()
+    files = res.files
     last = res.data.index[-1]
     st = res.trajectory.stats
     print(f"cryothermal simulate: '{sc.name}' - {res.status} at t = {last:g} s "

@@ -1,0 +1,91 @@
+"""Command line: ``cryothermal <command>``, one module of this package per command group.
+
+* :mod:`.point`: ``point``, ``engine``;
+* :mod:`.studies`: ``sweep-f``, ``map``, ``report``;
+* :mod:`.simulate`: ``simulate``.
+
+Each module has ``add_parser(subparsers)``; :data:`COMMANDS` lists them.
+Imports of the model, CoolProp, numpy-heavy modules and matplotlib happen
+inside the commands, so that ``cryothermal --help`` and ``--version`` start
+at once.  Errors the user can cause (bad arguments, files, infeasible
+points) print one line on stderr and exit with status 2; no traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from .._version import __version__
+
+EXIT_USER = 2
+#: this package's modules that add subcommands (``add_parser(subparsers)``)
+COMMANDS = (".point", ".studies", ".simulate")
+#: modules of the package root that add subcommands too (``"cli_name"``: ``cryothermal.cli_name``);
+#: a missing one is skipped
+EXTRA_COMMANDS: tuple[str, ...] = ()
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``cryothermal: error: ...`` and exit status 2."""
+
+    def error(self, message: str):
+        self.exit(EXIT_USER, f"cryothermal: error: {message} (see '{self.prog} --help')\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The parser of every command."""
+    ap = _Parser(prog="cryothermal", description=(
+        "Simulation of the Cryo-thermal closed-cycle Diesel plant (Brighenti, Cantore, Osti)."))
+    ap.add_argument("--version", action="version", version=f"cryothermal {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True)
+    for name in COMMANDS:
+        importlib.import_module(name, __name__).add_parser(sub)
+    root = __name__.rpartition(".")[0]
+    for name in EXTRA_COMMANDS:
+        try:
+            mod = importlib.import_module(f"{root}.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"{root}.{name}":
+                raise
+            continue
+        mod.add_parser(sub)
+    # the property path, on every command (one place; main() applies it before the command runs)
+    for cmd in sub.choices.values():
+        cmd.add_argument("--properties", choices=("tables", "exact"), default=None,
+                         help="property path: tables (default; Hermite tables of CoolProp's HEOS) "
+                              "or exact (HEOS at every call, about 3x slower)")
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    from ..errors import CryothermalError
+    args = build_parser().parse_args(argv)
+    if getattr(args, "properties", None):
+        from ..properties.fluids import set_default_path
+        set_default_path(args.properties)
+    try:
+        return args.func(args)
+    except CryothermalError as exc:
+        print(f"cryothermal: error: {exc}", file=sys.stderr)
+        return EXIT_USER
+    except OSError as exc:
+        # a full or read-only disk, a folder that vanished: one line, what was written is kept
+        from ..io import os_error_message
+        print(f"cryothermal: error: {os_error_message(exc)}", file=sys.stderr)
+        return EXIT_USER
+    except KeyboardInterrupt:
+        print("cryothermal: interrupted", file=sys.stderr)
+        return 130
+
+
+def format_point(values: dict) -> str:
+    """A readable table of a stationary point (see :func:`.point.format_point`)."""
+    from .point import format_point as _fp
+    return _fp(values)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
