@@ -134,11 +134,17 @@ def transport(fl: Fluids, T: float, p: float, w: dict[str, float], where: str = 
         mu[s], k[s] = fl.transport(s, T, y[s] * p, where)
     if len(sp) == 1:
         return mu[sp[0]], k[sp[0]]
+    mu_mix, k_mix = _wilke(fl, y, mu, k)
+    return float(mu_mix), float(k_mix)
+
+
+def _wilke(fl: Fluids, y: dict, mu: dict, k: dict):
+    """Wilke's mixing rule for viscosity and conductivity (floats or arrays alike)."""
     mu_mix = k_mix = 0.0
-    for i in sp:
+    for i in y:
         den = 0.0
-        for j in sp:
-            phi = (1.0 + math.sqrt(mu[i] / mu[j]) * (fl.M[j] / fl.M[i]) ** 0.25) ** 2 / math.sqrt(
+        for j in y:
+            phi = (1.0 + np.sqrt(mu[i] / mu[j]) * (fl.M[j] / fl.M[i]) ** 0.25) ** 2 / math.sqrt(
                 8.0 * (1.0 + fl.M[i] / fl.M[j]))
             den += y[j] * phi
         mu_mix += y[i] * mu[i] / den
@@ -221,16 +227,7 @@ def transport_array(fl: Fluids, T: np.ndarray, p: float, g_ox: np.ndarray,
     mu, k = {}, {}
     for s in y:
         mu[s], k[s] = F.transport_array(fl, s, T, y[s] * p, where)
-    mu_mix = k_mix = 0.0
-    for i in y:
-        den = 0.0
-        for j in y:
-            phi = (1.0 + np.sqrt(mu[i] / mu[j]) * (fl.M[j] / fl.M[i]) ** 0.25) ** 2 / math.sqrt(
-                8.0 * (1.0 + fl.M[i] / fl.M[j]))
-            den += y[j] * phi
-        mu_mix += y[i] * mu[i] / den
-        k_mix += y[i] * k[i] / den
-    return mu_mix, k_mix
+    return _wilke(fl, y, mu, k)
 
 
 @dataclass(frozen=True)
