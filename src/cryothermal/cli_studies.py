@@ -214,12 +214,13 @@ def cmd_report(args) -> int:
         res = run_studies(params, executor=ex, progress=args.progress, **kw, **cp)
         _tell_checkpoint(next(iter(res.tables.values())))
         path = write_report(out, res, executor=ex)
+    from .studies.claims import headline
     claims = res.claims()
     print(f"report of '{params.case.name}': {path}  ({res.seconds:.1f} s of studies)")
     width = max(len(c.id) for c in claims)
     for c in claims:
-        print(f"  {c.id:<{width}}  {'holds' if c.holds else 'FAILS':<5}  {c.value}")
-    print(f"{sum(c.holds for c in claims)} of {len(claims)} claims hold")
+        print(f"  {c.id:<{width}}  {c.verdict:<14}  {c.kind:<10}  {c.value}")
+    print(headline(claims))
     return _finish(list(res.tables.values()), out, "report.html, the tables, claims.csv and figures/")
 
 
@@ -260,13 +261,20 @@ def _map_args(p) -> None:
                    help="engine speeds [rpm], comma-separated (default: the engine map's tabulated speeds)")
     g.add_argument("--speed-count", default=None,
                    help="number of speeds evenly spaced over the engine's range")
-    g.add_argument("--torque-min-fraction", default="0.25",
-                   help="lowest torque as a fraction of C_max(n) (default 0.25)")
+    g.add_argument("--torque-min-fraction", default=None,
+                   help="lowest torque as a fraction of C_max(n) (default: the engine map's lowest load, "
+                        "0.1; points below the mission's 2.5 kW useful are computed and marked)")
     g.add_argument("--torque-count", default="8", help="number of torque levels per speed (default 8)")
     g.add_argument("--torque-fractions", default=None,
                    help="explicit torque fractions of C_max(n), comma-separated")
     g.add_argument("--torques", default=None,
                    help="explicit torques [N m], the same at every speed (points outside the map fail)")
+
+
+def variant_help() -> str:
+    """The variant's changes as the report's help lists them (from defaults.PAPER_VARIANT_CHANGES)."""
+    from .studies.defaults import PAPER_VARIANT_CHANGES
+    return "; ".join(f"{c.label()} [{c.origin}: {c.why}]" for c in PAPER_VARIANT_CHANGES)
 
 
 def add_parser(subparsers) -> None:
@@ -287,15 +295,17 @@ def add_parser(subparsers) -> None:
     m.set_defaults(func=cmd_map)
     r = subparsers.add_parser("report", help="both studies for the design case and the variant, claims, HTML",
                               description="Run the f sweep and the operating map for the parameter set "
-                                          "and for the paper's variant (f = 1.12, p_c = 2 bar), evaluate "
-                                          "the claims R1-R11, write DIR/report.html, the tables and the "
-                                          "figures.")
+                                          "and for the paper's variant, evaluate the claims R1-R11, write "
+                                          "DIR/report.html, the tables and the figures. The variant's "
+                                          "changes: " + variant_help() + ". The map of our second "
+                                          "variant (also setpoints.g_sox=0.15, not the paper's) is "
+                                          "computed too, to show what R9 would take.")
     _common(r, out_required=True)
     _sweep_args(r, REPORT_F_COUNT)
     _map_args(r)
     r.add_argument("--variant", action="append", default=None, metavar="SECTION.KEY=VALUE",
-                   help="change of the variant's parameters, added to the default "
-                        "case.f=1.12, setpoints.p_c=2e5 (repeatable), e.g. setpoints.p_so=2.5e5")
+                   help="change of the variant's parameters, added to the default changes "
+                        "(repeatable), e.g. setpoints.p_so=2.5e5")
     r.add_argument("--no-variant", action="store_true", help="do not compute the variant")
     r.set_defaults(func=cmd_report)
 

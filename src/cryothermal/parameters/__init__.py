@@ -130,6 +130,9 @@ class OSH:
     h_film: float = _f(unit="W/(m2 K)")
     k_wall: float = _f(unit="W/(m K)")
     n_sections: int = _f((4, 400, False))
+    #: multiplier of both sides' heat-transfer coefficients (1: the correlations as published);
+    #: optional in a parameter file, for studies of the correlations' uncertainty
+    htc_mult: float = field(default=1.0, metadata={"range": POS, "unit": "-"})
 
 
 @dataclass(frozen=True)
@@ -311,6 +314,9 @@ def _build_section(cls, sec: str, data: dict, src: str):
     values = {}
     for name, fdef in fields.items():
         where = f"{src}: [{sec}] {name}"
+        if name not in data and fdef.default is not dataclasses.MISSING:
+            values[name] = fdef.default  # an optional key
+            continue
         if name not in data:
             raise InputError(f"{where} is missing")
         v = data[name]

@@ -192,7 +192,8 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     A_c = math.pi / 4.0 * (geo.D_s**2 - geo.D_o**2)
     Dh_c = geo.D_s - geo.D_o
     Re_c = m_c / geo.n_tubes * Dh_c / (A_c * mu_c)
-    h_cold = _nu(Re_c, cp_c * mu_c / k_c) * k_c / Dh_c
+    # htc_mult scales both sides' film coefficients: the correlations' uncertainty (default 1)
+    h_cold = geo.htc_mult * _nu(Re_c, cp_c * mu_c / k_c) * k_c / Dh_c
     R_wall = geo.D_i * math.log(geo.D_o / geo.D_i) / (2.0 * geo.k_wall)
     area = geo.n_tubes * math.pi * geo.D_i * geo.L
     A_i = math.pi / 4.0 * geo.D_i**2
@@ -220,7 +221,7 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
         h_gas = _nu(Re_h, cp_g * mu_h / k_h) * k_h / geo.D_i
         dHdT = np.gradient(H, Th)
         Z = np.clip(m_gas * cp_g / dHdT, 0.0, 1.0)
-        h_hot = np.where(Th < T_dew, 1.0 / (1.0 / geo.h_film + Z / h_gas), h_gas)
+        h_hot = geo.htc_mult * np.where(Th < T_dew, 1.0 / (1.0 / geo.h_film + Z / h_gas), h_gas)
         return Th, H, h_hot
 
     def profile(T_out: float, grid):

@@ -55,21 +55,8 @@ def operating_range(p: Parameters) -> dict:
     }
 
 
-#: The paper's suggested variant (section 4, R9): "f set at ca 1.1-1.15 and the
-#: [closed-loop pressure] at 2 bar, providing the engine is suitable to
-#: supercharged pressure conditions".  Two set points must follow for the plant
-#: to work at 2 bar: the LOX vessel pressure, since O2 flows from it through the
-#: OCV into the manifold (2.6 bar: 0.6 bar across OSH and OCV, as the design
-#: case's 1.5 bar gives 0.5 bar), and the engine-inlet O2 fraction, since at
-#: twice the density 23 % would double the O2 excess and with it the O2 in the
-#: exhaust and the CO2-vessel pressure; 15 % by mass (19.5 mol%, near air's 21)
-#: keeps the O2 excess at full load close to the design case's (2.2 against 1.8).
-PAPER_VARIANT = {
-    "case": {"name": "paper variant: f 1.12, closed loop at 2 bar", "f": 1.12},
-    "setpoints": {"p_c": 2.0e5, "p_so": 2.6e5, "g_sox": 0.15},
-}
-
-
 def paper_variant(p: Parameters) -> Parameters:
-    """The design case turned into the paper's R9 variant (see PAPER_VARIANT)."""
-    return p.replace(**PAPER_VARIANT)
+    """The design case turned into the paper's R9 variant (see defaults.PAPER_VARIANT_CHANGES)."""
+    from .defaults import DEFAULT_VARIANT
+    return p.replace(case={"name": "paper variant: f 1.12, closed loop at 2 bar", **DEFAULT_VARIANT["case"]},
+                     **{k: v for k, v in DEFAULT_VARIANT.items() if k != "case"})

@@ -116,8 +116,26 @@ def _curves(ax, df: pd.DataFrame, x: str, ys: tuple[str, ...], group: str, sort_
             lab = f"{name}{label_suffix}" if len(ys) == 1 else f"{y}, {name}{label_suffix}"
             ax.plot(display(sub, x), display(sub, y), ls, color=colour,
                     marker=_MARKERS[gi % len(_MARKERS)], markersize=3.5, linewidth=1.4, label=lab)
+            _mark_below(ax, sub, x, y, colour)
             drawn += int(np.isfinite(display(sub, y)).sum())
     return drawn
+
+
+#: legend text of the points below the mission's minimum continuous power
+BELOW_LABEL = "below 2.5 kW useful (hollow)"
+
+
+def _mark_below(ax, sub: pd.DataFrame, x: str, y: str, colour) -> None:
+    """Hollow rings on the points below the mission's minimum continuous power (``below_min_power``)."""
+    if "below_min_power" not in sub.columns:
+        return
+    low = sub["below_min_power"].to_numpy(float) > 0
+    if not low.any():
+        return
+    seen = BELOW_LABEL in ax.get_legend_handles_labels()[1]
+    ax.plot(display(sub, x)[low], display(sub, y)[low], linestyle="none", marker="o", markersize=7,
+            markerfacecolor="white", markeredgecolor=colour, markeredgewidth=1.2, zorder=3,
+            label=None if seen else BELOW_LABEL)
 
 
 def draw(df: pd.DataFrame, spec: FigureSpec, group: str = "point", case: str = "") -> RenderedFigure:
@@ -143,6 +161,9 @@ def draw(df: pd.DataFrame, spec: FigureSpec, group: str = "point", case: str = "
         ax.text(0.5, 0.5, "no solved point", ha="center", va="center", transform=ax.transAxes)
     c = counts(df)
     cap = _caption(spec, c)
+    if "below_min_power" in df.columns and (ok(df)["below_min_power"] > 0).any():
+        cap += (" Hollow rings: points below the mission's minimum continuous power (2.5 kW useful, "
+                "paper Table 1), computed and kept.")
     key = spec.key + (f"_{case}" if case else "")
     return RenderedFigure(key, f"{head}{spec.title}", cap, _png(fig), case)
 
@@ -165,24 +186,24 @@ def _caption(spec: FigureSpec, c: dict) -> str:
 
 
 def compare(design: pd.DataFrame, variant: pd.DataFrame, y: str = "CLF",
-            key: str = "figR9_CLF_design_vs_variant") -> RenderedFigure:
+            key: str = "figR9_CLF_design_vs_variant", label: str = "variant") -> RenderedFigure:
     """One quantity of two maps against torque: design solid, variant dashed, per speed."""
     fig, ax = _new()
-    for df, ls, suffix in ((design, ("-",), " design"), (variant, ("--",), " variant")):
+    for df, ls, suffix in ((design, ("-",), " design"), (variant, ("--",), f" {label}")):
         if df is not None and len(df):
             sk = df.groupby("point")["n"].first().get
             _curves(ax, df, "C_r", (y,), "point", sk, linestyles=ls, label_suffix=suffix)
     ax.set_xlabel(axis_label("C_r"))
     ax.set_ylabel(axis_label(y))
     ax.grid(True, alpha=0.3)
-    ax.set_title(f"{y} of the variant (dashed) against the design case (solid)", fontsize=9)
+    ax.set_title(f"{y} of the {label} (dashed) against the design case (solid)", fontsize=9)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=6, ncol=2)
-    cap = (f"{y}: {SYMBOLS[y].meaning}. Design case solid, variant dashed, one colour per speed.")
+    cap = (f"{y}: {SYMBOLS[y].meaning}. Design case solid, {label} dashed, one colour per speed.")
     nv = counts(variant)
     if nv["ok"] == 0:
         cap += " The variant has no solved point."
-    return RenderedFigure(key, f"{y}: variant against design case", cap, _png(fig), "comparison")
+    return RenderedFigure(key, f"{y}: {label} against design case", cap, _png(fig), "comparison")
 
 
 def sweep_figures(df: pd.DataFrame, case: str = "") -> list[RenderedFigure]:
@@ -213,7 +234,10 @@ def render_item(item: tuple) -> RenderedFigure:
         f = draw(df, _SPECS[key], "point", case)
     elif kind == "compare":
         _, dm, vm, y, section = item
-        f = compare(dm, vm, y)
+        if section == "comparison_ours":
+            f = compare(dm, vm, y, key=f"figR9_{y}_design_vs_ours", label="our variant")
+        else:
+            f = compare(dm, vm, y)
     else:
         raise ValueError(f"unknown figure item '{kind}'")
     f.section = section

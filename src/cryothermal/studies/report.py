@@ -13,7 +13,9 @@ writes into a directory:
 ``map_design.csv``            operating map of the design case
 ``sweep_f_variant.csv``       the same for the variant
 ``map_variant.csv``
-``claims.csv``                id, statement, model value, holds, note
+``map_variant_ours.csv``      the map of our second variant (also g_sox 0.15; not the paper's)
+``claims.csv``                id, kind, basis, statement, model value, verdict, holds, note
+``calibration.csv``           every parameter set to meet a claim: value, range, source, claim
 ``units.csv``                 every column of the tables: SI unit, display unit, meaning
 ``figures/*.png``             every figure as a PNG file
 ``report.checkpoint.jsonl``   every point as it was finished (:func:`report` and
@@ -45,9 +47,10 @@ from ..errors import CryothermalError, InputError
 from ..io import atomic_write_text
 from ..parameters import Parameters, design_case
 from . import figures as figs
+from .calibration import calibration_table
 from .checkpoint import path_for as checkpoint_path
-from .claims import Claim, claims_frame, evaluate_claims
-from .defaults import DEFAULT_VARIANT, REPORT_F_COUNT
+from .claims import Claim, claims_frame, evaluate_claims, headline
+from .defaults import DEFAULT_VARIANT, OUR_VARIANT_CHANGES, PAPER_VARIANT_CHANGES, REPORT_F_COUNT
 from .executor import Executor, make_executor
 from .sweeps import (
     F_MAX,
@@ -62,7 +65,7 @@ from .sweeps import (
 from .tables import counts, write_table, write_units
 from .validate import StudyInputError, output_dir
 
-TABLES = ("sweep_f_design", "map_design", "sweep_f_variant", "map_variant")
+TABLES = ("sweep_f_design", "map_design", "sweep_f_variant", "map_variant", "map_variant_ours")
 #: stem of the report's checkpoint in its output folder (``report.checkpoint.jsonl``)
 CHECKPOINT = "report"
 
@@ -86,7 +89,7 @@ class StudyResults:
     def claims(self) -> list[Claim]:
         t = self.tables
         return evaluate_claims(t.get("sweep_f_design"), t.get("map_design"), t.get("map_variant"),
-                               t.get("sweep_f_variant"))
+                               t.get("sweep_f_variant"), t.get("map_variant_ours"))
 
 
 def _check_changes(changes) -> None:
@@ -106,16 +109,28 @@ def make_variant(params: Parameters, changes: Mapping | None = DEFAULT_VARIANT) 
         raise StudyInputError("variant", f"the variant's parameters are invalid: {exc}") from None
 
 
+def ours_changes(variant: Mapping) -> dict:
+    """Our second variant: the variant's changes plus ours (g_sox), unless the variant sets them."""
+    out = {k: dict(v) for k, v in variant.items()}
+    for c in OUR_VARIANT_CHANGES:
+        out.setdefault(c.section, {}).setdefault(c.key, c.value)
+    return out
+
+
 def run_studies(params: Parameters | None = None, *, variant: Mapping | None = DEFAULT_VARIANT,
                 f: Sequence[float] | None = None, f_min: float = F_MIN, f_max: float = F_MAX,
                 f_count: int = REPORT_F_COUNT, points: Sequence = SWEEP_POINTS,
                 speeds: Sequence[float] | None = None, speed_count: int | None = None,
-                torque_min_fraction: float = TORQUE_MIN_FRACTION, torque_count: int = TORQUE_COUNT,
+                torque_min_fraction: float | None = TORQUE_MIN_FRACTION, torque_count: int = TORQUE_COUNT,
                 torque_fractions: Sequence[float] | None = None, torques: Sequence[float] | None = None,
                 executor: Executor | str | int | None = None,
                 progress: bool | str | None = None, checkpoint: str | Path | None = None,
-                resume: bool = False, retry_failed: bool = False) -> StudyResults:
+                resume: bool = False, retry_failed: bool = False, ours: bool = True) -> StudyResults:
     """Both studies for the design case and (unless `variant` is None) the variant.
+
+    With `ours` (and a variant) the map of our second variant is computed too
+    (:func:`ours_changes`: also g_sox = 0.15; not the paper's), to show what
+    R9 would take.
 
     The grid options are those of :func:`~cryothermal.studies.sweeps.sweep_f`
     and :func:`~cryothermal.studies.sweeps.operating_map`; the variant uses the
@@ -142,13 +157,17 @@ def run_studies(params: Parameters | None = None, *, variant: Mapping | None = D
         if var is not None:
             plans["sweep_f_variant"] = plan_sweep_f(var, f, case="variant", **sweep_kw)
             plans["map_variant"] = plan_map(var, speeds, case="variant", **map_kw)
+            if ours and ours_changes(variant) != {k: dict(v) for k, v in variant.items()}:
+                plans["map_variant_ours"] = plan_map(make_variant(params, ours_changes(variant)), speeds,
+                                                     case="variant_ours", **map_kw)
     tables = run_plans(plans, executor, progress, "report", checkpoint=checkpoint, resume=resume,
                        retry_failed=retry_failed)
     grid = {"f": sorted({t.f for t in plans["sweep_f_design"]}),
             "speeds": sorted({t.n for t in plans["map_design"]}),
             "torque levels": len(plans["map_design"]) // max(1, len({t.n for t in plans["map_design"]})),
-            "torque_min_fraction": float(torque_min_fraction) if torques is None and torque_fractions is None
-            else None}
+            "torque_min_fraction": (float(params.engine_map.load[0]) if torque_min_fraction is None
+                                    else float(torque_min_fraction))
+            if torques is None and torque_fractions is None else None}
     return StudyResults(tables, params, var, dict(variant or {}), var_err,
                         time.perf_counter() - t0, grid)
 
@@ -161,8 +180,12 @@ h1{font-size:1.5em}h2{font-size:1.25em;border-bottom:1px solid #ccc;padding-bott
 table{border-collapse:collapse;margin:.6em 0;font-size:.88em}
 th,td{border:1px solid #ccc;padding:.3em .5em;vertical-align:top;text-align:left}
 th{background:#f0f0f0}
-tr.holds td.verdict{background:#dff3df;font-weight:bold}
-tr.fails td.verdict{background:#f8dcdc;font-weight:bold}
+td.verdict{font-weight:bold;white-space:nowrap}
+tr.holds td.verdict{background:#dff3df}
+tr.partly td.verdict{background:#fdeecb}
+tr.not-reproduced td.verdict{background:#f8dcdc}
+tr.not-evaluable td.verdict{background:#e8e8e8;color:#555}
+td.num{text-align:right;white-space:nowrap}
 .warning{background:#fff3cd;border:1px solid #e0c060;padding:.6em}
 .figs{display:flex;flex-wrap:wrap;gap:1em}
 figure{margin:0;width:520px}figure img{width:100%;border:1px solid #ddd}
@@ -185,12 +208,57 @@ def _fig_html(f: figs.RenderedFigure) -> str:
 def _claims_html(claims: Sequence[Claim]) -> str:
     rows = []
     for c in claims:
-        cls = "holds" if c.holds else "fails"
+        cls = c.verdict.replace(" ", "-")
+        kind = _e(c.kind) + (f'<br><small>{_e(c.basis)}</small>' if c.basis else "")
         rows.append(f'<tr class="{cls}" id="claim-{_e(c.id)}"><td>{_e(c.id)}</td><td>{_e(c.statement)}</td>'
-                    f'<td>{_e(c.value)}</td><td class="verdict">{"holds" if c.holds else "fails"}</td>'
+                    f'<td>{_e(c.value)}</td><td class="verdict">{_e(c.verdict)}</td><td>{kind}</td>'
                     f'<td>{_e(c.note)}</td></tr>')
     return ('<table id="claims"><thead><tr><th>claim</th><th>the paper</th><th>the model</th>'
-            '<th>verdict</th><th>note</th></tr></thead><tbody>' + "".join(rows) + "</tbody></table>")
+            '<th>verdict</th><th>kind</th><th>note</th></tr></thead><tbody>' + "".join(rows)
+            + "</tbody></table>")
+
+
+def _calibration_html(params: Parameters) -> str:
+    rows = []
+    for r in calibration_table(params).itertuples():
+        val = "table" if pd.isna(r.value) else f"{r.value:.4g} {r.unit}"
+        rng = "" if pd.isna(r.range_lo) else f"{r.range_lo:.4g}-{r.range_hi:.4g} {r.unit}"
+        rows.append(f"<tr><td><code>{_e(r.parameter)}</code></td><td class=\"num\">{_e(val)}</td>"
+                    f"<td class=\"num\">{_e(rng)}</td><td>{_e(r.source)}</td><td>{_e(r.set_for)}</td></tr>")
+    return ('<table id="calibration"><thead><tr><th>parameter</th><th>value</th><th>plausible range</th>'
+            '<th>source of the range</th><th>set for</th></tr></thead><tbody>' + "".join(rows)
+            + "</tbody></table>")
+
+
+def variant_rows(changes: Mapping) -> list[tuple[str, str, str]]:
+    """(change, whose, why) of each change of the variant, from the one list in defaults.py."""
+    known = {(c.section, c.key, c.value): c for c in OUR_VARIANT_CHANGES}
+    rows = []
+    for sec, d in changes.items():
+        for key, v in d.items():
+            c = known.get((sec, key, v))
+            if c is not None:
+                rows.append((c.label(), c.origin, c.why))
+            else:
+                rows.append((f"{sec}.{key}={v:g}", "given", "set with --variant"))
+    return rows
+
+
+def _variant_html(res: StudyResults) -> str:
+    if not res.variant_changes:
+        return "<p>Variant (claim R9): not computed.</p>"
+    rows = "".join(f"<tr><td><code>{_e(a)}</code></td><td>{_e(b)}</td><td>{_e(c)}</td></tr>"
+                   for a, b, c in variant_rows(res.variant_changes))
+    txt = ('<p>Variant (claim R9), the same grids. Its changes to the parameter set (paper: the paper says '
+           'so; needed: not in the paper, but the plant cannot run without it):</p>'
+           '<table id="variant-changes"><thead><tr><th>change</th><th>whose</th><th>why</th></tr></thead>'
+           f"<tbody>{rows}</tbody></table>")
+    if "map_variant_ours" in res.tables:
+        extra = [c for c in OUR_VARIANT_CHANGES if c not in PAPER_VARIANT_CHANGES]
+        txt += ("<p>Our second variant, <b>not the paper's</b>, to show what R9 would take: the same and "
+                + "; ".join(f"<code>{_e(c.label())}</code> ({_e(c.why)})" for c in extra)
+                + ". Its map only.</p>")
+    return txt
 
 
 def _failed_html(tables: Mapping[str, pd.DataFrame], limit: int = 300) -> str:
@@ -249,7 +317,6 @@ def variant_diagnosis(res: StudyResults) -> str:
 def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.RenderedFigure],
           title: str, figures_interrupted: bool = False) -> str:
     p = res.params
-    n_hold = sum(c.holds for c in claims)
     src = Path(p.source).name if p.source else "design case"
     now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
     parts = [f"<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>{_e(title)}</title>"
@@ -263,21 +330,33 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
     if figures_interrupted:
         parts.append('<p class="warning" id="figures-interrupted">Drawing the figures was interrupted: '
                      'some figures are missing.</p>')
-    parts.append(f"<h2>Claims of the paper</h2><p>{n_hold} of {len(claims)} claims hold. Each model value "
-                 "is computed from the tables of this run; the note says how the claim was read and why "
-                 "it fails.</p>")
+    parts.append(f'<h2>Claims of the paper</h2><p id="headline"><b>{_e(headline(claims))}.</b></p>'
+                 "<p>Each claim is judged against the paper's own words and numbers (the limits and the "
+                 "sentences they come from are in <code>cryothermal/studies/claims.py</code>), over every "
+                 "point it speaks of, the points below the mission's minimum power included. Each model "
+                 "value is computed from the tables of this run. Verdicts: <i>holds</i>; <i>partly</i> "
+                 "(the note says which part); <i>not reproduced</i>; <i>not evaluable</i> (the run cannot "
+                 "decide it; not a failure). Kind: <i>emergent</i> (follows from the physics), "
+                 "<i>calibrated</i> (a parameter was set so that the claim is met; see the calibration "
+                 "table below) or <i>identity</i> (true by construction).</p>")
     parts.append(_claims_html(claims))
+    parts.append('<h2 id="section-calibration">Calibration: the parameters set to meet a claim</h2>'
+                 "<p>Values from the parameter set of this run; the plausible ranges are those the "
+                 "robustness study (<code>cryothermal robustness</code>) samples. Also in "
+                 "<code>calibration.csv</code>.</p>")
+    parts.append(_calibration_html(p))
     g = res.grid
     f_txt = ", ".join(f"{v:.3g}" for v in g.get("f", []))
     n_txt = ", ".join(f"{v:g}" for v in g.get("speeds", []))
     lo = g.get("torque_min_fraction")
     parts.append(f"<h2>Studies</h2><p>f sweep at the minimum- and maximum-power design points, f = "
                  f"{_e(f_txt)}; operating map at n = {_e(n_txt)} rpm with {g.get('torque levels')} torque "
-                 f"levels per speed" + (f" from {lo:g} C_max(n) to C_max(n)" if lo else "") + ".</p>")
-    var_txt = "not computed"
-    if res.variant_changes:
-        var_txt = ", ".join(f"{s}.{k} = {v:g}" for s, d in res.variant_changes.items() for k, v in d.items())
-    parts.append(f"<p>Variant (claim R9): {_e(var_txt)}, same grids.</p>")
+                 f"levels per speed" + (f" from {lo:g} C_max(n) (the engine map's lowest torque) to "
+                                        f"C_max(n)" if lo else "")
+                 + ". The points below the mission's minimum continuous power (2.5 kW useful, the paper's "
+                 "Table 1) are computed, kept in the tables (column <code>below_min_power</code>) and drawn "
+                 "as hollow rings.</p>")
+    parts.append(_variant_html(res))
     diag = variant_diagnosis(res)
     if diag:
         parts.append(f'<p class="warning" id="variant-diagnosis">{_e(diag)}</p>')
@@ -285,10 +364,12 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
     sections = [("sweep_f_design", "Design case: f sweep (cf. the paper's Figs 6-8)"),
                 ("map_design", "Design case: operating map (cf. the paper's Figs 9-19)"),
                 ("sweep_f_variant", "Variant: f sweep"), ("map_variant", "Variant: operating map"),
-                ("comparison", "Variant against the design case (R9)")]
+                ("comparison", "Variant against the design case (R9)"),
+                ("comparison_ours", "Our second variant (not the paper's) against the design case")]
     for key, head in sections:
         fs = [f for f in figures if f.section == key]
-        if key in res.tables or key == "comparison":
+        if key in res.tables or key == "comparison" or (key == "comparison_ours"
+                                                        and "map_variant_ours" in res.tables):
             parts.append(f'<h2 id="section-{key}">{_e(head)}</h2>')
             if fs:
                 parts.append('<div class="figs">' + "".join(_fig_html(f) for f in fs) + "</div>")
@@ -298,8 +379,8 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
     parts.append(_failed_html(res.tables))
     parts.append("<h2>Files</h2><p>Tables: the first row holds the symbols, the second their SI units "
                  "(speeds in rpm); <code>units.csv</code> lists the meaning of every column; "
-                 "<code>claims.csv</code> is the claims table; <code>figures/</code> holds every figure "
-                 "as PNG.</p>")
+                 "<code>claims.csv</code> is the claims table, <code>calibration.csv</code> the "
+                 "calibration table; <code>figures/</code> holds every figure as PNG.</p>")
     parts.append("</body></html>")
     return "\n".join(parts)
 
@@ -308,7 +389,7 @@ def figure_items(res: StudyResults) -> list[tuple]:
     """Descriptions of every figure of the report (see :func:`figures.render_item`)."""
     items = []
     for key, df in res.tables.items():
-        if df is None or counts(df)["ok"] == 0:
+        if df is None or counts(df)["ok"] == 0 or key == "map_variant_ours":
             continue
         case = key.split("_")[-1]
         specs = figs.SWEEP_FIGURES if key.startswith("sweep") else figs.MAP_FIGURES
@@ -316,6 +397,9 @@ def figure_items(res: StudyResults) -> list[tuple]:
     dm, vm = res.tables.get("map_design"), res.tables.get("map_variant")
     if dm is not None and vm is not None and counts(dm)["ok"] and counts(vm)["ok"]:
         items.append(("compare", dm, vm, "CLF", "comparison"))
+    om = res.tables.get("map_variant_ours")
+    if dm is not None and om is not None and counts(dm)["ok"] and counts(om)["ok"]:
+        items.append(("compare", dm, om, "CLF", "comparison_ours"))
     return items
 
 
@@ -361,6 +445,8 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
     write_units(columns, out / "units.csv")
     claims = res.claims()
     atomic_write_text(out / "claims.csv", claims_frame(claims).to_csv(index=False, lineterminator="\n"))
+    atomic_write_text(out / "calibration.csv",
+                      calibration_table(res.params).to_csv(index=False, lineterminator="\n"))
     rendered, fig_interrupted = render_figures(res, executor)
     figs.write_figures(rendered, out / "figures")
     title = title or f"cryothermal: stationary analysis of '{res.params.case.name}'"

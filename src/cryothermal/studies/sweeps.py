@@ -112,12 +112,14 @@ def _fraction(params: Parameters, argument: str, v, what: str) -> float:
                         lo=lowest * (1 - 1e-12), hi=1.0)
 
 
-def torque_fraction_grid(params: Parameters, min_fraction: float = TORQUE_MIN_FRACTION,
+def torque_fraction_grid(params: Parameters, min_fraction: float | None = TORQUE_MIN_FRACTION,
                          count: int = TORQUE_COUNT,
                          fractions: Sequence[float] | None = None) -> list[float]:
     """Torques as fractions of C_max(n): `fractions`, or `count` evenly spaced from
-    `min_fraction` to 1 (full load)."""
+    `min_fraction` (None: the engine map's lowest tabulated load) to 1 (full load)."""
     if fractions is None:
+        if min_fraction is None:
+            min_fraction = float(params.engine_map.load[0])
         lo = _fraction(params, "torque_min_fraction", min_fraction,
                        "lowest torque as a fraction of C_max(n)")
         k = check.count("torque_count", count, "number of torque levels", 2)
@@ -188,20 +190,23 @@ def min_useful_torque(params: Parameters, n: float) -> float:
 
 
 def plan_map(params: Parameters, speeds: Sequence[float] | None = None, *,
-             speed_count: int | None = None, torque_min_fraction: float = TORQUE_MIN_FRACTION,
+             speed_count: int | None = None, torque_min_fraction: float | None = TORQUE_MIN_FRACTION,
              torque_count: int = TORQUE_COUNT, torque_fractions: Sequence[float] | None = None,
              torques: Sequence[float] | None = None, f: float | None = None,
-             case: str = "design", mission_floor: bool = True) -> list[PointTask]:
+             case: str = "design", mission_floor: bool = False) -> list[PointTask]:
     """The tasks of the operating map: curves of constant speed over torque.
 
-    At each speed `torque_count` torques run evenly from the lowest useful
-    torque to the full-load torque C_max(n).  The lowest useful torque is
-    ``torque_min_fraction C_max(n)`` or, if higher and `mission_floor` is set,
-    the torque of the mission's minimum continuous power (2.5 kW useful in the
-    paper's Table 1, :func:`min_useful_torque`).  With `torque_fractions` the
-    torques are those fractions of C_max(n); with `torques`, the same absolute
-    torques [N m] at every speed (points outside the map then fail and are
-    recorded as such).
+    At each speed `torque_count` torques run evenly from the lowest torque of
+    the engine map (``torque_min_fraction C_max(n)``; None: the map's lowest
+    tabulated load) to the full-load torque C_max(n), so the map spans the
+    paper's whole torque-speed diagram.  Every point below the mission's
+    minimum continuous power (2.5 kW useful, the paper's Table 1,
+    :func:`min_useful_torque`) is computed and marked ``below_min_power = 1``
+    in the table.  With `mission_floor` the lowest torque is instead raised to
+    that power where it is higher.  With `torque_fractions` the torques are
+    those fractions of C_max(n); with `torques`, the same absolute torques
+    [N m] at every speed (points outside the map then fail and are recorded
+    as such).
     """
     ns = speed_grid(params, speeds, speed_count)
     f = params.case.f if f is None else _f_value("f", f)
@@ -218,15 +223,17 @@ def plan_map(params: Parameters, speeds: Sequence[float] | None = None, *,
         if torques is not None:
             levels = tq
         elif torque_fractions is None and mission_floor:
-            # lowest useful torque: the mission's minimum continuous power (paper Table 1),
-            # below which the plant does not run, or the fraction asked, whichever is higher
+            # the mission's minimum continuous power (paper Table 1) or the fraction asked,
+            # whichever is higher
             c_low = max(fr[0] * cmax, min_useful_torque(params, n))
             levels = list(np.linspace(c_low, cmax, len(fr)))
         else:
             levels = [x * cmax for x in fr]
+        c_mission = min_useful_torque(params, n)
         for C in levels:
             tasks.append(PointTask(len(tasks), params, key, n, C, f,
-                                   {"case": case, "study": "map", "point": f"{n:g} rpm", "C_max": cmax}))
+                                   {"case": case, "study": "map", "point": f"{n:g} rpm", "C_max": cmax,
+                                    "below_min_power": float(C < c_mission * (1 - 1e-9))}))
     return tasks
 
 
@@ -390,11 +397,11 @@ def sweep_f(params: Parameters | None = None, f: Sequence[float] | None = None, 
 
 
 def operating_map(params: Parameters | None = None, speeds: Sequence[float] | None = None, *,
-                  speed_count: int | None = None, torque_min_fraction: float = TORQUE_MIN_FRACTION,
+                  speed_count: int | None = None, torque_min_fraction: float | None = TORQUE_MIN_FRACTION,
                   torque_count: int = TORQUE_COUNT, torque_fractions: Sequence[float] | None = None,
                   torques: Sequence[float] | None = None, f: float | None = None,
                   case: str = "design", executor: Executor | str | int | None = None,
-                  progress: bool | str | None = None, mission_floor: bool = True,
+                  progress: bool | str | None = None, mission_floor: bool = False,
                   checkpoint: str | Path | None = None, resume: bool = False,
                   retry_failed: bool = False) -> pd.DataFrame:
     """The operating map (paper's Figs 9-19): curves of constant speed over torque.
@@ -406,10 +413,11 @@ def operating_map(params: Parameters | None = None, speeds: Sequence[float] | No
     speeds : sequence of float, optional
         Engine speeds [rpm]; default the engine map's tabulated speeds, or
         `speed_count` evenly spaced over its range.
-    torque_min_fraction, torque_count : float, int
-        `torque_count` torques from `torque_min_fraction` C_max(n) to C_max(n).
-        The lowest torque is raised to that of the mission's minimum continuous
-        power where that is higher, unless `mission_floor` is False.
+    torque_min_fraction, torque_count : float or None, int
+        `torque_count` torques from `torque_min_fraction` C_max(n) (None: the
+        engine map's lowest load) to C_max(n).  Points below the mission's
+        minimum continuous power are marked ``below_min_power``; with
+        `mission_floor` the lowest torque is raised to that power instead.
     torque_fractions : sequence of float, optional
         Explicit fractions of C_max(n).
     torques : sequence of float, optional

@@ -36,6 +36,8 @@ EXTRA_COLUMNS: dict[str, tuple[str, str]] = {
     "error_type": ("", "class of the error"),
     "C_max": ("N m", "full-load torque of the engine map at this speed"),
     "seconds": ("s", "time to solve the point"),
+    "below_min_power": ("-", "1 if the point is below the mission's minimum continuous power "
+                             "(2.5 kW useful, paper Table 1), else 0"),
 }
 LEAD = ("case", "study", "point", "status", "error", "n", "C_r", "f_set", "f", "C_max")
 UNITS_ROW = "units"
