@@ -35,7 +35,7 @@ def claim_R1(map_df: pd.DataFrame) -> Claim:
     within = np.abs(T - T0 - T_c) <= tol
     above = T > T_TRIPLE_CO2
     value = f"T_sc from {span(T, 3, 1, -T0)} degC over {len(g)} map points"
-    parts = [(f"T_sc within {T_c:g} +- {tol:g} degC at every point ({int((~within).sum())} of {len(g)} "
+    parts = [(f"T_sc {T_c:g} +- {tol:g} degC at every point ({int((~within).sum())} of {len(g)} "
               f"outside)", bool(within.all())),
              (f"above the CO2 triple point {T_TRIPLE_CO2 - T0:.1f} degC (lowest {T.min() - T0:.1f})",
               bool(above.all()))]
@@ -62,10 +62,10 @@ def claim_R2(map_df: pd.DataFrame) -> Claim:
     lo, hi = limit("R2", "p_sc")
     r = limit("R2", "p_sc_round")
     inside = (p >= lo) & (p <= hi)
-    parts = [(f"every point within {lo:g}-{hi:g} bar ({int((~inside).sum())} of {len(g)} outside)",
+    parts = [(f"every point in {lo:g}-{hi:g} bar ({int((~inside).sum())} of {len(g)} outside)",
               bool(inside.all())),
-             (f"the map spans the range: lowest p_sc {p.min():.3g} bar within {r:g} of {lo:g}, highest "
-              f"{p.max():.3g} bar within {r:g} of {hi:g}",
+             (f"the map spans the range: lowest p_sc {p.min():.3g} bar, highest {p.max():.3g} bar (paper: "
+              f"{lo:g} and {hi:g} +- {r:g})",
               bool(abs(p.min() - lo) <= r and abs(p.max() - hi) <= r))]
     value = f"p_sc from {span(p, 3)} bar over {len(g)} map points"
     return _claim("R2", value, parts, (), map_df)
@@ -127,11 +127,11 @@ def claim_R4(sweep: pd.DataFrame) -> Claim:
             continue
         m = _sweep_minima(g)
         (xp, ip, _), (xP, iP, _), (xd, idw, _), (xc, ic, _) = m["p_sc"], m["P_comp"], m["T_dew"], m["T_cs"]
-        parts += [(f"{lab}: p_sc minimum at f = {xp:.3g} within {f_p:g} +- {tol:g}",
+        parts += [(f"{lab}: p_sc minimum at f = {xp:.3g} (paper: {f_p:g} +- {tol:g})",
                    bool(ip and abs(xp - f_p) <= tol + 1e-9)),
-                  (f"{lab}: condensation start (T_dew) minimum at f = {xd:.3g} within {f_T:g} +- {tol:g}",
+                  (f"{lab}: condensation start (T_dew) minimum at f = {xd:.3g} (paper: {f_T:g} +- {tol:g})",
                    bool(idw and abs(xd - f_T) <= tol + 1e-9) if "T_dew" in g else None),
-                  (f"{lab}: P_comp minimum at f = {xP:.3g} within {lo:g}-{hi:g}",
+                  (f"{lab}: P_comp minimum at f = {xP:.3g} (paper: {lo:g}-{hi:g})",
                    bool(iP and lo - 1e-9 <= xP <= hi + 1e-9))]
         end = f" (end of the solved grid {g['f'].min():.3g}-{g['f'].max():.3g})"
         vals.append(f"{lab}: minima at f = {xp:.3g}{'' if ip else end} (p_sc), {xd:.3g}"
@@ -189,8 +189,8 @@ def claim_R6(map_df: pd.DataFrame) -> Claim:
     r2, ic = np.asarray(r2s), np.asarray(icpt)
     i_lim, r_lim = limit("R6", "intercept"), limit("R6", "R2")
     parts = [(f"a straight line at every speed (R^2 {span(r2, 5)} >= {r_lim:g})", bool(np.all(r2 >= r_lim))),
-             (f"through the origin: intercept {span(ic * 100, 2)} % of the full-load flow, within "
-              f"{i_lim:.0%}", bool(np.all(np.abs(ic) <= i_lim)))]
+             (f"through the origin: intercept {span(ic * 100, 2)} % of the full-load flow (allowed "
+              f"+-{i_lim:.0%})", bool(np.all(np.abs(ic) <= i_lim)))]
     value = f"R^2 {span(r2, 5)}; intercept {span(ic * 100, 2)} % of full-load m_ox over {len(r2)} speeds"
     notes = ["the intercept is the engine's friction: its fuel flow is a Willans line (fuel rate linear "
              "in torque with an intercept at zero torque), and m_ox follows the fuel by stoichiometry"]
@@ -229,7 +229,7 @@ def claim_R8(frames: Iterable[pd.DataFrame | None]) -> Claim:
     lo, hi = limit("R8", "ratio")
     s_ox = (q_ox.max() - q_ox.min()) / abs(q_ox.mean())
     s_cd = (q_cd.max() - q_cd.min()) / abs(q_cd.mean())
-    parts = [(f"ratio within {lo:g}-{hi:g} at every point ({span(ratio, 3)})",
+    parts = [(f"ratio {span(ratio, 3)} (paper: {lo:g}-{hi:g} at every point)",
               bool(((ratio >= lo) & (ratio <= hi)).all())),
              (f"Q_ox_s constant (relative spread {s_ox:.1e})", bool(s_ox < 1e-9)),
              (f"Q_cd_s varies ({s_cd * 100:.2g} %)", bool(s_cd > 1e-4))]
@@ -261,7 +261,7 @@ def claim_R9(map_df: pd.DataFrame | None, variant_map: pd.DataFrame | None,
     target, tol = limit("R9", "reduction"), limit("R9", "reduction_tol")
     med = float(np.median(red))
     parts = [(f"CLF lower at every point ({int((red > 0).sum())} of {red.size})", bool((red > 0).all())),
-             (f"median reduction {med * 100:.3g} % within {target:.0%} +- {tol:.0%}",
+             (f"median reduction {med * 100:.3g} % (paper: {target:.0%} +- {tol:.0%})",
               bool(abs(med - target) <= tol + 1e-12))]
     value = f"CLF lower by {med * 100:.3g} % (median; range {span(red * 100, 3)} %) over {red.size} points"
     sp = ok(variant_map)
@@ -288,8 +288,10 @@ def claim_R10(map_df: pd.DataFrame | None, frames: Iterable[pd.DataFrame | None]
     T_ex = float(top["T_ex"]) - T0
     T_ws = pd.concat([ok(d) for d in frames if has(d, "T_ws")])["T_ws"].to_numpy(float) - T0
     ex, ex_t, ws, ws_t = (limit("R10", k) for k in ("T_ex", "T_ex_tol", "T_ws", "T_ws_tol"))
-    parts = [(f"T_ex at maximum power within {ex:g} +- {ex_t:g} degC", bool(abs(T_ex - ex) <= ex_t)),
-             (f"T_ws within {ws:g} +- {ws_t:g} degC everywhere", bool((np.abs(T_ws - ws) <= ws_t).all()))]
+    parts = [(f"T_ex at maximum power {T_ex:.0f} degC (paper: {ex:g} +- {ex_t:g})",
+              bool(abs(T_ex - ex) <= ex_t)),
+             (f"T_ws {span(T_ws, 3)} degC (paper: {ws:g} +- {ws_t:g} everywhere)",
+              bool((np.abs(T_ws - ws) <= ws_t).all()))]
     value = (f"T_ex = {T_ex:.0f} degC at the map's maximum power ({top['P_engine'] / 1e3:.3g} kW, "
              f"{top['n']:g} rpm), {span(g['T_ex'], 3, 1, -T0)} degC over the map; "
              f"T_ws = {span(T_ws, 3)} degC")

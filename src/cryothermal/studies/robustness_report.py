@@ -1,0 +1,197 @@
+"""Files of the robustness study: CSV tables with units, figures and a self-contained HTML page.
+
+=============================  ==========================================================
+``robustness.html``            the page: how it was run, per-claim fractions, spreads,
+                               driving parameters, figures embedded
+``robustness_claims.csv``      per claim: fraction of samples holds / partly / not
+                               reproduced / not evaluable
+``robustness_outputs.csv``     per key output: spread (5/50/95 %, min, max, SI units) and
+                               the Spearman rank correlation with each parameter
+``robustness_samples.csv``     one row per sample: parameter values, verdicts, outputs
+``robustness_points.csv``      every stationary point of every sample
+``robustness_ranges.csv``      the uncertain parameters: range, unit, source
+``figures/robustness_*.png``   the figures
+=============================  ==========================================================
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+from .. import __version__
+from ..io import atomic_write_bytes, atomic_write_text, figure_png, write_table_csv
+from .calibration import sampled
+from .claim_tools import VERDICTS
+from .claims import KINDS
+from .report import CSS
+from .robustness import CLAIM_IDS, OUTPUTS, RobustnessResult
+from .tables import write_table
+from .validate import output_dir
+
+_COLOURS = {"holds": "#4caf50", "partly": "#f0b429", "not reproduced": "#d9534f", "not evaluable": "#aaaaaa"}
+
+
+def _display(name: str, v):
+    """An output in its display unit."""
+    for n, _u, disp, k, _m in OUTPUTS:
+        if n == name:
+            return (np.asarray(v, float) - 273.15) if k is None else np.asarray(v, float) * k, disp
+    return np.asarray(v, float), ""
+
+
+def fig_claims(res: RobustnessResult) -> bytes:
+    fig = Figure(figsize=(7.0, 3.6))
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.14, top=0.88)
+    ax = fig.add_subplot()
+    x = np.arange(len(CLAIM_IDS))
+    bottom = np.zeros(len(x))
+    c = res.claims.set_index("claim").reindex(CLAIM_IDS)
+    for v in VERDICTS:
+        h = c[v.replace(" ", "_")].to_numpy(float)
+        ax.bar(x, h, bottom=bottom, color=_COLOURS[v], label=v, width=0.7)
+        bottom += h
+    ax.set_xticks(x, CLAIM_IDS)
+    ax.set_ylabel("fraction of samples")
+    ax.set_ylim(0, 1)
+    ax.set_title(f"Verdict of each claim over {len(res.samples)} samples", fontsize=9)
+    ax.legend(fontsize=7, ncol=4, loc="upper center", bbox_to_anchor=(0.5, 1.0))
+    return figure_png(fig, 100)
+
+
+def fig_rho(res: RobustnessResult) -> bytes:
+    paths = [u.path for u in sampled()]
+    o = res.outputs.set_index("output")
+    m = np.array([[o.loc[n].get(f"rho {p}", np.nan) for p in paths] for n, *_ in OUTPUTS], float)
+    fig = Figure(figsize=(7.6, 4.2))
+    fig.subplots_adjust(left=0.2, right=0.98, bottom=0.33, top=0.93)
+    ax = fig.add_subplot()
+    im = ax.imshow(m, cmap="RdBu_r", vmin=-1, vmax=1, aspect="auto")
+    ax.set_xticks(range(len(paths)), paths, rotation=40, ha="right", fontsize=7)
+    ax.set_yticks(range(len(OUTPUTS)), [n for n, *_ in OUTPUTS], fontsize=7)
+    for i in range(m.shape[0]):
+        for j in range(m.shape[1]):
+            if np.isfinite(m[i, j]):
+                ax.text(j, i, f"{m[i, j]:.2f}", ha="center", va="center", fontsize=6,
+                        color="white" if abs(m[i, j]) > 0.6 else "black")
+    fig.colorbar(im, ax=ax, fraction=0.03)
+    ax.set_title("Spearman rank correlation of each output with each parameter", fontsize=9)
+    return figure_png(fig, 100)
+
+
+def fig_spread(res: RobustnessResult) -> bytes:
+    fig = Figure(figsize=(9.0, 4.0))
+    fig.subplots_adjust(left=0.05, right=0.99, bottom=0.08, top=0.86, wspace=0.6)
+    for k, (name, _u, _d, _f, _m) in enumerate(OUTPUTS):
+        ax = fig.add_subplot(1, len(OUTPUTS), k + 1)
+        y, disp = _display(name, res.samples[name])
+        y = y[np.isfinite(y)]
+        if y.size:
+            ax.boxplot(y, widths=0.6)
+            ax.plot(np.ones(y.size) + np.linspace(-0.15, 0.15, y.size), y, ".", ms=2, color="0.4")
+        ax.set_xticks([])
+        ax.set_title(f"{name}\n[{disp}]", fontsize=7)
+        ax.tick_params(labelsize=6)
+    fig.suptitle("Spread of the key outputs over the samples", fontsize=9)
+    return figure_png(fig, 100)
+
+
+def _e(x) -> str:
+    return html.escape(str(x), quote=True)
+
+
+def _table(df: pd.DataFrame, id_: str, fmt=None) -> str:
+    head = "".join(f"<th>{_e(c)}</th>" for c in df.columns)
+    body = []
+    for r in df.itertuples(index=False):
+        cells = [(fmt(c, v) if fmt else v) for c, v in zip(df.columns, r)]
+        body.append("<tr>" + "".join(f"<td>{_e(c)}</td>" for c in cells) + "</tr>")
+    return f'<table id="{id_}"><thead><tr>{head}</tr></thead><tbody>{"".join(body)}</tbody></table>'
+
+
+def _outputs_display(res: RobustnessResult) -> pd.DataFrame:
+    rows = []
+    for r in res.outputs.to_dict("records"):
+        name = r["output"]
+        vals = {k: _display(name, r.get(k, np.nan))[0] for k in ("p5", "p50", "p95")}
+        rhos = {k[4:]: v for k, v in r.items() if k.startswith("rho ") and np.isfinite(v)}
+        top = sorted(rhos.items(), key=lambda kv: -abs(kv[1]))[:3]
+        rows.append({"output": name, "unit": _display(name, 0)[1],
+                     "5 %": f"{vals['p5']:.4g}", "median": f"{vals['p50']:.4g}", "95 %": f"{vals['p95']:.4g}",
+                     "driven by (Spearman rho)": ", ".join(f"{p} {v:+.2f}" for p, v in top),
+                     "samples solved": r["solved"]})
+    return pd.DataFrame(rows)
+
+
+def _claims_display(res: RobustnessResult) -> pd.DataFrame:
+    c = res.claims.copy()
+    c.insert(1, "kind", [KINDS[i][0] for i in c["claim"]])
+    for v in VERDICTS:
+        c[v.replace(" ", "_")] = [f"{x:.0%}" for x in c[v.replace(" ", "_")]]
+    return c.rename(columns={v.replace(" ", "_"): v for v in VERDICTS})
+
+
+def _html(res: RobustnessResult, figs: dict[str, bytes]) -> str:
+    g = res.grid
+    ranges = pd.DataFrame([{"parameter": u.path, "low": f"{u.lo:g}", "high": f"{u.hi:g}", "unit": u.unit,
+                            "source or reasoning": u.source} for u in sampled()])
+    imgs = "".join(f'<figure id="{_e(k)}"><img src="data:image/png;base64,{base64.b64encode(b).decode()}" '
+                   f'alt="{_e(k)}"><figcaption><code>figures/{_e(k)}.png</code></figcaption></figure>'
+                   for k, b in figs.items())
+    warn = ('<p class="warning">The run was interrupted: the verdicts use only the points computed; run '
+            "the same command with <code>--resume</code>.</p>") if res.interrupted else ""
+    return "\n".join([
+        f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>cryothermal: robustness of the '
+        f"claims</title><style>{CSS}figure{{width:auto;max-width:100%}}</style></head><body>",
+        "<h1>Robustness of the claims to what we do not know</h1>", warn,
+        f"<p>cryothermal {__version__}; {len(res.samples)} Latin-hypercube samples (scipy.stats.qmc, seed "
+        f"<code>{res.seed}</code>) of the {len(ranges)} uncertain parameters below, drawn together; each "
+        f"sample through the whole claims evaluation on a grid coarser than the report's: f sweep at "
+        f"f = {_e(', '.join(f'{v:g}' for v in g.get('f', ())))} at the min- and max-power points, map and "
+        f"the paper's variant's map at n = {_e(', '.join(f'{v:g}' for v in g.get('speeds', ())))} rpm with "
+        f"{g.get('torque_count')} torques from the engine map's lowest to C_max(n). "
+        f"{int(res.samples['points_ok'].sum())} of {int(res.samples['points'].sum())} points solved; "
+        f"{res.seconds:.0f} s.</p>",
+        "<h2>Uncertain parameters</h2>", _table(ranges, "ranges"),
+        "<h2>Claims: fraction of samples per verdict</h2>", _table(_claims_display(res), "claims-robustness"),
+        "<h2>Key outputs: spread and what drives it</h2>", _table(_outputs_display(res), "outputs"),
+        '<div class="figs">' + imgs + "</div>",
+        "<h2>Files</h2><p><code>robustness_samples.csv</code> (one row per sample), "
+        "<code>robustness_claims.csv</code>, <code>robustness_outputs.csv</code> (SI units in the second "
+        "row), <code>robustness_points.csv</code> (every point), <code>robustness_ranges.csv</code>.</p>",
+        "</body></html>"])
+
+
+def _units(columns, extra: dict[str, str]) -> list[str]:
+    return [extra.get(c, "-" if c in CLAIM_IDS or c.startswith("rho ") else "") for c in columns]
+
+
+def write_robustness(out_dir: str | Path, res: RobustnessResult) -> Path:
+    """Write the CSV tables, the figures and ``robustness.html`` into `out_dir`; returns the page."""
+    out = output_dir(out_dir)
+    output_dir(out / "figures", "out_dir")
+    units = {u.path: u.unit for u in sampled()} | {n: u for n, u, *_ in OUTPUTS}
+    units |= {"sample": "", "points": "", "points_ok": "", "samples": "", "solved": ""}
+    write_table_csv(out / "robustness_samples.csv", res.samples, units=_units(res.samples.columns, units))
+    write_table_csv(out / "robustness_claims.csv", res.claims,
+                    units=["", "-", "-", "-", "-", ""][:len(res.claims.columns)])
+    # the spread columns are in the unit named in each row's `unit` column
+    ou = {k: "(unit)" for k in ("p5", "p50", "p95", "min", "max")} | {"output": "", "unit": "", "solved": ""}
+    write_table_csv(out / "robustness_outputs.csv", res.outputs, units=_units(res.outputs.columns, ou))
+    write_table(res.points, out / "robustness_points.csv")
+    rng = pd.DataFrame([{"parameter": u.path, "lo": u.lo, "hi": u.hi, "unit": u.unit, "source": u.source}
+                        for u in sampled()])
+    atomic_write_text(out / "robustness_ranges.csv", rng.to_csv(index=False, lineterminator="\n"))
+    figs = {"robustness_claims": fig_claims(res), "robustness_rho": fig_rho(res),
+            "robustness_spread": fig_spread(res)}
+    for k, b in figs.items():
+        atomic_write_bytes(out / "figures" / f"{k}.png", b)
+    return atomic_write_text(out / "robustness.html", _html(res, figs))
+
+
+__all__ = ["write_robustness"]
