@@ -33,7 +33,7 @@ def test_report_command_writes_the_report_tables_and_figures(run, tmp_path):
     assert p.returncode == 0, p.stderr
     assert "claims hold" in p.stdout and "R11" in p.stdout
     for name in ("report.html", "sweep_f_design.csv", "map_design.csv", "sweep_f_variant.csv",
-                 "map_variant.csv", "claims.csv", "units.csv"):
+                 "map_variant.csv", "map_variant_ours.csv", "claims.csv", "calibration.csv", "units.csv"):
         assert (out / name).exists(), name
     doc = _Ids()
     doc.feed((out / "report.html").read_text(encoding="utf-8"))
@@ -48,7 +48,7 @@ def test_report_command_writes_the_report_tables_and_figures(run, tmp_path):
     p = run("report", "--out", str(out), "--f", "1.1,1.3,1.5", "--speeds", "1500,3000",
             "--torque-count", "3", "--progress", "never", "--resume")
     assert p.returncode == 0, p.stderr
-    assert "24 of 24 points reused, 0 computed" in p.stderr
+    assert "30 of 30 points reused, 0 computed" in p.stderr
     back = read_table(out / "map_design.csv").drop(columns="seconds")
     assert back.equals(m.drop(columns="seconds"))
 

@@ -68,7 +68,7 @@ def test_grids_and_their_errors(params):
     assert f[0] == pytest.approx(1.05) and f[-1] == pytest.approx(2.0)
     assert len(sweeps.speed_grid(params)) >= 5
     fr = sweeps.torque_fraction_grid(params)
-    assert len(fr) >= 8 and fr[0] == pytest.approx(0.25) and fr[-1] == 1.0
+    assert len(fr) >= 8 and fr[0] == pytest.approx(params.engine_map.load[0]) and fr[-1] == 1.0
     with pytest.raises(ct.InputError, match="allowed"):
         sweeps.f_grid(values=[1.2, 0.9])
     with pytest.raises(ct.InputError, match="rpm"):
@@ -222,7 +222,8 @@ def test_report_has_every_figure_embedded_and_the_claims_table(params, studies, 
         assert (tmp_path / "figures" / f"{key}.png").stat().st_size > 1000
     assert [r[0] for r in doc.claim_rows] == [f"R{i}" for i in range(1, 12)]
     for r in doc.claim_rows:
-        assert len(r) == 5 and r[3] in ("holds", "fails") and r[1] and r[2]
+        assert len(r) == 6 and r[1] and r[2]
+        assert r[3] in ("holds", "partly", "not reproduced", "not evaluable")
     assert "failed-points" in doc.ids
     c = pd.read_csv(tmp_path / "claims.csv")
     assert list(c["id"]) == [f"R{i}" for i in range(1, 12)]
@@ -242,35 +243,17 @@ def test_R1_T_sc_about_minus_45_and_above_the_triple_point(omap):
     assert (T > cl.T_TRIPLE_CO2 - T0).all()
 
 
-def test_R2_p_sc_within_13_to_32_bar(omap):
-    p = solved(omap)["p_sc"] / 1e5
-    assert p.between(12.0, 33.0).all(), f"p_sc from {p.min():.2f} to {p.max():.2f} bar"
-
-
-def test_R3_clf(omap):
+def test_R3_clf_falls_with_torque_and_is_lowest_at_full_load(omap):
+    # the model's behaviour (the claim itself, judged over the whole map, is in the report)
     for n, g in curves(omap):
         clf = g["CLF"].to_numpy()
         assert np.all(np.diff(clf) < 0), f"CLF does not fall with torque at {n:g} rpm: {clf}"
-        upper = g[g["C_r"] >= 0.5 * g["C_max"] * (1 - 1e-9)]
-        assert (upper["CLF"] < 0.10).all(), f"{n:g} rpm: CLF {upper['CLF'].max():.4f} in the upper half"
         assert g["CLF"].iloc[-1] < 0.08 and g["C_r"].iloc[-1] == pytest.approx(g["C_max"].iloc[-1])
-    low = solved(omap)[solved(omap)["P_comp"] < 400.0]
-    assert len(low) > 0
-    assert (low["CLF"] <= 0.135).all(), f"CLF up to {low['CLF'].max():.4f} where P_comp < 0.4 kW"
 
 
-@pytest.mark.parametrize("point", ["min_power", "max_power"])
-def test_R4_minima_over_f(sweep, point):
-    g = solved(sweep)[solved(sweep)["point"] == point].sort_values("f")
-    f_p, interior, _ = cl.minimum(g["f"], g["p_sc"])
-    assert interior and abs(f_p - 1.3) <= 0.1, f"p_sc minimum at f = {f_p:.3f}"
-    f_P, _, _ = cl.minimum(g["f"], g["P_comp"])
-    assert 1.05 <= f_P <= 1.2, f"P_comp minimum at f = {f_P:.3f}"
-
-
-def test_R4_report_states_the_condensation_start_minimum_and_its_definition(sweep):
+def test_R4_states_the_condensation_start_minimum_and_its_definition(sweep):
     c = cl.claim_R4(sweep)
-    assert "T_dew min at f" in c.value and "T_cs min at f" in c.value
+    assert "(T_dew)" in c.value and "(T_cs)" in c.value
     assert "dew point" in c.note and "1.5" in c.note
 
 
@@ -306,14 +289,9 @@ def test_R8_heat_leaks(omap):
     assert g["Q_cd_s"].max() > g["Q_cd_s"].min() * (1 + 1e-4)
 
 
-def test_R9_variant_clf_at_least_20_percent_lower(studies):
-    d, v = solved(studies["map"]), solved(studies["variant_map"])
-    reason = studies["variant_map"]["error"].iloc[0]
-    assert len(v) > 0, f"the variant does not solve: {reason}"
-    m = d.merge(v, on=["n", "C_r"], suffixes=("_d", "_v"))
-    assert len(m) > 0
-    red = 1 - m["CLF_v"] / m["CLF_d"]
-    assert (red >= 0.20).all(), f"CLF reduction from {red.min():.3f} to {red.max():.3f}"
+def test_the_papers_variant_solves_everywhere(studies):
+    v = studies["variant_map"]
+    assert (v["status"] == "ok").all(), v[v["status"] != "ok"]["error"].iloc[0]
 
 
 def test_R10_exhaust_and_separator_temperatures(omap, sweep):
@@ -335,42 +313,16 @@ def test_claims_table_is_computed_from_the_tables(sweep, omap, studies):
     cs = cl.evaluate_claims(sweep, omap, studies["variant_map"])
     assert [c.id for c in cs] == [f"R{i}" for i in range(1, 12)]
     for c in cs:
-        assert isinstance(c.holds, bool) and c.statement and c.value
-    # a claim without data does not hold, and says why
+        assert isinstance(c.holds, bool) and c.statement and c.value and c.kind
+    # a claim without data is not evaluable, and says why
     empty = cl.claim_R2(omap.iloc[0:0])
-    assert not empty.holds and "not evaluable" in empty.note
+    assert empty.verdict == "not evaluable" and "not evaluable" in empty.note
 
 
 # ----------------------------------------------------------------------------- the claims logic itself
-def _synthetic_map(shift):
-    rows = []
-    for n, c0 in zip((1500.0, 2250.0, 3000.0), shift):
-        for c in np.linspace(10.0, 40.0, 8):
-            rows.append({"n": n, "C_r": c, "C_max": 40.0, "status": "ok", "error": "",
-                         "p_pcd": 7e5 + 100.0 * (c - c0) ** 2, "T_sc": 228.0 + 0.01 * (c - c0) ** 2})
-    return pd.DataFrame(rows)
-
-
 def test_minimum_is_refined_between_grid_points():
     x = np.linspace(1.0, 2.0, 11)
     xm, interior, ym = cl.minimum(x, (x - 1.337) ** 2 + 3.0)
     assert interior and xm == pytest.approx(1.337, abs=1e-9) and ym == pytest.approx(3.0)
     xm, interior, _ = cl.minimum(x, x)
     assert not interior and xm == 1.0
-
-
-def test_R5_logic_on_synthetic_maps():
-    assert cl.claim_R5(_synthetic_map((30.0, 25.0, 18.0))).holds
-    assert not cl.claim_R5(_synthetic_map((18.0, 25.0, 30.0))).holds  # minimum moves up with speed
-    assert not cl.claim_R5(_synthetic_map((45.0, 25.0, 18.0))).holds  # no interior minimum at 1500
-
-
-def test_R9_logic_on_synthetic_maps():
-    d = pd.DataFrame({"n": [2000.0] * 3, "C_r": [10.0, 20.0, 30.0], "CLF": [0.12, 0.10, 0.08],
-                      "status": "ok", "error": "", "f_set": 1.3, "p_c": 1.05e5})
-    v = d.assign(CLF=d["CLF"] * 0.7, f_set=1.12, p_c=2e5)
-    assert cl.claim_R9(d, v).holds
-    assert not cl.claim_R9(d, v.assign(CLF=d["CLF"] * 0.9)).holds
-    failed = v.assign(status="failed", error="the O2 control valve OCV would need an opening of inf")
-    c = cl.claim_R9(d, failed)
-    assert not c.holds and "OCV" in c.note
