@@ -116,6 +116,10 @@ def test_R4_R9_R10_R11_on_both_sides():
     sw, d = good_sweep(), good_map()
     bad = sw.assign(P_comp=1000 + 2000 * (sw["f"] - 1.17) ** 2)  # minimum just outside 1.1-1.15
     assert verdicts(cl.claim_R4, sw, bad) == ("holds", "partly", "not evaluable")
+    # a P_comp still falling at the lowest f solved has no minimum there, inside the window or not
+    edge = sw[sw["f"] >= 1.1].assign(P_comp=lambda d: 1000 + 2000 * d["f"])
+    assert "P_comp minimum at f = 1.1 at the end of the solved grid" in cl.claim_R4(edge).note.split(
+        "not reproduced:")[1]
     v = d.assign(CLF=d["CLF"] * 0.7)
     assert cl.claim_R9(d, v).verdict == "holds"
     assert cl.claim_R9(d, d.assign(CLF=d["CLF"] * 0.76)).verdict == "partly"  # 24 %: not 'typically 30'

@@ -127,13 +127,15 @@ def claim_R4(sweep: pd.DataFrame) -> Claim:
             continue
         m = _sweep_minima(g)
         (xp, ip, _), (xP, iP, _), (xd, idw, _), (xc, ic, _) = m["p_sc"], m["P_comp"], m["T_dew"], m["T_cs"]
-        parts += [(f"{lab}: p_sc minimum at f = {xp:.3g} (paper: {f_p:g} +- {tol:g})",
-                   bool(ip and abs(xp - f_p) <= tol + 1e-9)),
-                  (f"{lab}: condensation start (T_dew) minimum at f = {xd:.3g} (paper: {f_T:g} +- {tol:g})",
-                   bool(idw and abs(xd - f_T) <= tol + 1e-9) if "T_dew" in g else None),
-                  (f"{lab}: P_comp minimum at f = {xP:.3g} (paper: {lo:g}-{hi:g})",
-                   bool(iP and lo - 1e-9 <= xP <= hi + 1e-9))]
         end = f" (end of the solved grid {g['f'].min():.3g}-{g['f'].max():.3g})"
+        edge = " at the end of the solved grid, so no minimum"
+        parts += [(f"{lab}: p_sc minimum at f = {xp:.3g}{'' if ip else edge} (paper: {f_p:g} +- {tol:g})",
+                   bool(ip and abs(xp - f_p) <= tol + 1e-9)),
+                  (f"{lab}: condensation start (T_dew) minimum at f = {xd:.3g}{'' if idw else edge} "
+                   f"(paper: {f_T:g} +- {tol:g})",
+                   bool(idw and abs(xd - f_T) <= tol + 1e-9) if "T_dew" in g else None),
+                  (f"{lab}: P_comp minimum at f = {xP:.3g}{'' if iP else edge} (paper: {lo:g}-{hi:g})",
+                   bool(iP and lo - 1e-9 <= xP <= hi + 1e-9))]
         vals.append(f"{lab}: minima at f = {xp:.3g}{'' if ip else end} (p_sc), {xd:.3g}"
                     f"{'' if idw else end} (T_dew), {xP:.3g}{'' if iP else end} (P_comp), {xc:.3g}"
                     f"{'' if ic else end} (T_cs)")
@@ -260,7 +262,8 @@ def claim_R9(map_df: pd.DataFrame | None, variant_map: pd.DataFrame | None,
         return _not_evaluable("R9", "no map point solved in both cases")
     target, tol = limit("R9", "reduction"), limit("R9", "reduction_tol")
     med = float(np.median(red))
-    parts = [(f"CLF lower at every point ({int((red > 0).sum())} of {red.size})", bool((red > 0).all())),
+    parts = [(f"CLF lower at every point (lower at {int((red > 0).sum())} of {red.size})",
+              bool((red > 0).all())),
              (f"median reduction {med * 100:.3g} % (paper: {target:.0%} +- {tol:.0%})",
               bool(abs(med - target) <= tol + 1e-12))]
     value = f"CLF lower by {med * 100:.3g} % (median; range {span(red * 100, 3)} %) over {red.size} points"
@@ -268,8 +271,9 @@ def claim_R9(map_df: pd.DataFrame | None, variant_map: pd.DataFrame | None,
     notes = []
     if {"f_set", "p_c", "p_so", "g_sox"} <= set(sp.columns):
         notes.append(f"the paper's variant: f = {fmt(sp['f_set'].iloc[0])}, p_c = "
-                     f"{fmt(sp['p_c'].median() / 1e5)} bar, p_so = {fmt(sp['p_so'].median() / 1e5)} bar, "
-                     f"g_sox = {fmt(sp['g_sox'].median())}")
+                     f"{fmt(sp['p_c'].median() / 1e5)} bar (median; its P loop holds the set point with an "
+                     f"offset), p_so = {fmt(sp['p_so'].median() / 1e5)} bar, g_sox = "
+                     f"{fmt(sp['g_sox'].median())} as in the design case")
     if ours_map is not None and has(ours_map, "CLF"):
         r2 = _reduction(map_df, ours_map)
         if r2 is not None:

@@ -107,7 +107,7 @@ def verdict(parts: Sequence[tuple[str, bool | None]]) -> tuple[str, str]:
     else:
         v = PARTLY
     bits = []
-    if v == PARTLY:
+    if good:
         bits.append("holds: " + "; ".join(good))
     if bad:
         bits.append("not reproduced: " + "; ".join(bad))

@@ -160,6 +160,9 @@ def _html(res: RobustnessResult, figs: dict[str, bytes]) -> str:
         "<h2>Uncertain parameters</h2>", _table(ranges, "ranges"),
         "<h2>Claims: fraction of samples per verdict</h2>", _table(_claims_display(res), "claims-robustness"),
         "<h2>Key outputs: spread and what drives it</h2>", _table(_outputs_display(res), "outputs"),
+        f"<p>Spread in display units; the three parameters with the largest |rho| are named. With "
+        f"{len(res.samples)} samples a |rho| below about {2 / max(1, len(res.samples) - 1) ** 0.5:.2f} "
+        f"(two standard errors of a rank correlation) cannot be told from chance.</p>",
         '<div class="figs">' + imgs + "</div>",
         "<h2>Files</h2><p><code>robustness_samples.csv</code> (one row per sample), "
         "<code>robustness_claims.csv</code>, <code>robustness_outputs.csv</code> (SI units in the second "
