@@ -27,7 +27,14 @@ class VariantChange(NamedTuple):
     why: str
 
     def label(self) -> str:
-        return f"{self.section}.{self.key}={self.value:g}"
+        """``section.key=value`` as the command line's --variant takes it (2e5, not 200000)."""
+        v = self.value
+        if abs(v) >= 1e4:
+            e = len(str(int(abs(v)))) - 1
+            text = f"{v / 10 ** e:g}e{e}"
+        else:
+            text = f"{v:g}"
+        return f"{self.section}.{self.key}={text}"
 
 
 #: The paper's suggested variant (claim R9): "Should the latter [f] be set at ca 1.1 ÷ 1.15 and

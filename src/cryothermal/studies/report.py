@@ -210,9 +210,14 @@ def _claims_html(claims: Sequence[Claim]) -> str:
     for c in claims:
         cls = c.verdict.replace(" ", "-")
         kind = _e(c.kind) + (f'<br><small>{_e(c.basis)}</small>' if c.basis else "")
+        note = _e(c.note)
+        for mark in ("holds: ", "not reproduced: ", "not evaluable: "):
+            note = note.replace(f". {mark}", f".<br><b>{mark}</b>")
+            if note.startswith(mark):
+                note = f"<b>{mark}</b>" + note[len(mark):]
         rows.append(f'<tr class="{cls}" id="claim-{_e(c.id)}"><td>{_e(c.id)}</td><td>{_e(c.statement)}</td>'
                     f'<td>{_e(c.value)}</td><td class="verdict">{_e(c.verdict)}</td><td>{kind}</td>'
-                    f'<td>{_e(c.note)}</td></tr>')
+                    f'<td>{note}</td></tr>')
     return ('<table id="claims"><thead><tr><th>claim</th><th>the paper</th><th>the model</th>'
             '<th>verdict</th><th>kind</th><th>note</th></tr></thead><tbody>' + "".join(rows)
             + "</tbody></table>")
@@ -221,8 +226,9 @@ def _claims_html(claims: Sequence[Claim]) -> str:
 def _calibration_html(params: Parameters) -> str:
     rows = []
     for r in calibration_table(params).itertuples():
-        val = "table" if pd.isna(r.value) else f"{r.value:.4g} {r.unit}"
-        rng = "" if pd.isna(r.range_lo) else f"{r.range_lo:.4g}-{r.range_hi:.4g} {r.unit}"
+        unit = "" if r.unit == "-" else f" {r.unit}"
+        val = "table" if pd.isna(r.value) else f"{r.value:.4g}{unit}"
+        rng = "" if pd.isna(r.range_lo) else f"{r.range_lo:.4g}-{r.range_hi:.4g}{unit}"
         rows.append(f"<tr><td><code>{_e(r.parameter)}</code></td><td class=\"num\">{_e(val)}</td>"
                     f"<td class=\"num\">{_e(rng)}</td><td>{_e(r.source)}</td><td>{_e(r.set_for)}</td></tr>")
     return ('<table id="calibration"><thead><tr><th>parameter</th><th>value</th><th>plausible range</th>'
@@ -314,6 +320,13 @@ def variant_diagnosis(res: StudyResults) -> str:
     return text
 
 
+def _resumed(res: StudyResults) -> str:
+    st = next(iter(res.tables.values())).attrs.get("checkpoint") if res.tables else None
+    if not st or not st.get("reused"):
+        return ""
+    return f" ({st['reused']} of {st['total']} points reused from the checkpoint of an earlier run)"
+
+
 def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.RenderedFigure],
           title: str, figures_interrupted: bool = False) -> str:
     p = res.params
@@ -322,7 +335,7 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
     parts = [f"<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>{_e(title)}</title>"
              f"<style>{CSS}</style></head><body>", f"<h1>{_e(title)}</h1>",
              f"<p>cryothermal {__version__}; parameter set <code>{_e(p.case.name)}</code> "
-             f"(<code>{_e(src)}</code>); computed {now} in {res.seconds:.1f} s.</p>"]
+             f"(<code>{_e(src)}</code>); computed {now} in {res.seconds:.1f} s{_e(_resumed(res))}.</p>"]
     if res.interrupted:
         parts.append('<p class="warning" id="interrupted">The run was interrupted: the points not '
                      'computed are marked <code>interrupted</code> in the tables, and the claims and '

@@ -24,6 +24,7 @@ it stopped (``resume=True``, ``--resume``).
 
 from __future__ import annotations
 
+import re
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -137,12 +138,39 @@ def key_outputs(params: Parameters, sweep: pd.DataFrame, map_df: pd.DataFrame) -
     return out
 
 
+def failing(note: str) -> str:
+    """The parts of a claim's note that are not reproduced ('' if none)."""
+    m = re.search(r"not reproduced: (.*?)(?:\. |\.$|$)", note or "")
+    return m.group(1) if m else ""
+
+
+def _pattern(part: str) -> str:
+    """A failing part without the sample's own numbers: value groups dropped, lone numbers as '#'.
+
+    The paper's numbers stay: ``(paper: ...)`` groups, ranges ``a-b`` and limits written ``13%``.
+    """
+    text = re.sub(r"\((?!paper)[^)]*\)", "", part)
+    bits = re.split(r"(\(paper:[^)]*\))", text)
+    num = r"(?<![\d.-])[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?(?![\d%.-])"
+    return " ".join("".join(b if b.startswith("(paper") else re.sub(num, "#", b) for b in bits).split())
+
+
+def _most_often(texts: pd.Series) -> str:
+    """The failing part seen most often over the samples, and in how many."""
+    parts = [_pattern(p) for t in texts if t for p in re.split(r"; (?=[a-zA-Z_])", t)]
+    if not parts:
+        return ""
+    c = pd.Series(parts).value_counts()
+    return f"{c.index[0]} ({int(c.iloc[0])} of {len(texts)} samples)"
+
+
 def _summaries(samples: pd.DataFrame, paths: Sequence[str]) -> tuple[pd.DataFrame, pd.DataFrame]:
     rows = []
     for cid in CLAIM_IDS:
         v = samples[cid]
         rows.append({"claim": cid, **{k.replace(" ", "_"): float((v == k).mean()) for k in VERDICTS},
-                     "samples": int(len(v))})
+                     "samples": int(len(v)),
+                     "most_often_not_reproduced": _most_often(samples[f"{cid} fails"])})
     claims = pd.DataFrame(rows)
     rows = []
     for name, unit, *_ in OUTPUTS:
@@ -193,7 +221,8 @@ def run_robustness(params: Parameters | None = None, samples: int = SAMPLES, see
         cs = evaluate_claims(sw, mp, vm, None)
         p = apply(params, values)
         rows.append({"sample": i, **values,
-                     **{c.id: c.verdict for c in cs}, **key_outputs(p, sw, mp),
+                     **{c.id: c.verdict for c in cs}, **{f"{c.id} fails": failing(c.note) for c in cs},
+                     **key_outputs(p, sw, mp),
                      "points_ok": int(sum(len(ok(t)) for t in (sw, mp, vm))),
                      "points": int(sum(len(t) for t in (sw, mp, vm)))})
     sdf = pd.DataFrame(rows)

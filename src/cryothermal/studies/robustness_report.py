@@ -58,7 +58,8 @@ def fig_claims(res: RobustnessResult) -> bytes:
         bottom += h
     ax.set_xticks(x, CLAIM_IDS)
     ax.set_ylabel("fraction of samples")
-    ax.set_ylim(0, 1)
+    ax.set_ylim(0, 1.15)
+    ax.set_yticks([0, 0.25, 0.5, 0.75, 1.0])
     ax.set_title(f"Verdict of each claim over {len(res.samples)} samples", fontsize=9)
     ax.legend(fontsize=7, ncol=4, loc="upper center", bbox_to_anchor=(0.5, 1.0))
     return figure_png(fig, 100)
@@ -99,6 +100,13 @@ def fig_spread(res: RobustnessResult) -> bytes:
         ax.tick_params(labelsize=6)
     fig.suptitle("Spread of the key outputs over the samples", fontsize=9)
     return figure_png(fig, 100)
+
+
+def _resumed(res: RobustnessResult) -> str:
+    st = res.checkpoint or {}
+    if not st.get("reused"):
+        return ""
+    return f" ({st['reused']} of {st['total']} points reused from the checkpoint of an earlier run)"
 
 
 def _e(x) -> str:
@@ -156,7 +164,7 @@ def _html(res: RobustnessResult, figs: dict[str, bytes]) -> str:
         f"the paper's variant's map at n = {_e(', '.join(f'{v:g}' for v in g.get('speeds', ())))} rpm with "
         f"{g.get('torque_count')} torques from the engine map's lowest to C_max(n). "
         f"{int(res.samples['points_ok'].sum())} of {int(res.samples['points'].sum())} points solved; "
-        f"{res.seconds:.0f} s.</p>",
+        f"{res.seconds:.0f} s{_e(_resumed(res))}.</p>",
         "<h2>Uncertain parameters</h2>", _table(ranges, "ranges"),
         "<h2>Claims: fraction of samples per verdict</h2>", _table(_claims_display(res), "claims-robustness"),
         "<h2>Key outputs: spread and what drives it</h2>", _table(_outputs_display(res), "outputs"),
@@ -182,7 +190,7 @@ def write_robustness(out_dir: str | Path, res: RobustnessResult) -> Path:
     units |= {"sample": "", "points": "", "points_ok": "", "samples": "", "solved": ""}
     write_table_csv(out / "robustness_samples.csv", res.samples, units=_units(res.samples.columns, units))
     write_table_csv(out / "robustness_claims.csv", res.claims,
-                    units=["", "-", "-", "-", "-", ""][:len(res.claims.columns)])
+                    units=["", "-", "-", "-", "-", "", ""][:len(res.claims.columns)])
     # the spread columns are in the unit named in each row's `unit` column
     ou = {k: "(unit)" for k in ("p5", "p50", "p95", "min", "max")} | {"output": "", "unit": "", "solved": ""}
     write_table_csv(out / "robustness_outputs.csv", res.outputs, units=_units(res.outputs.columns, ou))
