@@ -249,7 +249,8 @@ STATEMENTS = {
 
 def _claim(cid: str, value: str, parts, notes: Iterable[str] = (), df=None) -> Claim:
     v, which = verdict(parts)
-    text = ". ".join([t for t in (which, *notes, failures(df)) if t])
+    # the parts first ("holds: ...", "not reproduced: ..."), then the notes as sentences
+    text = ". ".join([which] * bool(which) + [t[0].upper() + t[1:] for t in (*notes, failures(df)) if t])
     return Claim(cid, STATEMENTS[cid], value, v, (text + ".") if text else "")
 
 
