@@ -141,7 +141,9 @@ def _claims_display(res: RobustnessResult) -> pd.DataFrame:
     c.insert(1, "kind", [KINDS[i][0] for i in c["claim"]])
     for v in VERDICTS:
         c[v.replace(" ", "_")] = [f"{x:.0%}" for x in c[v.replace(" ", "_")]]
-    return c.rename(columns={v.replace(" ", "_"): v for v in VERDICTS})
+    names = {v.replace(" ", "_"): v for v in VERDICTS}
+    return c.rename(columns={**names, "most_often_not_reproduced": "part most often not reproduced "
+                                                                  "(# stands for the sample's values)"})
 
 
 def _html(res: RobustnessResult, figs: dict[str, bytes]) -> str:
