@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 
 
 def _positive(name):
@@ -59,11 +60,18 @@ def add_parser(subparsers) -> None:
     p.set_defaults(func=cmd_simulate)
 
 
+#: the option that sets each scenario entry (for messages)
+OPTION_NAMES = {"method": "--method", "rtol": "--rtol", "time_steps": "--dt", "duration": "--duration",
+                "output_interval": "--output-interval", "max_step": "max_step"}
+
+
 def cmd_simulate(args) -> int:
     from .errors import InputError
     from .experiments import example_names, load_scenario
+    from .io import FolderLock
     from .simulation import simulate
     from .solvers.dynamic import SimulationStopped
+    from .studies.validate import output_dir
 
     if args.list:
         from .experiments import example_path
@@ -91,12 +99,21 @@ def cmd_simulate(args) -> int:
     if solver:
         changes["solver"] = solver
     if changes:
-        sc = sc.replace(**changes)
-    if sc.solver.method in ("rk4", "milne") and sc.solver.time_steps is None:
-        raise InputError(f"method '{sc.solver.method}' needs a time step: give --dt")
-    out = args.out or f"simulation-{_slug(sc.name)}"
-    res = simulate(sc, progress=args.progress)
-    files = res.write(out, plots=False if args.no_plots else None)
+        sc = sc.replace(labels=OPTION_NAMES, **changes)
+    for w in sc.late_changes():
+        print(f"cryothermal: warning: {w}", file=sys.stderr)
+    out = f"simulation-{_slug(sc.name)}" if args.out is None else args.out
+    try:
+        # the folder is checked (and taken) before the run, not after it
+        output_dir(out, "out")
+        lock = FolderLock(out)
+    except InputError as exc:
+        raise InputError(f"--out: {exc}") from None
+    try:
+        res = simulate(sc, progress=args.progress)
+        files = res.write(out, plots=False if args.no_plots else None)
+    finally:
+        lock.release()
     last = res.data.index[-1]
     st = res.trajectory.stats
     print(f"cryothermal simulate: '{sc.name}' - {res.status} at t = {last:g} s "

@@ -10,9 +10,70 @@ from __future__ import annotations
 import os
 import stat
 import tempfile
+import tomllib
 from pathlib import Path
 
-from .nomenclature import unit_of
+from .errors import InputError
+
+#: Largest user file read [bytes]: parameter, engine-map and scenario files are a few kB;
+#: anything this large is not one of them, and reading it whole would only cost memory.
+MAX_INPUT_BYTES = 4 * 2**20
+
+
+def _decode_text(data: bytes, what: str, path: Path) -> str:
+    """The text of a user file, or an InputError saying what the bytes are instead."""
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise InputError(f"{what} '{path}' is UTF-16 text; save it as UTF-8")
+    if b"\x00" in data:
+        raise InputError(f"{what} '{path}' is a binary file, not TOML text")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise InputError(f"{what} '{path}' is not UTF-8 text (byte 0x{data[exc.start]:02x} on line "
+                         f"{line}); save it as UTF-8") from None
+    return text.removeprefix("\ufeff")
+
+
+def read_toml(path: str | Path, what: str) -> dict:
+    """Read a user's TOML file: the one reader of every parameter, engine-map and scenario file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    what : str
+        What the file is, for the messages (``"parameter file"``, ``"scenario file"``).
+
+    Raises
+    ------
+    InputError
+        One sentence naming the file and what is wrong with it: missing, a folder,
+        unreadable, too large, binary, not UTF-8, not TOML, nested too deeply.
+    """
+    path = Path(path)
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read(MAX_INPUT_BYTES + 1)
+    except FileNotFoundError:
+        raise InputError(f"{what} '{path}' not found") from None
+    except IsADirectoryError:
+        raise InputError(f"{what} '{path}' is a directory") from None
+    except PermissionError:
+        raise InputError(f"{what} '{path}' cannot be read: permission denied") from None
+    except OSError as exc:
+        raise InputError(f"{what} '{path}' cannot be read: {exc.strerror or exc}") from None
+    if len(data) > MAX_INPUT_BYTES:
+        raise InputError(f"{what} '{path}' is larger than {MAX_INPUT_BYTES // 2**20} MiB; "
+                         f"such a file holds a few kB of TOML")
+    text = _decode_text(data, what, path)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"{what} '{path}' is not valid TOML: {exc}") from None
+    except RecursionError:
+        raise InputError(f"{what} '{path}' nests arrays or tables too deeply to be a "
+                         f"{what}") from None
 
 
 def _file_mode(path: Path) -> int:
@@ -41,11 +102,14 @@ def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
             os.fsync(fh.fileno())
         os.chmod(tmp, _file_mode(path))
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         try:
             os.unlink(tmp)
         except FileNotFoundError:
             pass
+        if isinstance(exc, OSError) and exc.filename is None:
+            # name the file being written (a failed write() names none)
+            raise OSError(exc.errno, exc.strerror, str(path)) from None
         raise
     return path
 
@@ -55,32 +119,18 @@ def atomic_write_text(path: str | Path, text: str) -> Path:
     return atomic_write_bytes(path, text.encode("utf-8"))
 
 
-def units_row(columns, extra: dict[str, str] | None = None) -> list[str]:
-    """SI unit of each column (from the nomenclature, then `extra`; '-' if dimensionless)."""
-    extra = extra or {}
-    return [extra.get(c) or unit_of(c) or "-" for c in columns]
+def write_table_csv(path: str | Path, df, *, index: bool = False, index_label: str | None = None,
+                    float_format: str | None = "%.10g") -> Path:
+    """Write a DataFrame as CSV (atomically): one header row of symbols, then numbers only.
 
-
-def write_table_csv(path: str | Path, df, extra_units: dict[str, str] | None = None, *,
-                    units: list[str] | None = None, float_format: str | None = None) -> Path:
-    """Write a DataFrame as CSV (atomically): a header of symbols, then a row of SI units, then the data.
-
-    `units` gives the units row explicitly (one entry per column); otherwise it
-    comes from :func:`units_row`.  `float_format` (e.g. ``"%.10g"``) formats the
-    numbers; by default they are written in full precision.
+    The one writer of every table of the package (studies, time series).  The
+    units are not in the file but in ``units.csv`` beside it, so that a plain
+    ``pandas.read_csv(path)`` reads every numeric column as numbers.
+    `float_format` (``"%.10g"`` by default: ten significant digits) formats
+    the numbers; None writes them in full precision.
     """
-    import io as _io
-
-    buf = _io.StringIO()
-    cols = list(df.columns)
-    if units is None:
-        units = units_row(cols, extra_units)
-    elif len(units) != len(cols):
-        raise ValueError(f"{len(units)} units for {len(cols)} columns")
-    buf.write(",".join(cols) + "\n")
-    buf.write(",".join(units) + "\n")
-    df.to_csv(buf, header=False, index=False, lineterminator="\n", float_format=float_format)
-    return atomic_write_text(path, buf.getvalue())
+    text = df.to_csv(index=index, index_label=index_label, lineterminator="\n", float_format=float_format)
+    return atomic_write_text(path, text)
 
 
 def figure_png(fig, dpi: int = 100) -> bytes:
@@ -94,3 +144,95 @@ def figure_png(fig, dpi: int = 100) -> bytes:
     buf = _io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)
     return buf.getvalue()
+
+
+#: the file in an output folder that says which run writes there
+LOCK_NAME = ".cryothermal.lock"
+
+
+class FolderLock:
+    """An exclusive lock on an output folder, held until :meth:`release` (or the process ends).
+
+    Two runs writing into one folder would checkpoint every point twice and
+    overwrite each other's tables; the second one is refused instead, naming the
+    process of the first.  The lock is an advisory ``flock`` on
+    ``DIR/.cryothermal.lock`` (removed when the run ends), released by the system
+    when its process dies, so a killed run never leaves a stale lock.
+
+    Raises
+    ------
+    InputError
+        The folder is locked by another run.
+    """
+
+    def __init__(self, folder: str | Path):
+        self.path = Path(folder) / LOCK_NAME
+        self._fd: int | None = None
+        for _ in range(10):
+            fd = self._try(folder)
+            # the holder before us may have removed the file after we opened it: then our
+            # lock is on a file nobody else sees, and we take the lock again on the new one
+            try:
+                same = os.fstat(fd).st_ino == os.stat(self.path).st_ino
+            except FileNotFoundError:
+                same = False
+            if same:
+                self._fd = fd
+                break
+            os.close(fd)
+        else:
+            raise InputError(f"the output folder '{folder}' is in use by other cryothermal runs "
+                             f"starting at the same time; run again")
+        os.ftruncate(self._fd, 0)
+        os.pwrite(self._fd, f"{os.getpid()}\n".encode("ascii"), 0)
+
+    def _try(self, folder) -> int:
+        import fcntl
+
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            other = os.pread(fd, 64, 0).decode("ascii", "replace").strip() or "unknown"
+            os.close(fd)
+            raise InputError(f"the output folder '{folder}' is in use by another cryothermal run "
+                             f"(process {other}); wait for it to end or choose another folder") from None
+        return fd
+
+    def release(self) -> None:
+        """Let other runs write into the folder (the lock file is removed)."""
+        if self._fd is not None:
+            try:
+                os.unlink(self.path)
+            except OSError:
+                pass
+            os.close(self._fd)
+            self._fd = None
+
+    def __enter__(self) -> FolderLock:
+        return self
+
+    def __exit__(self, *exc) -> bool:
+        self.release()
+        return False
+
+
+def os_error_message(exc: OSError) -> str:
+    """One sentence for a failure of the file system (a full disk, a read-only folder).
+
+    What was already written stays: every output is written atomically, so
+    the old version of the file that failed is untouched.
+    """
+    import errno
+
+    where = exc.filename if exc.filename is not None else "the output"
+    folder = Path(where).parent if exc.filename is not None else Path(".")
+    if exc.errno in (errno.ENOSPC, errno.EDQUOT):
+        text = f"no space left on {folder} (writing '{where}')"
+    elif exc.errno == errno.EROFS:
+        text = f"{folder} is on a read-only file system (writing '{where}')"
+    elif exc.errno in (errno.EACCES, errno.EPERM):
+        text = f"permission denied writing '{where}'"
+    else:
+        text = f"cannot write '{where}': {exc.strerror or exc}"
+    return text + "; the files written before are kept"

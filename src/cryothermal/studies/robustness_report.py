@@ -10,6 +10,7 @@
 ``robustness_samples.csv``     one row per sample: parameter values, verdicts, outputs
 ``robustness_points.csv``      every stationary point of every sample
 ``robustness_ranges.csv``      the uncertain parameters: range, unit, source
+``units.csv``                  every column of the tables: SI unit, display unit, meaning
 ``figures/robustness_*.png``   the figures
 =============================  ==========================================================
 """
@@ -31,7 +32,7 @@ from .claim_tools import VERDICTS
 from .claims import KINDS
 from .report import CSS
 from .robustness import CLAIM_IDS, OUTPUTS, RobustnessResult
-from .tables import write_table
+from .tables import write_table, write_units
 from .validate import output_dir
 
 _COLOURS = {"holds": "#4caf50", "partly": "#f0b429", "not reproduced": "#d9534f", "not evaluable": "#aaaaaa"}
@@ -175,28 +176,43 @@ def _html(res: RobustnessResult, figs: dict[str, bytes]) -> str:
         f"(two standard errors of a rank correlation) cannot be told from chance.</p>",
         '<div class="figs">' + imgs + "</div>",
         "<h2>Files</h2><p><code>robustness_samples.csv</code> (one row per sample), "
-        "<code>robustness_claims.csv</code>, <code>robustness_outputs.csv</code> (SI units in the second "
-        "row), <code>robustness_points.csv</code> (every point), <code>robustness_ranges.csv</code>.</p>",
+        "<code>robustness_claims.csv</code>, <code>robustness_outputs.csv</code>, "
+        "<code>robustness_points.csv</code> (every point), <code>robustness_ranges.csv</code>; the SI unit "
+        "and meaning of every column in <code>units.csv</code>.</p>",
         "</body></html>"])
 
 
-def _units(columns, extra: dict[str, str]) -> list[str]:
-    return [extra.get(c, "-" if c in CLAIM_IDS or c.startswith("rho ") else "") for c in columns]
+def _columns(res: RobustnessResult) -> dict[str, tuple[str, str]]:
+    """Unit and meaning of every column of the robustness tables that is not a study symbol."""
+    cols = {u.path: (u.unit, f"uncertain parameter {u.path} of the sample") for u in sampled()}
+    cols |= {n: (u, m) for n, u, _d, _f, m in OUTPUTS}
+    cols |= {c: ("", f"verdict of claim {c} in the sample") for c in CLAIM_IDS}
+    cols |= {f"{c} fails": ("", f"the parts of claim {c} not reproduced in the sample") for c in CLAIM_IDS}
+    cols |= {v.replace(" ", "_"): ("-", f"fraction of the samples in which the claim's verdict is '{v}'")
+             for v in VERDICTS}
+    cols |= {"sample": ("", "number of the sample"), "points": ("", "stationary points of the sample"),
+             "points_ok": ("", "of them solved"), "samples": ("", "number of samples"),
+             "claim": ("", "claim of the paper"), "most_often_not_reproduced": ("", "the failing part seen "
+                                                                                "most often, and how often"),
+             "output": ("", "key output"), "unit": ("", "SI unit of the output and of its spread"),
+             "solved": ("", "samples in which the output was computed")}
+    cols |= {k: ("(unit)", f"{k} of the output over the samples, in the row's unit")
+             for k in ("p5", "p50", "p95", "min", "max")}
+    cols |= {f"rho {u.path}": ("-", f"Spearman rank correlation of the output with {u.path}")
+             for u in sampled()}
+    return cols
 
 
 def write_robustness(out_dir: str | Path, res: RobustnessResult) -> Path:
-    """Write the CSV tables, the figures and ``robustness.html`` into `out_dir`; returns the page."""
+    """Write the CSV tables (their units in ``units.csv``), the figures and ``robustness.html``."""
     out = output_dir(out_dir)
     output_dir(out / "figures", "out_dir")
-    units = {u.path: u.unit for u in sampled()} | {n: u for n, u, *_ in OUTPUTS}
-    units |= {"sample": "", "points": "", "points_ok": "", "samples": "", "solved": ""}
-    write_table_csv(out / "robustness_samples.csv", res.samples, units=_units(res.samples.columns, units))
-    write_table_csv(out / "robustness_claims.csv", res.claims,
-                    units=["", "-", "-", "-", "-", "", ""][:len(res.claims.columns)])
-    # the spread columns are in the unit named in each row's `unit` column
-    ou = {k: "(unit)" for k in ("p5", "p50", "p95", "min", "max")} | {"output": "", "unit": "", "solved": ""}
-    write_table_csv(out / "robustness_outputs.csv", res.outputs, units=_units(res.outputs.columns, ou))
+    write_table_csv(out / "robustness_samples.csv", res.samples)
+    write_table_csv(out / "robustness_claims.csv", res.claims)
+    write_table_csv(out / "robustness_outputs.csv", res.outputs)
     write_table(res.points, out / "robustness_points.csv")
+    cols = [*res.samples.columns, *res.claims.columns, *res.outputs.columns, *res.points.columns]
+    write_units(cols, out / "units.csv", _columns(res))
     rng = pd.DataFrame([{"parameter": u.path, "lo": u.lo, "hi": u.hi, "unit": u.unit, "source": u.source}
                         for u in sampled()])
     atomic_write_text(out / "robustness_ranges.csv", rng.to_csv(index=False, lineterminator="\n"))

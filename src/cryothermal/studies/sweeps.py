@@ -180,7 +180,7 @@ def plan_sweep_f(params: Parameters, f: Sequence[float] | None = None, *,
             tasks.append(PointTask(len(tasks), params, key, p["n"], p["C_r"], v,
                                    {"case": case, "study": "sweep_f", "point": p["point"],
                                     "C_max": cmax}))
-    return tasks
+    return check.study_size(tasks, ("f", "f_count", "points"))
 
 
 def min_useful_torque(params: Parameters, n: float) -> float:
@@ -234,7 +234,7 @@ def plan_map(params: Parameters, speeds: Sequence[float] | None = None, *,
             tasks.append(PointTask(len(tasks), params, key, n, C, f,
                                    {"case": case, "study": "map", "point": f"{n:g} rpm", "C_max": cmax,
                                     "below_min_power": float(C < c_mission * (1 - 1e-9))}))
-    return tasks
+    return check.study_size(tasks, ("speeds", "speed_count", "torque_count"))
 
 
 # ----------------------------------------------------------------------------- running
