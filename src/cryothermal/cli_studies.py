@@ -297,8 +297,8 @@ def _map_args(p) -> None:
 
 def variant_help() -> str:
     """The variant's changes as the report's help lists them (from defaults.PAPER_VARIANT_CHANGES)."""
-    from .studies.defaults import PAPER_VARIANT_CHANGES
-    return "; ".join(f"{c.label()} [{c.origin}: {c.why}]" for c in PAPER_VARIANT_CHANGES)
+    from .studies.defaults import PAPER_VARIANT_CHANGES, changes_text
+    return changes_text(PAPER_VARIANT_CHANGES)
 
 
 def add_parser(subparsers) -> None:
