@@ -199,6 +199,7 @@ def test_tiny_robustness_run_through_the_executor_resumes(params, tmp_path):
     a = rb.run_robustness(params, 2, seed=7, grid=grid, executor=SerialExecutor(), progress="never",
                           checkpoint=cp)
     draws = rb.draw_samples(2, 7)
+    assert rb.draw_samples(3).equals(rb.draw_samples(3, rb.SEED))  # the default seed is accepted
     for u in sampled():
         lo, hi = sorted(draws[u.path])
         assert u.lo <= lo <= (u.lo + u.hi) / 2 <= hi <= u.hi  # one sample in each half: a hypercube

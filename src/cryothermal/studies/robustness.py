@@ -85,7 +85,7 @@ class RobustnessResult:
 def draw_samples(count: int = SAMPLES, seed: int = SEED) -> pd.DataFrame:
     """`count` Latin-hypercube samples of the uncertain parameters (columns by path, SI units)."""
     count = check.count("samples", count, "number of samples", 2)
-    seed = check.count("seed", seed, "seed of the Latin hypercube", 0)
+    seed = check.count("seed", seed, "seed of the Latin hypercube", 0, 2**32 - 1)
     us = sampled()
     unit = qmc.LatinHypercube(d=len(us), seed=seed).random(count)
     x = qmc.scale(unit, [u.lo for u in us], [u.hi for u in us])
