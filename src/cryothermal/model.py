@@ -96,11 +96,12 @@ Time-domain details (none of them changes a stationary point):
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .errors import OperatingPointError
+from .errors import InputError, OperatingPointError
 from .parameters import Parameters
 from .plant import (
     bypass,
@@ -136,6 +137,9 @@ M_OX_MIN = 1.0e-6
 #: smallest compressor flow the compressor work is computed at [kg/s]
 M_DE_MIN = 1.0e-6
 LOX_VALVE_MODES = ("given", "average")
+#: actuators that ``Inputs.actuators`` may set (open loop), with the controller states each
+#: one freezes; their ranges are in :meth:`CryothermalModel.actuator_range`
+ACTUATORS = {"g_r": ("z_n",), "x_OCV": ("z_ox", "z_f"), "V_c": (), "x_VI": (), "vlox": ()}
 
 
 @dataclass(frozen=True)
@@ -172,6 +176,12 @@ class Inputs:
         Rate of change of the speed set point [rpm/s] (ramps).
     dT_e_dt : float
         Rate of change of the sea-water temperature [K/s] (ramps).
+    actuators : mapping or None
+        Open loops: ``{actuator: value}`` for some of :data:`ACTUATORS` (rack ``g_r``
+        [-], OCV opening ``x_OCV`` [-], motor voltage ``V_c`` [V], VI opening ``x_VI``
+        [-], LOX valve duty ``vlox`` [-]).  A key present replaces that loop's
+        controller output by the value and holds the loop's controller states
+        (their derivatives are zero); None (default) changes nothing.
     """
 
     n_set: float
@@ -187,6 +197,7 @@ class Inputs:
     lox_valve: str = "given"
     dn_set_dt: float = 0.0
     dT_e_dt: float = 0.0
+    actuators: Mapping[str, float] | None = None
 
 
 class CryothermalModel:
@@ -217,6 +228,27 @@ class CryothermalModel:
         sp, env = self.p.setpoints, self.p.environment
         base = Inputs(n_set, C_r, env.T_e, sp.g_sox, sp.p_c, sp.p_so, 0.4, 0.5, 1.0)
         return replace(base, **changes)
+
+    def actuator_range(self, name: str) -> tuple[float, float]:
+        """Allowed range of the actuator `name` of :data:`ACTUATORS` (SI)."""
+        return (0.0, self.p.motor.V_max) if name == "V_c" else (0.0, 1.0)
+
+    def _overrides(self, u: Inputs) -> dict:
+        """The checked actuator overrides of `u` (empty: every loop closed)."""
+        if not u.actuators:
+            return {}
+        out = {}
+        for name, value in u.actuators.items():
+            if name not in ACTUATORS:
+                raise InputError(f"actuator override '{name}' is not known; allowed: "
+                                 f"{', '.join(ACTUATORS)}")
+            lo, hi = self.actuator_range(name)
+            v = float(value)
+            if not lo <= v <= hi:
+                raise InputError(f"actuator override {name} = {v:g} is out of range; allowed "
+                                 f"[{lo:g}, {hi:g}]")
+            out[name] = v
+        return out
 
     def _engine_fuel(self, n: float, g_r: float) -> float:
         """Fuel flow [kg/s] at speed `n` [rpm] and rack `g_r`, map held at its speed ends."""
@@ -255,12 +287,15 @@ class CryothermalModel:
         (n, p_b, T_b, g_sox, p_c, n_c, T_sc, p_sc, p_so, z_ox, z_f, z_n) = [float(v) for v in x]
         em, c = P.engine_map, P.controllers
         a: dict = {}
+        ov = self._overrides(u)
         # ---- engine + speed PI (map held at its speed ends) ------------------------
         n_lo, n_hi = engine.speed_range(em)
         n_map = min(max(n, n_lo), n_hi)
         e_n = u.n_set - n
         g_r, sat_n = controllers.pi_output(c.Kp_n, e_n, z_n, 0.0, 1.0)
         rack_clipped = g_r != c.Kp_n * e_n + z_n
+        if "g_r" in ov:  # open loop: the rack is an input, the PI state held
+            g_r, sat_n, rack_clipped = ov["g_r"], True, True
         cmax = engine.C_max(em, n_map)
         C_m = engine.torque(em, n_map, g_r)
         P_engine = C_m * n * RPM
@@ -300,6 +335,7 @@ class CryothermalModel:
         C_rc = comp.C_rc
         P_shaft = C_rc * omega_c
         V_c = controllers.p_output(c.V0_c, c.Kp_c, p_c - u.p_c_set, 0.0, P.motor.V_max)
+        V_c = ov.get("V_c", V_c)
         C_mc, P_comp = motor.torque(P.motor.k_t, P.motor.R_a, P.motor.I_0, V_c, omega_c)
         h_1 = mx.gas(fl, T_1, p_1, mx.dry(g_deox), "post-cooler").h
         Q_pc = m_de * (comp.h_out - h_1)
@@ -307,6 +343,8 @@ class CryothermalModel:
         e_ox = u.g_sox_set - g_sox
         D = -c.Kd_ox * (g_sox - z_f) / c.Tf_ox
         x_ocv, sat_ox = controllers.pi_output(c.Kp_ox, e_ox, z_ox + D, 0.0, 1.0)
+        if "x_OCV" in ov:  # open loop: the opening is an input, the PID states held
+            x_ocv, sat_ox = ov["x_OCV"], True
         R_O2 = mx.gas_constant(fl, {"O2": 1.0})
         m_ox = m_ox_guess if (m_ox_guess is not None and math.isfinite(m_ox_guess)
                               and m_ox_guess >= 0.0) else 1e-3
@@ -350,6 +388,7 @@ class CryothermalModel:
             x0_vi = m_de * g_deox / g_set / (P.valves.A_VI * G_vi) if G_vi > 0.0 else 1.0
         p_sc_set = gas.p_pcd / (1.0 - y_set)
         x_vi = controllers.p_output(x0_vi, c.Kp_sc, p_sc - p_sc_set, 0.0, 1.0)
+        x_vi = ov.get("x_VI", x_vi)
         m_i = valves.flow(x_vi, P.valves.A_VI, p_sc, p_b, T_sc, gas.R, gas.gamma)
         # ---- evaporator, heat leaks, vessels --------------------------------------------
         Q_ev_open = evaporator.duty(P.evaporator.UA, T_sc, so.T_so)
@@ -362,6 +401,7 @@ class CryothermalModel:
             vlox = u.vlox
         else:
             raise ValueError(f"Inputs.lox_valve = {u.lox_valve!r}; allowed {LOX_VALVE_MODES}")
+        vlox = ov.get("vlox", vlox)
         Q_ev = vlox * Q_ev_open
         E = m_de * sh.h_cs - m_i * gas.h_4 - Q_ev + Q_cd_s
         A_CO2 = m_de * (1.0 - g_deox) - m_i * (1.0 - gas.g_iox)
@@ -380,7 +420,7 @@ class CryothermalModel:
         if n_c <= 0.0 and dn_c < 0.0:
             dn_c = 0.0  # the compressor does not turn backwards
         dz_ox = 0.0 if sat_ox else c.Ki_ox * e_ox
-        dz_f = (g_sox - z_f) / c.Tf_ox
+        dz_f = 0.0 if "x_OCV" in ov else (g_sox - z_f) / c.Tf_ox
         dz_n = 0.0 if sat_n else c.Ki_n * e_n
         # ---- separator pressure: dry-gas mass with the composition it follows ----------------
         m_e1 = m_r + m_de
@@ -446,7 +486,7 @@ class CryothermalModel:
             EQUATIONS[7]: A_O2 / max(m_de * g_deox, 1e-9),
             EQUATIONS[8]: (m_ox_evap - m_ox) / max(m_ox, 1e-9),
             EQUATIONS[9]: 0.0 if sat_ox else e_ox / u.g_sox_set,
-            EQUATIONS[10]: (g_sox - z_f) / u.g_sox_set,
+            EQUATIONS[10]: 0.0 if "x_OCV" in ov else (g_sox - z_f) / u.g_sox_set,
             EQUATIONS[11]: 0.0 if sat_n else e_n / u.n_set,
         }
         a["dxdt"] = dxdt
@@ -530,4 +570,4 @@ class CryothermalModel:
         engine.check_torque(self.p.engine_map, n, C_r)
 
 
-__all__ = ["CryothermalModel", "Inputs", "STATES", "STATE_UNITS", "EQUATIONS", "OperatingPointError"]
+__all__ = ["ACTUATORS", "CryothermalModel", "Inputs", "STATES", "STATE_UNITS", "EQUATIONS", "OperatingPointError"]
