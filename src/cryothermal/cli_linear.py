@@ -1,0 +1,69 @@
+"""``cryothermal linearize``: the linear plant, its modes and loop margins at one point.
+
+::
+
+    cryothermal linearize --speed 3000 --torque 43.2 [--f 1.3] [--open-loop] [--out DIR] [--json]
+
+Prints the modes (eigenvalues, time constants, damping, main states) and the
+margins of the five loops (each cut at its actuator, the others closed); with
+``--json`` one JSON object instead (SI, time in seconds); with ``--out DIR``
+the matrices, modes and margins as CSV with units, a Bode figure and the JSON.
+"""
+
+from __future__ import annotations
+
+import json
+
+
+def add_parser(subparsers) -> None:
+    """Add the ``linearize`` subcommand."""
+    p = subparsers.add_parser("linearize", help="linear plant, modes and loop margins at one point",
+                              description="Linearise the 12-state model at a stationary point "
+                                          "(LOX valve by its averaged model).")
+    p.add_argument("--speed", default=None, help="engine speed [rpm] (default: maximum-power point)")
+    p.add_argument("--torque", default=None, help="load torque [N m] (default: maximum-power point)")
+    p.add_argument("--f", default=None, help="compressor mass flow coefficient (> 1)")
+    p.add_argument("--open-loop", action="store_true",
+                   help="inputs are the five actuators and the disturbances (controllers cut)")
+    p.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
+    p.add_argument("--out", default=None, help="folder for the CSV files, Bode figure and JSON")
+    p.add_argument("--json", action="store_true", help="print one JSON object (SI, time in s)")
+    p.set_defaults(func=cmd_linearize)
+
+
+def cmd_linearize(args) -> int:
+    from . import CryothermalModel, solve_stationary
+    from .analysis.linearize import linearize
+    from .analysis.loops import format_loops, loops
+    from .analysis.modes import format_modes, modes
+    from .analysis.outputs import as_json, write_files
+    from .parameters import load_parameters
+    from .studies.design_points import operating_range
+
+    model = CryothermalModel(load_parameters(args.params))
+    n, C = args.speed, args.torque
+    if n is None or C is None:
+        d = operating_range(model.p)["max_power"]
+        n = d["n"] if n is None else n
+        C = d["C_r"] if C is None else C
+    point = solve_stationary(model, n, C, args.f)
+    ls = loops(model, point)
+    lin = ls.open if args.open_loop else ls.closed
+    ms = modes(lin.sys)
+    files = write_files(lin, ms, ls, args.out) if args.out else []
+    if args.json:
+        print(json.dumps(as_json(lin, ms, ls), indent=1))
+        return 0
+    v = point.values
+    kind = "open loop (actuators as inputs)" if args.open_loop else "closed loop"
+    print(f"cryothermal linearize: {kind} at n = {v['n']:g} rpm, C_r = {v['C_r']:.4g} N m, "
+          f"f = {v['f']:.4g}; LOX valve by its averaged model")
+    print(f"  {len(lin.states)} states, {len(lin.inputs)} inputs, {len(lin.outputs)} outputs; "
+          f"Jacobian columns change by at most {lin.agreement:.1e} (relative) when the steps are halved")
+    print("modes (slowest first):")
+    print(format_modes(ms))
+    print("loops, each cut at its actuator with the others closed:")
+    print(format_loops(ls))
+    if files:
+        print(f"  wrote {len(files)} files to {args.out}")
+    return 0
