@@ -1,0 +1,164 @@
+"""Normalised sensitivities of the stationary outputs to every numeric parameter.
+
+``S_yp = d ln y / d ln p = (p / y) dy/dp`` at a design point (n and C_r held),
+by the implicit function theorem on the stationary equations: the
+12-state model's ``dx/dt = F(x, p) = 0`` with the vent loop scheduled on
+the chosen f (``Inputs.f_set``: every steady state then has that f, as the
+stationary solver's) and the LOX valve averaged (steady state at
+``p_so = p_so,set``), so that ``F = 0`` is the stationary solver's point:
+
+    dx/dp = -F_x^-1 F_p,      dy/dp = y_x dx/dp + y_p
+
+with ``F_x`` from :func:`~cryothermal.analysis.linearize.jacobians` (at the
+rack limit of the full-load point the loop is taken working, as there) and
+``F_p``, ``y_p`` central differences of one evaluation per parameter.  The
+parameters are every float of the parameter set's sections (:data:`SKIP`
+aside), the engine map's scalars (``derate``, ``x_cool``, ``V_d``; its tables
+are data, not constants) and f.  Parameters that are zero (no logarithm) and
+those that do not enter a stationary point at given n and C_r (the mission's
+powers and energy, the vessels' inventories) are left out; the controller
+gains stay in (they give zero, except the P loops' biases and gains which set
+the offsets).
+
+Outputs :data:`SENSITIVITY_OUTPUTS`: ``CLF``, ``P_comp``, ``T_sc``, ``p_sc``,
+``LOX_per_kWh`` (the O2 used per useful energy, ``m_ox / P_useful`` [kg/J]) and
+``T_3``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import replace
+
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+from ..model import CryothermalModel, Inputs
+from ..parameters import Parameters
+from ..solvers.stationary import StationaryResult
+from .linearize import CLOSED_INPUTS, jacobians
+
+SENSITIVITY_OUTPUTS = ("CLF", "P_comp", "T_sc", "p_sc", "LOX_per_kWh", "T_3")
+#: (section, name) left out: no effect on a stationary point at given n and C_r
+SKIP = {("mission", "P_useful_peak"), ("mission", "P_useful_average"), ("mission", "P_useful_min"),
+        ("mission", "E_useful"), ("lox_vessel", "M_lox0"), ("co2_vessel", "M_l"),
+        ("co2_vessel", "M_max"), ("case", "f")}
+ENGINE_MAP_SCALARS = ("derate", "x_cool", "V_d")
+#: parameters the model reads through its inputs (``default_inputs``), with the Inputs field
+AS_INPUTS = {("setpoints", "g_sox"): "g_sox_set", ("setpoints", "p_c"): "p_c_set",
+             ("setpoints", "p_so"): "p_so_set", ("environment", "T_e"): "T_e"}
+#: relative step of a parameter
+REL_STEP = 1.0e-4
+
+
+def numeric_parameters(p: Parameters) -> list[tuple[str, str, float]]:
+    """Every (section, name, value) of the numeric, non-zero parameters (see the module docstring)."""
+    out = []
+    for f in dataclasses.fields(p):
+        sec = getattr(p, f.name)
+        if f.name == "engine_map":
+            out += [(f.name, k, float(getattr(sec, k))) for k in ENGINE_MAP_SCALARS]
+            continue
+        if not dataclasses.is_dataclass(sec):
+            continue
+        for g in dataclasses.fields(sec):
+            v = getattr(sec, g.name)
+            if isinstance(v, float) and v != 0.0 and (f.name, g.name) not in SKIP:
+                out.append((f.name, g.name, v))
+    return out
+
+
+def with_parameter(p: Parameters, section: str, name: str, value: float) -> Parameters:
+    """A copy of `p` with one parameter changed."""
+    if section == "engine_map":
+        return dataclasses.replace(p, engine_map=dataclasses.replace(p.engine_map, **{name: value}))
+    return p.replace(**{section: {name: value}})
+
+
+def output_values(a: dict, p: Parameters) -> np.ndarray:
+    """The sensitivity outputs from an evaluation `a` of the model with parameters `p`."""
+    P_useful = a["P_engine"] * p.mission.eta_gen - a["P_comp"]
+    vals = dict(a, LOX_per_kWh=a["m_ox"] / P_useful)
+    return np.array([vals[k] for k in SENSITIVITY_OUTPUTS])
+
+
+def stationary_inputs(point: StationaryResult) -> Inputs:
+    """Inputs whose fixed points are the stationary solver's at the point's f."""
+    return replace(point.inputs, f_set=point.values["f_set"], lox_valve="average")
+
+
+def _evaluate(model: CryothermalModel, x, u: Inputs, m_ox: float) -> tuple[np.ndarray, np.ndarray]:
+    a = model.evaluate(x, u, m_ox_guess=m_ox)
+    return a["dxdt"], output_values(a, model.p)
+
+
+def sensitivities(model: CryothermalModel, point: StationaryResult,
+                  parameters: list[tuple[str, str, float]] | None = None) -> pd.DataFrame:
+    """Normalised sensitivities ``d ln y / d ln p`` at `point` (implicit function theorem).
+
+    Parameters
+    ----------
+    model : CryothermalModel
+        The plant (its parameters are the base).
+    point : StationaryResult
+        The stationary point.
+    parameters : list of (section, name, value), optional
+        The parameters (default: :func:`numeric_parameters`).
+
+    Returns
+    -------
+    DataFrame
+        One row per parameter (``section``, ``name``, ``value``), one column per
+        output of :data:`SENSITIVITY_OUTPUTS`, and ``max_abs``; largest first.
+    """
+    p0 = model.p
+    params = numeric_parameters(p0) if parameters is None else parameters
+    u = stationary_inputs(point)
+    x0 = np.asarray(point.x, float)
+    m_ox = point.values["m_ox"]
+    mats, _ = jacobians(model, point, u, CLOSED_INPUTS[:1], ("n",))
+    F_x = mats["A"]
+    # outputs' state derivatives, central differences on the states' scales
+    y0 = _evaluate(model, x0, u, m_ox)[1]
+    h = 1e-5 * mats["x_scale"]
+    Y_x = np.column_stack([(_evaluate(model, x0 + h[j] * e, u, m_ox)[1]
+                            - _evaluate(model, x0 - h[j] * e, u, m_ox)[1]) / (2 * h[j])
+                           for j, e in enumerate(np.eye(len(x0)))])
+    rows = []
+    for sec, name, v in params:
+        d = REL_STEP * abs(v)
+        field = AS_INPUTS.get((sec, name))
+        fy = []
+        for val in (v + d, v - d):
+            u_p = u if field is None else replace(u, **{field: val})
+            fy.append(_evaluate(CryothermalModel(with_parameter(p0, sec, name, val), model.fl), x0, u_p,
+                                m_ox))
+        (fp, yp), (fm, ym) = fy
+        F_p, y_p = (fp - fm) / (2 * d), (yp - ym) / (2 * d)
+        dx = -np.linalg.solve(F_x, F_p)
+        dy = Y_x @ dx + y_p
+        rows.append({"section": sec, "name": name, "value": v,
+                     **{k: float(v * dy[i] / y0[i]) for i, k in enumerate(SENSITIVITY_OUTPUTS)}})
+    df = pd.DataFrame(rows)
+    df["max_abs"] = df[list(SENSITIVITY_OUTPUTS)].abs().max(axis=1)
+    return df.sort_values("max_abs", ascending=False, ignore_index=True)
+
+
+def tornado_figure(df: pd.DataFrame, output: str, top: int = 15, title: str = "") -> Figure:
+    """Tornado chart of the `top` largest sensitivities of `output`."""
+    d = df.reindex(df[output].abs().sort_values(ascending=False).index).head(top)[::-1]
+    fig = Figure(figsize=(7.0, 0.3 * len(d) + 1.2))
+    ax = fig.subplots()
+    ax.barh([f"{s}.{n}" for s, n in zip(d["section"], d["name"])], d[output],
+            color=["tab:red" if v < 0 else "tab:blue" for v in d[output]])
+    ax.axvline(0.0, color="k", lw=0.6)
+    ax.set_xlabel(f"d ln {output} / d ln p [-]")
+    ax.set_title(title or f"sensitivity of {output}", fontsize=9)
+    ax.tick_params(axis="y", labelsize=7)
+    fig.tight_layout()
+    return fig
+
+
+__all__ = ["SENSITIVITY_OUTPUTS", "numeric_parameters", "output_values", "sensitivities",
+           "stationary_inputs", "tornado_figure", "with_parameter"]
