@@ -101,7 +101,8 @@ def test_speed_loop_gain_margin_in_the_nonlinear_plant(model):
     assert amp[0.7] > 2.0 and amp[1.4] < 0.5
 
 
-@pytest.mark.parametrize("sec, name", [("osh", "D_s"), ("environment", "T_e"), ("setpoints", "p_so"),
+@pytest.mark.parametrize("sec, name", [("osh", "D_s"), ("environment", "T_e"), ("setpoints", "p_c"),
+                                       ("setpoints", "p_so"), ("mission", "eta_gen"),
                                        ("compressor", "eta_is")])
 def test_sensitivities_match_whole_stationary_solutions(model, avg_point, sec, name):
     v = getattr(getattr(model.p, sec), name)

@@ -76,11 +76,28 @@ def with_parameter(p: Parameters, section: str, name: str, value: float) -> Para
     return p.replace(**{section: {name: value}})
 
 
+#: the model's outputs the sensitivities are built from (LOX per kWh is composed from them)
+PRIMITIVES = ("CLF", "P_comp", "T_sc", "p_sc", "T_3", "m_ox", "P_engine")
+
+
 def output_values(a: dict, p: Parameters) -> np.ndarray:
     """The sensitivity outputs from an evaluation `a` of the model with parameters `p`."""
     P_useful = a["P_engine"] * p.mission.eta_gen - a["P_comp"]
     vals = dict(a, LOX_per_kWh=a["m_ox"] / P_useful)
     return np.array([vals[k] for k in SENSITIVITY_OUTPUTS])
+
+
+def _normalised(y: dict, dy: dict, p: float, eta_gen: float, d_eta: float) -> dict:
+    """``p dy/dp / y`` of the outputs from the primitives' values `y` and derivatives `dy`.
+
+    LOX per useful energy ``m_ox / (eta_gen P_engine - P_comp)`` by the chain rule,
+    so that it is as accurate as its parts (`d_eta`: d eta_gen / dp).
+    """
+    P_u = eta_gen * y["P_engine"] - y["P_comp"]
+    dP_u = eta_gen * dy["P_engine"] + d_eta * y["P_engine"] - dy["P_comp"]
+    out = {k: p * dy[k] / y[k] for k in SENSITIVITY_OUTPUTS if k in dy}
+    out["LOX_per_kWh"] = p * (dy["m_ox"] / y["m_ox"] - dP_u / P_u)
+    return {k: float(out[k]) for k in SENSITIVITY_OUTPUTS}
 
 
 def stationary_inputs(point: StationaryResult) -> Inputs:
@@ -90,7 +107,7 @@ def stationary_inputs(point: StationaryResult) -> Inputs:
 
 def _evaluate(model: CryothermalModel, x, u: Inputs, m_ox: float) -> tuple[np.ndarray, np.ndarray]:
     a = model.evaluate(x, u, m_ox_guess=m_ox)
-    return a["dxdt"], output_values(a, model.p)
+    return a["dxdt"], np.array([a[k] for k in PRIMITIVES])
 
 
 def sensitivities(model: CryothermalModel, point: StationaryResult,
@@ -137,9 +154,10 @@ def sensitivities(model: CryothermalModel, point: StationaryResult,
         (fp, yp), (fm, ym) = fy
         F_p, y_p = (fp - fm) / (2 * d), (yp - ym) / (2 * d)
         dx = -np.linalg.solve(F_x, F_p)
-        dy = Y_x @ dx + y_p
+        dy = dict(zip(PRIMITIVES, Y_x @ dx + y_p))
+        d_eta = 1.0 if (sec, name) == ("mission", "eta_gen") else 0.0
         rows.append({"section": sec, "name": name, "value": v,
-                     **{k: float(v * dy[i] / y0[i]) for i, k in enumerate(SENSITIVITY_OUTPUTS)}})
+                     **_normalised(dict(zip(PRIMITIVES, y0)), dy, v, p0.mission.eta_gen, d_eta)})
     df = pd.DataFrame(rows)
     df["max_abs"] = df[list(SENSITIVITY_OUTPUTS)].abs().max(axis=1)
     return df.sort_values("max_abs", ascending=False, ignore_index=True)
