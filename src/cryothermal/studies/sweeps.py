@@ -247,7 +247,7 @@ def open_checkpoint(checkpoint: str | Path | Checkpoint | None, resume: bool = F
 
 def run_tasks(tasks: Sequence[PointTask], executor: Executor | str | int | None = None,
               progress: bool | str | None = None, label: str = "points",
-              checkpoint: Checkpoint | None = None) -> tuple[list, bool]:
+              checkpoint: Checkpoint | None = None, fn=solve_task) -> tuple[list, bool]:
     """Solve every task; returns (results aligned with `tasks`, None where not computed; interrupted).
 
     A KeyboardInterrupt stops the run and is reported as ``interrupted = True``
@@ -255,7 +255,9 @@ def run_tasks(tasks: Sequence[PointTask], executor: Executor | str | int | None 
     it did not deliver are recorded as failed with its error.  With a
     `checkpoint`, the points it holds are reused (if it resumes) and every
     point is recorded in it as soon as it is finished; ``checkpoint.stats``
-    then counts the points reused and computed.
+    then counts the points reused and computed.  `fn` computes one task (a
+    picklable module-level function returning a PointResult; default
+    :func:`~cryothermal.studies.executor.solve_task`).
     """
     tasks = list(tasks)
     results: list[PointResult | None] = [None] * len(tasks)
@@ -274,7 +276,7 @@ def run_tasks(tasks: Sequence[PointTask], executor: Executor | str | int | None 
         interrupted = False
         try:
             ex.prepare(items)
-            it = ex.imap_unordered(solve_task, items)
+            it = ex.imap_unordered(fn, items)
             try:
                 for c in it:
                     pos = todo[c.index]
@@ -313,7 +315,7 @@ def run_tasks(tasks: Sequence[PointTask], executor: Executor | str | int | None 
 def run_plans(plans: Mapping[str, Sequence[PointTask]], executor: Executor | str | int | None = None,
               progress: bool | str | None = None, label: str = "points", *,
               checkpoint: str | Path | Checkpoint | None = None, resume: bool = False,
-              retry_failed: bool = False) -> dict[str, pd.DataFrame]:
+              retry_failed: bool = False, fn=solve_task) -> dict[str, pd.DataFrame]:
     """Run several plans as one batch; one DataFrame per plan name.
 
     If the run is interrupted every table has ``attrs["interrupted"] = True``
@@ -327,7 +329,7 @@ def run_plans(plans: Mapping[str, Sequence[PointTask]], executor: Executor | str
     cp = open_checkpoint(checkpoint, resume, retry_failed)
     names = list(plans)
     flat = [t for k in names for t in plans[k]]
-    results, interrupted = run_tasks(flat, executor, progress, label, cp)
+    results, interrupted = run_tasks(flat, executor, progress, label, cp, fn)
     out, i = {}, 0
     for k in names:
         m = len(plans[k])
