@@ -129,3 +129,13 @@ def test_cli_linearize_json(run, tmp_path):
     assert (tmp_path / "A.csv").exists() and (tmp_path / "bode.png").exists()
     bad = run("linearize", "--speed", "2250", "--torque", "99")
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1
+
+
+def test_sensitivities_at_the_rack_limit_use_whole_solutions(model, max_point):
+    """At full load the rack sits on its limit: whole stationary solutions (one-sided) are used."""
+    v = model.p.engine_map.derate
+    S = sensitivities(model, max_point, [("engine_map", "derate", v)]).iloc[0]
+    assert S["method"] == "finite"
+    r = ct.solve_stationary(ct.CryothermalModel(with_parameter(model.p, "engine_map", "derate", v * 1.001),
+                                                model.fl), max_point["n"], max_point["C_r"])
+    assert S["CLF"] == pytest.approx((r["CLF"] / max_point["CLF"] - 1.0) / 1e-3, rel=2e-3)

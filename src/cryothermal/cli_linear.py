@@ -3,6 +3,7 @@
 ::
 
     cryothermal linearize --speed 3000 --torque 43.2 [--f 1.3] [--open-loop] [--out DIR] [--json]
+    cryothermal linear-report --out DIR [--speeds 1500,3000] [--torque-count 4] [--resume]
 
 Prints the modes (eigenvalues, time constants, damping, main states) and the
 margins of the five loops (each cut at its actuator, the others closed); with
@@ -29,6 +30,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--out", default=None, help="folder for the CSV files, Bode figure and JSON")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI, time in s)")
     p.set_defaults(func=cmd_linearize)
+    add_report_parser(subparsers)
 
 
 def cmd_linearize(args) -> int:
@@ -66,4 +68,29 @@ def cmd_linearize(args) -> int:
     print(format_loops(ls))
     if files:
         print(f"  wrote {len(files)} files to {args.out}")
+    return 0
+
+
+def add_report_parser(subparsers) -> None:
+    """Add the ``linear-report`` subcommand."""
+    p = subparsers.add_parser("linear-report", help="linear analysis over the map, gain schedule, "
+                                                    "sensitivities: HTML report")
+    p.add_argument("--out", default="linear", help="output folder (default: ./linear)")
+    p.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
+    p.add_argument("--speeds", default=None, help="engine speeds of the map [rpm], comma-separated")
+    p.add_argument("--torque-count", type=int, default=4, help="torques per speed (default 4)")
+    p.add_argument("--workers", default=None, help="worker processes (default: one per core)")
+    p.add_argument("--resume", action="store_true", help="reuse the map points of the checkpoint in --out")
+    p.add_argument("--retry-failed", action="store_true", help="with --resume, recompute failed points")
+    p.set_defaults(func=cmd_linear_report)
+
+
+def cmd_linear_report(args) -> int:
+    from .cli_studies import _executor, _list
+    from .parameters import load_parameters
+    from .studies.linear_report import linear_report
+    path = linear_report(args.out, load_parameters(args.params), speeds=_list(args.speeds),
+                         torque_count=args.torque_count, executor=_executor(args), resume=args.resume,
+                         retry_failed=args.retry_failed)
+    print(f"cryothermal linear-report: wrote {path}")
     return 0

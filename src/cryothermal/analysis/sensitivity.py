@@ -20,6 +20,15 @@ powers and energy, the vessels' inventories) are left out; the controller
 gains stay in (they give zero, except the P loops' biases and gains which set
 the offsets).
 
+At a point where an actuator sits on a limit (the rack at full load at the
+maximum-power point) the model has a kink there; the linear path then
+disagrees with whole stationary solutions for the parameters that move the
+rack (the closed-cycle derate: d ln CLF / d ln p -11.5 against -0.61), because
+the stationary equations are nearly singular along the CO2 vessel's slow mode
+(hours) and the one-sided Jacobian is not accurate enough there.  At such
+points :func:`sensitivities` uses differences of whole stationary solutions
+instead (``method`` column), one-sided where one side is not a feasible point.
+
 Outputs :data:`SENSITIVITY_OUTPUTS`: ``CLF``, ``P_comp``, ``T_sc``, ``p_sc``,
 ``LOX_per_kWh`` (the O2 used per useful energy, ``m_ox / P_useful`` [kg/J]) and
 ``T_3``.
@@ -34,9 +43,10 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from ..model import CryothermalModel, Inputs
+from ..errors import CryothermalError
+from ..model import ACTUATORS, CryothermalModel, Inputs
 from ..parameters import Parameters
-from ..solvers.stationary import StationaryResult
+from ..solvers.stationary import StationaryResult, solve_stationary
 from .linearize import CLOSED_INPUTS, jacobians
 
 SENSITIVITY_OUTPUTS = ("CLF", "P_comp", "T_sc", "p_sc", "LOX_per_kWh", "T_3")
@@ -110,8 +120,40 @@ def _evaluate(model: CryothermalModel, x, u: Inputs, m_ox: float) -> tuple[np.nd
     return a["dxdt"], np.array([a[k] for k in PRIMITIVES])
 
 
+def at_actuator_limit(model: CryothermalModel, point: StationaryResult) -> list[str]:
+    """The actuators that sit on a limit at `point` (e.g. the rack at full load)."""
+    out = []
+    for k in ACTUATORS:
+        lo, hi = model.actuator_range(k)
+        if not lo < point.values[k] < hi:
+            out.append(k)
+    return out
+
+
+def finite_row(model: CryothermalModel, point: StationaryResult, sec: str, name: str, v: float,
+               rel: float = 1e-4) -> dict:
+    """Normalised sensitivities from whole stationary solutions at ``p (1 +- rel)`` (central;
+    one-sided where one side is not a feasible point, e.g. below full load's torque)."""
+    n, C = point["n"], point["C_r"]
+    y0 = {**point.values, "LOX_per_kWh": point["m_ox"] / point["P_useful"]}
+    ys = {}
+    for sgn in (1.0, -1.0):
+        p = with_parameter(model.p, sec, name, v * (1.0 + sgn * rel))
+        try:
+            r = solve_stationary(CryothermalModel(p, model.fl), n, C, point.values["f_set"])
+        except CryothermalError:
+            continue
+        ys[sgn] = {**r.values, "LOX_per_kWh": r["m_ox"] / r["P_useful"]}
+    if not ys:
+        return {k: float("nan") for k in SENSITIVITY_OUTPUTS}
+    hi, lo = ys.get(1.0, y0), ys.get(-1.0, y0)
+    width = 2 * rel if len(ys) == 2 else rel
+    return {k: float((hi[k] - lo[k]) / (width * y0[k])) for k in SENSITIVITY_OUTPUTS}
+
+
 def sensitivities(model: CryothermalModel, point: StationaryResult,
-                  parameters: list[tuple[str, str, float]] | None = None) -> pd.DataFrame:
+                  parameters: list[tuple[str, str, float]] | None = None,
+                  method: str = "auto") -> pd.DataFrame:
     """Normalised sensitivities ``d ln y / d ln p`` at `point` (implicit function theorem).
 
     Parameters
@@ -122,6 +164,10 @@ def sensitivities(model: CryothermalModel, point: StationaryResult,
         The stationary point.
     parameters : list of (section, name, value), optional
         The parameters (default: :func:`numeric_parameters`).
+    method : {"auto", "linear", "finite"}
+        ``"linear"``: the implicit function theorem; ``"finite"``: differences of
+        whole stationary solutions (:func:`finite_row`); ``"auto"``: linear unless an
+        actuator sits on a limit at the point (then finite, see the module docstring).
 
     Returns
     -------
@@ -131,6 +177,12 @@ def sensitivities(model: CryothermalModel, point: StationaryResult,
     """
     p0 = model.p
     params = numeric_parameters(p0) if parameters is None else parameters
+    if method == "auto":
+        method = "finite" if at_actuator_limit(model, point) else "linear"
+    if method == "finite":
+        rows = [{"section": sec, "name": name, "value": v, **finite_row(model, point, sec, name, v)}
+                for sec, name, v in params]
+        return _ranked(pd.DataFrame(rows), method)
     u = stationary_inputs(point)
     x0 = np.asarray(point.x, float)
     m_ox = point.values["m_ox"]
@@ -158,25 +210,36 @@ def sensitivities(model: CryothermalModel, point: StationaryResult,
         d_eta = 1.0 if (sec, name) == ("mission", "eta_gen") else 0.0
         rows.append({"section": sec, "name": name, "value": v,
                      **_normalised(dict(zip(PRIMITIVES, y0)), dy, v, p0.mission.eta_gen, d_eta)})
-    df = pd.DataFrame(rows)
+    return _ranked(pd.DataFrame(rows), method)
+
+
+def _ranked(df: pd.DataFrame, method: str) -> pd.DataFrame:
     df["max_abs"] = df[list(SENSITIVITY_OUTPUTS)].abs().max(axis=1)
+    df["method"] = method
     return df.sort_values("max_abs", ascending=False, ignore_index=True)
 
 
-def tornado_figure(df: pd.DataFrame, output: str, top: int = 15, title: str = "") -> Figure:
-    """Tornado chart of the `top` largest sensitivities of `output`."""
-    d = df.reindex(df[output].abs().sort_values(ascending=False).index).head(top)[::-1]
-    fig = Figure(figsize=(7.0, 0.3 * len(d) + 1.2))
-    ax = fig.subplots()
-    ax.barh([f"{s}.{n}" for s, n in zip(d["section"], d["name"])], d[output],
-            color=["tab:red" if v < 0 else "tab:blue" for v in d[output]])
-    ax.axvline(0.0, color="k", lw=0.6)
-    ax.set_xlabel(f"d ln {output} / d ln p [-]")
-    ax.set_title(title or f"sensitivity of {output}", fontsize=9)
-    ax.tick_params(axis="y", labelsize=7)
+def tornado_figure(df: pd.DataFrame, outputs=SENSITIVITY_OUTPUTS, top: int = 12,
+                   title: str = "") -> Figure:
+    """Tornado charts: the `top` largest sensitivities of each output, one panel per output."""
+    cols = 3
+    rows = -(-len(outputs) // cols)
+    fig = Figure(figsize=(13.0, 0.28 * top * rows + 1.5))
+    axes = np.atleast_1d(fig.subplots(rows, cols)).ravel()
+    for ax, out in zip(axes, outputs):
+        d = df.reindex(df[out].abs().sort_values(ascending=False).index).head(top)[::-1]
+        ax.barh([f"{s}.{n}" for s, n in zip(d["section"], d["name"])], d[out],
+                color=["tab:red" if v < 0 else "tab:blue" for v in d[out]])
+        ax.axvline(0.0, color="k", lw=0.6)
+        ax.set_title(f"d ln {out} / d ln p", fontsize=9)
+        ax.tick_params(axis="both", labelsize=7)
+    for ax in axes[len(outputs):]:
+        ax.set_visible(False)
+    if title:
+        fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return fig
 
 
-__all__ = ["SENSITIVITY_OUTPUTS", "numeric_parameters", "output_values", "sensitivities",
+__all__ = ["SENSITIVITY_OUTPUTS", "at_actuator_limit", "finite_row", "numeric_parameters", "output_values", "sensitivities",
            "stationary_inputs", "tornado_figure", "with_parameter"]
