@@ -35,7 +35,6 @@ def add_parser(subparsers) -> None:
 
 def cmd_linearize(args) -> int:
     from . import CryothermalModel, solve_stationary
-    from .analysis.linearize import linearize
     from .analysis.loops import format_loops, loops
     from .analysis.modes import format_modes, modes
     from .analysis.outputs import as_json, write_files

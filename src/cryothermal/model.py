@@ -570,4 +570,5 @@ class CryothermalModel:
         engine.check_torque(self.p.engine_map, n, C_r)
 
 
-__all__ = ["ACTUATORS", "CryothermalModel", "Inputs", "STATES", "STATE_UNITS", "EQUATIONS", "OperatingPointError"]
+__all__ = ["ACTUATORS", "CryothermalModel", "Inputs", "STATES", "STATE_UNITS", "EQUATIONS",
+           "OperatingPointError"]

@@ -60,7 +60,8 @@ def _matrix_csv(path: Path, M: np.ndarray, rows, cols, per_second: bool) -> Path
     df.insert(0, "row_unit", units(rows))
     df.insert(0, "row", list(rows))
     tail = "/s" if per_second else ""
-    unit_row = ["-", "-"] + [f"row_unit/{u}{tail}" if u != "-" else f"row_unit{tail or ''}" for u in units(cols)]
+    unit_row = ["-", "-"] + [f"row_unit/{u}{tail}" if u != "-" else f"row_unit{tail}"
+                             for u in units(cols)]
     return write_table_csv(path, df, units=unit_row)
 
 

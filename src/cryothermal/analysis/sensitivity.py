@@ -241,5 +241,5 @@ def tornado_figure(df: pd.DataFrame, outputs=SENSITIVITY_OUTPUTS, top: int = 12,
     return fig
 
 
-__all__ = ["SENSITIVITY_OUTPUTS", "at_actuator_limit", "finite_row", "numeric_parameters", "output_values", "sensitivities",
-           "stationary_inputs", "tornado_figure", "with_parameter"]
+__all__ = ["SENSITIVITY_OUTPUTS", "at_actuator_limit", "finite_row", "numeric_parameters",
+           "output_values", "sensitivities", "stationary_inputs", "tornado_figure", "with_parameter"]
