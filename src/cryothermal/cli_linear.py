@@ -85,6 +85,11 @@ def add_report_parser(subparsers) -> None:
 
 
 def cmd_linear_report(args) -> int:
+    from .cli_studies import _options
+    return _options(_linear_report)(args)
+
+
+def _linear_report(args) -> int:
     from .cli_studies import _executor, _list
     from .parameters import load_parameters
     from .studies.linear_report import linear_report
