@@ -30,9 +30,9 @@ def avg_lin(model, avg_point):
     return linearize(model, avg_point)
 
 
-def _run(model, point, x0, t_end, changes=(), rtol=1e-8):
+def _run(model, point, x0, t_end, changes=(), rtol=1e-8, interval=0.05):
     ode = PlantODE(model, Schedule(base_inputs(point, False), changes), lox_valve="average")
-    tr = integrate(ode, x0, 0.0, t_end, method="bdf", rtol=rtol, output_interval=0.05)
+    tr = integrate(ode, x0, 0.0, t_end, method="bdf", rtol=rtol, output_interval=interval)
     assert tr.status == "completed", tr.message
     return tr
 
@@ -44,11 +44,12 @@ def test_jacobian_steps_agree_on_halving(avg_lin):
 
 @pytest.mark.parametrize("inp", ["C_r", "n_set"])
 def test_step_response_matches_nonlinear(model, avg_point, avg_lin, inp):
-    """1 % step: linear and nonlinear responses within 2 % of the peak over 10 speed-loop time
-    constants (the speed PI mode, about 0.4 s) and beyond, to 5 s."""
+    """1 % step: linear and nonlinear responses of the speed, O2 and closed-loop pressure loops within
+    2 % of the peak over 25 s, 10 time constants of the slowest of those loops' modes (the O2 PID
+    integral, 2.4 s)."""
     u0 = base_inputs(avg_point, False)
     du = 0.01 * getattr(u0, inp)
-    tr = _run(model, avg_point, avg_point.x, 5.0, [(0.0, {inp: getattr(u0, inp) + du})])
+    tr = _run(model, avg_point, avg_point.x, 25.0, [(0.0, {inp: getattr(u0, inp) + du})], interval=0.1)
     t = np.asarray(tr.t)
     lin = avg_lin.sys[:, avg_lin.inputs.index(inp)]
     resp = control.forced_response(lin, T=t, U=np.full(len(t), du))

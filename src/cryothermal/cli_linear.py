@@ -65,6 +65,9 @@ def cmd_linearize(args) -> int:
     print(format_modes(ms))
     print("loops, each cut at its actuator with the others closed:")
     print(format_loops(ls))
+    print(f"  check: the open-loop plant closed by the five commands against the closed-loop A: "
+          f"largest scaled difference {ls.consistency:.1e} (at {ls.consistency_at}; the open-loop "
+          f"plant does not see the actuators' rates)")
     if files:
         print(f"  wrote {len(files)} files to {args.out}")
     return 0
