@@ -128,7 +128,8 @@ def linear_report(out_dir: str | Path, params: Parameters | None = None, *, spee
     for key in DESIGN_POINTS:
         d = dp[key]
         s = sensitivities(model, solve_stationary(model, d["n"], d["C_r"]))
-        write_table_csv(out / f"sensitivities_{key}.csv", s, units=["-", "-", "SI"] + ["-"] * 7)
+        write_table_csv(out / f"sensitivities_{key}.csv", s,
+                        units=["-", "-", "SI"] + ["-"] * (len(s.columns) - 3))
         figs.append(_fig(f"tornado_{key}", f"Parameter sensitivities at the {key} point",
                          f"n = {d['n']:.0f} rpm, C_r = {d['C_r']:.1f} N m; normalised d ln y / d ln p, "
                          "the 12 largest per output.", tornado_figure(s)))
