@@ -7,12 +7,16 @@ gives each controller's command as a function of the states, ``u_j = K_j x``
 (the rows of the closed-loop C for the actuator outputs), and the closed-loop
 ``A_cl``.  Loop k is cut at its actuator, the other four stay closed:
 
-    dx/dt = (A_cl - B_ok K_k) x + B_ok u_k,     u_k,cmd = K_k x,
+    dx/dt = A_br x + B_ok u_k,   A_br = A_cl - B_ok K_k,   u_k,cmd = K_k x,
 
 and its loop transfer function (negative-feedback convention, closed loop
-``1 / (1 + L)``) is ``L_k(s) = -K_k (sI - A_br)^-1 B_ok``.  The O2 and speed loops' integral states keep
-integrating their errors in the broken loop (they belong to the controller,
-whose output alone is cut).
+``1 / (1 + L)``) is ``L_k(s) = -K_k (sI - A_br)^-1 B_ok``.  The other loops keep
+every term of their closed-loop equations, among them the separator
+composition's dependence on the rack's rate, which the open-loop plant does not
+have (an input has no rate in the model): :func:`consistency` gives its size
+(2 % of the largest scaled entry of A, in dp_c/dn, at the maximum-power point).
+The O2 and speed loops' integral states keep integrating their errors in the
+broken loop (they belong to the controller, whose output alone is cut).
 
 The LOX loop is the averaged model of the on/off valve (its duty cycle from
 the equivalent control plus the correction across the band, see
