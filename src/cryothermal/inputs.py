@@ -15,6 +15,10 @@ ACTUATORS = {"g_r": "speed PI (fuel rack)", "x_OCV": "O2 PID (O2 control valve o
              "vlox": "LOX valve (duty or state)"}
 
 
+#: the controller states each actuator's override holds still (the open loop's frozen states)
+FROZEN_STATES = {"g_r": ("z_n",), "x_OCV": ("z_ox", "z_f"), "V_c": (), "x_VI": (), "vlox": ()}
+
+
 def actuator_range(model, name: str) -> tuple[float, float]:
     """Allowed range of actuator `name` (the motor voltage up to its supply V_max [V])."""
     return (0.0, model.p.motor.V_max) if name == "V_c" else (0.0, 1.0)

@@ -104,7 +104,7 @@ from . import auxiliaries as outputs
 from . import wiring
 from .errors import OperatingPointError
 from .events import SPEED_MARGIN  # noqa: F401 - re-exported (the run's stall margin)
-from .inputs import ACTUATORS, LOX_VALVE_MODES, Inputs, check_actuators
+from .inputs import ACTUATORS, LOX_VALVE_MODES, Inputs, actuator_range, check_actuators
 from .parameters import Parameters
 from .plant import (
     bypass,
@@ -155,6 +155,10 @@ class CryothermalModel:
         sp, env = self.p.setpoints, self.p.environment
         base = Inputs(n_set, C_r, env.T_e, sp.g_sox, sp.p_c, sp.p_so, 0.4, 0.5, 1.0)
         return replace(base, **changes)
+
+    def actuator_range(self, name: str) -> tuple[float, float]:
+        """Allowed range of the actuator `name` of :data:`ACTUATORS` (SI)."""
+        return actuator_range(self, name)
 
     def _engine_fuel(self, n: float, g_r: float) -> float:
         """Fuel flow [kg/s] at speed `n` [rpm] and rack `g_r`, map held at its speed ends."""
