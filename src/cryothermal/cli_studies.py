@@ -56,7 +56,16 @@ def _params(path):
 def _executor(args):
     from .studies.executor import WORKERS, make_executor
     from .studies.validate import count
-    return make_executor(None if args.workers is None else count("workers", args.workers, WORKERS, 1))
+    workers = None if args.workers is None else count("workers", args.workers, WORKERS, 1)
+    if args.executor == "dask" or args.scheduler is not None:
+        if args.executor == "process":
+            raise InputError("--scheduler: a Dask scheduler needs --executor dask (not process)")
+        if args.scheduler is not None and workers is not None:
+            raise InputError("--workers: with --scheduler the cluster's own workers compute the points; "
+                             "start more with 'dask worker ADDRESS'")
+        from .studies.dask_executor import DaskExecutor
+        return DaskExecutor(scheduler=args.scheduler, workers=workers)
+    return make_executor(workers)
 
 
 def _variant(args) -> dict | None:
@@ -233,6 +242,11 @@ def _common(p, out_required: bool = False) -> None:
                        help="directory for the table (CSV, units in its 2nd row) and the figures (PNG)")
     p.add_argument("--workers", default=None,
                    help="number of processes computing points (default: one per core; 1 = serial)")
+    p.add_argument("--executor", choices=("process", "dask"), default=None,
+                   help="where points are computed: a local process pool (default) or a Dask cluster")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="address of a Dask scheduler, e.g. tcp://10.0.0.5:8786 (implies --executor dask; "
+                        "without it --executor dask starts a local cluster of --workers processes)")
     p.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
                    help="progress bar on stderr (default: only if stderr is a terminal)")
     p.add_argument("--resume", action="store_true",

@@ -302,10 +302,18 @@ def make_executor(spec: Executor | str | int | None = None) -> Executor:
 
     ``None`` or ``"process"``: a process pool on all cores; an int or
     ``"process:N"``: a pool of N processes (1 means serial); ``"serial"``;
+    ``"dask"`` (a Dask LocalCluster), ``"dask:ADDRESS"`` (the cluster of a Dask
+    scheduler) or a ``distributed.Client``: see :mod:`~cryothermal.studies.dask_executor`;
     an :class:`Executor` instance is returned as is.
     """
     if isinstance(spec, Executor):
         return spec
+    if type(spec).__module__.startswith("distributed") or (
+            isinstance(spec, str) and (spec == "dask" or spec.startswith("dask:"))):
+        from .dask_executor import DaskExecutor
+        if isinstance(spec, str):
+            return DaskExecutor(scheduler=spec.split(":", 1)[1] if ":" in spec else None)
+        return DaskExecutor(client=spec)
     if spec is None or spec == "process":
         n = os.cpu_count() or 1
         return ProcessExecutor(n) if n > 1 else SerialExecutor()
@@ -318,8 +326,8 @@ def make_executor(spec: Executor | str | int | None = None) -> Executor:
             float(spec)
         except ValueError:
             raise StudyInputError("executor", f"executor '{spec}' is not known; allowed: 'process', "
-                                              f"'process:N', 'serial', a number of workers or an "
-                                              f"Executor instance") from None
+                                              f"'process:N', 'serial', 'dask', 'dask:ADDRESS', a number "
+                                              f"of workers or an Executor instance") from None
     n = count("executor", spec, WORKERS, 1)
     return SerialExecutor() if n == 1 else ProcessExecutor(n)
 
