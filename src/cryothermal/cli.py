@@ -16,7 +16,7 @@ from .nomenclature import SYMBOLS
 
 EXIT_USER = 2
 #: modules of cryothermal that add subcommands (``add_parser(subparsers)``)
-EXTRA_COMMANDS = ("cli_studies", "cli_simulate")
+EXTRA_COMMANDS = ("cli_studies", "cli_simulate", "cli_fmu")
 
 
 def _params(path):
