@@ -53,6 +53,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--lox-valve", choices=("on_off", "average"), default=None,
                    help="LOX valve: discrete on/off or its time average (default: the scenario's)")
     p.add_argument("--no-plots", action="store_true", help="do not write the PNG plots")
+    p.add_argument("--format", choices=("csv", "netcdf"), default="csv",
+                   help="time series as timeseries.csv (default) or timeseries.nc (NetCDF-4, "
+                        "xarray dataset with units and meanings as attributes)")
     p.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="draw a progress bar (default: only on a terminal)")
     p.add_argument("--no-progress", dest="progress", action="store_false")
@@ -95,8 +98,18 @@ def cmd_simulate(args) -> int:
     if sc.solver.method in ("rk4", "milne") and sc.solver.time_steps is None:
         raise InputError(f"method '{sc.solver.method}' needs a time step: give --dt")
     out = args.out or f"simulation-{_slug(sc.name)}"
+    if args.format == "netcdf":
+        from .cli_studies import _check_format
+        _check_format(args)
     res = simulate(sc, progress=args.progress)
     files = res.write(out, plots=False if args.no_plots else None)
+    if args.format == "netcdf":
+        from pathlib import Path
+
+        from .xarray_io import write_netcdf
+        csv = Path(out) / "timeseries.csv"
+        files = [write_netcdf(res, Path(out) / "timeseries.nc")] + [f for f in files if f != csv]
+        csv.unlink()
     last = res.data.index[-1]
     st = res.trajectory.stats
     print(f"cryothermal simulate: '{sc.name}' - {res.status} at t = {last:g} s "

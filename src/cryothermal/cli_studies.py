@@ -26,6 +26,8 @@ from pathlib import Path
 from .errors import InputError, as_number
 
 EXIT_INTERRUPTED = 130
+#: file suffix of a table by --format
+_SUFFIX = {"csv": "csv", "netcdf": "nc"}
 
 
 # ----------------------------------------------------------------------------- argument helpers
@@ -160,12 +162,16 @@ def _finish(df_or_dfs, out: Path | None, what: str) -> int:
     return 0
 
 
-def _write_study(df, out: Path, stem: str, figure_specs, case: str) -> None:
+def _write_study(df, out: Path, stem: str, figure_specs, case: str, fmt: str = "csv") -> None:
     from .studies import figures as figs
     from .studies.tables import counts, write_table, write_units
     from .studies.validate import output_dir
     output_dir(out / "figures", "out")
-    write_table(df, out / f"{stem}.csv")
+    if fmt == "netcdf":
+        from .xarray_io import write_netcdf
+        write_netcdf(df, out / f"{stem}.nc")
+    else:
+        write_table(df, out / f"{stem}.csv")
     write_units(list(df.columns), out / "units.csv")
     if counts(df)["ok"]:
         figs.write_figures([figs.draw(df, spec, "point", case) for spec in figure_specs], out / "figures")
@@ -177,6 +183,7 @@ def cmd_sweep_f(args) -> int:
     from .studies import figures as figs
     from .studies.defaults import F_COUNT
     from .studies.sweeps import sweep_f
+    _check_format(args)
     params = _params(args.params)
     g = _grid_sweep(args, F_COUNT)
     out, cp = _output(args, "sweep_f")
@@ -187,14 +194,15 @@ def cmd_sweep_f(args) -> int:
     print(f"f sweep of '{params.case.name}'")
     print_table(df, ["n", "C_r", "f", "p_sc", "T_dew", "T_cs", "T_sc", "P_comp", "CLF"])
     if out is not None:
-        _write_study(df, out, "sweep_f", figs.SWEEP_FIGURES, "")
-    return _finish(df, out, "sweep_f.csv, units.csv and figures/")
+        _write_study(df, out, "sweep_f", figs.SWEEP_FIGURES, "", args.format)
+    return _finish(df, out, f"sweep_f.{_SUFFIX[args.format]}, units.csv and figures/")
 
 
 @_options
 def cmd_map(args) -> int:
     from .studies import figures as figs
     from .studies.sweeps import operating_map
+    _check_format(args)
     params = _params(args.params)
     grid = _grid_map(args)
     out, cp = _output(args, "map")
@@ -205,8 +213,8 @@ def cmd_map(args) -> int:
     print_table(df, ["C_r", "P_engine", "p_pcd", "T_sc", "m_ox", "T_3", "p_sc", "g_eox", "g_iox", "m_de",
                      "P_comp", "CLF"])
     if out is not None:
-        _write_study(df, out, "map", figs.MAP_FIGURES, "")
-    return _finish(df, out, "map.csv, units.csv and figures/")
+        _write_study(df, out, "map", figs.MAP_FIGURES, "", args.format)
+    return _finish(df, out, f"map.{_SUFFIX[args.format]}, units.csv and figures/")
 
 
 @_options
@@ -256,6 +264,20 @@ def _common(p, out_required: bool = False) -> None:
                    help="with --resume (implied), also compute again the points that failed")
 
 
+def _check_format(args) -> None:
+    """A NetCDF table needs its libraries: say so before any point is computed."""
+    if args.format == "netcdf":
+        from .xarray_io import _xr, netcdf_engine
+        _xr()
+        netcdf_engine()
+
+
+def _format_arg(p) -> None:
+    p.add_argument("--format", choices=("csv", "netcdf"), default="csv",
+                   help="file of the table in --out: CSV with a units row (default) or NetCDF-4 "
+                        "(xarray dataset on the study's grid, units and meanings as attributes)")
+
+
 def _sweep_args(p, f_count_default: int) -> None:
     g = p.add_argument_group("f grid")
     g.add_argument("--f-min", default="1.05", help="lowest f (default 1.05)")
@@ -290,11 +312,13 @@ def add_parser(subparsers) -> None:
                               description="Sweep the compressor mass flow coefficient f at the minimum- "
                                           "and maximum-power design points.")
     _common(s)
+    _format_arg(s)
     _sweep_args(s, F_COUNT)
     s.set_defaults(func=cmd_sweep_f)
     m = subparsers.add_parser("map", help="operating map: curves of constant speed over torque (Figs 9-19)",
                               description="Curves of constant engine speed over torque.")
     _common(m)
+    _format_arg(m)
     _map_args(m)
     m.add_argument("--f", dest="f", default=None,
                    help="compressor mass flow coefficient (default: the parameter set's)")

@@ -231,6 +231,11 @@ class SimulationResult:
         """SI unit of every column."""
         return {c: unit_of(c) for c in ["t"] + list(self.data.columns)}
 
+    def to_xarray(self):
+        """The time series as an :class:`xarray.Dataset` (see :mod:`cryothermal.xarray_io`)."""
+        from .xarray_io import timeseries_to_xarray
+        return timeseries_to_xarray(self)
+
     @property
     def final(self) -> pd.Series:
         """The last row of the time series."""
