@@ -87,3 +87,13 @@ def test_killed_worker_loses_only_its_points(client, params, pool_table):
     client.wait_for_workers(2, timeout=120)
     # the restarted worker got the parameter set from the plugin again
     assert all(keys == [params_key(params)] for keys in _shipped(client).values())
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--executor", "process", "--scheduler", "tcp://127.0.0.1:1"], "--scheduler: a Dask scheduler needs"),
+    (["--scheduler", "tcp://127.0.0.1:1", "--workers", "2"], "--workers: with --scheduler"),
+])
+def test_cli_dask_options_checked_before_any_point(run, args, says):
+    r = run("sweep-f", "--f", "1.2", "--points", "max_power", *args)
+    assert r.returncode == 2 and r.stderr.startswith(f"cryothermal: error: {says}")
+    assert len(r.stderr.strip().splitlines()) == 1
