@@ -29,6 +29,8 @@ int main(int argc, char **argv) {
     fmi2DoStepTYPE *do_step = dlsym(lib, "fmi2DoStep");
     fmi2GetRealTYPE *get_real = dlsym(lib, "fmi2GetReal");
     fmi2SetRealTYPE *set_real = dlsym(lib, "fmi2SetReal");
+    fmi2TerminateTYPE *terminate = dlsym(lib, "fmi2Terminate");
+    fmi2FreeInstanceTYPE *free_instance = dlsym(lib, "fmi2FreeInstance");
     fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
     fmi2Component c = instantiate("plant", fmi2CoSimulation, argv[3], argv[2], &cb, fmi2False, fmi2False);
     if (!c) { printf("instantiate failed\n"); return 2; }
@@ -45,5 +47,7 @@ int main(int argc, char **argv) {
         printf("%.17g %.17g\n", dt * (k + 1), y);
     }
     fflush(stdout);
+    terminate(c);
+    free_instance(c);
     return 0;
 }

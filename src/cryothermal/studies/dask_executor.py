@@ -128,10 +128,12 @@ class DaskExecutor(Executor):
         try:
             for fut in dd.as_completed(list(futures)):
                 i = futures[fut]
-                if fut.status == "error":
-                    yield Completed(i, None, fut.exception())
-                else:
+                if fut.status == "finished":
                     yield Completed(i, fut.result())
+                elif fut.status == "error":       # KilledWorker after repeated deaths, or a raise
+                    yield Completed(i, None, fut.exception())
+                else:                             # cancelled by someone else on the cluster
+                    yield Completed(i, None, RuntimeError(f"the point's task was {fut.status}"))
                 fut.release()
         finally:
             # an interrupt (the consumer stops): points not started are not started
