@@ -47,7 +47,9 @@ int main(int argc, char **argv) {
         printf("%.17g %.17g\n", dt * (k + 1), y);
     }
     fflush(stdout);
-    terminate(c);
+    if (terminate(c) != fmi2OK) { printf("terminate failed\n"); return 4; }
     free_instance(c);
+    printf("freed\n");
+    fflush(stdout);
     return 0;
 }
