@@ -26,6 +26,7 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
+    "sphinx-mathjax-offline",  # MathJax 3 copied into the site: equations render without a network
     "sphinx.ext.viewcode",
     "numpydoc",
     "myst_nb",
@@ -44,6 +45,7 @@ autosummary_ignore_module_all = True
 autosummary_mock_imports = ["cryothermal.__main__"]
 autodoc_default_options = {"members": True, "show-inheritance": True, "ignore-module-all": True}
 autodoc_member_order = "bysource"
+add_module_names = False  # the page says which module; signatures stay short
 autodoc_typehints = "none"  # numpydoc's parameter lists give types and units
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
