@@ -7,6 +7,7 @@ The notebooks in ``notebooks/`` are executed during the build (MyST-NB); set
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import sys
 from pathlib import Path
@@ -42,7 +43,12 @@ autosummary_generate = True
 autosummary_ignore_module_all = True
 # ``python -m cryothermal`` runs the command line when imported: the recursive
 # module discovery must not import it.
-autosummary_mock_imports = ["cryothermal.__main__"]
+# Optional dependencies a module may import: mocked only where they are not installed, so the
+# reference builds from a plain ``pip install -e ".[docs]"``.  (Only packages nothing else probes:
+# pandas imports pyarrow, numba and the like itself, and a mock of those breaks it.)
+_OPTIONAL = ["dask", "distributed", "pythonfmu", "fmpy", "SALib", "control"]
+autodoc_mock_imports = [m for m in _OPTIONAL if importlib.util.find_spec(m) is None]
+autosummary_mock_imports = autodoc_mock_imports + ["cryothermal.__main__", "cryothermal.cli.__main__"]
 autodoc_default_options = {"members": True, "show-inheritance": True, "ignore-module-all": True}
 autodoc_member_order = "bysource"
 add_module_names = False  # the page says which module; signatures stay short
