@@ -17,6 +17,7 @@ import pytest
 import cryothermal as ct
 from cryothermal.errors import PropertyDomainError
 from cryothermal.model import STATES
+from cryothermal.nomenclature import SYMBOLS
 from cryothermal.properties import fluids as F
 from cryothermal.properties.tables import TableFluids
 from cryothermal.studies import sweeps
@@ -137,7 +138,10 @@ def test_tables_load_without_coolprop():
 def _same(a: dict, b: dict, where: str):
     for k, v in a.items():
         if isinstance(v, float) and math.isfinite(v):
-            assert b[k] == pytest.approx(v, rel=OUT_REL, abs=1e-12), f"{where}: {k}"
+            # a specific enthalpy's zero is arbitrary (ideal gas at 25 degC), so near it a
+            # relative difference means nothing: there the limit is the properties' 0.1 J/kg
+            floor = DH if k in SYMBOLS and SYMBOLS[k].unit == "J/kg" else 1e-12
+            assert b[k] == pytest.approx(v, rel=OUT_REL, abs=floor), f"{where}: {k}"
 
 
 def _reason(msg) -> str:

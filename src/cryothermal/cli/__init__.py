@@ -2,7 +2,10 @@
 
 * :mod:`.point`: ``point``, ``engine``;
 * :mod:`.studies`: ``sweep-f``, ``map``, ``report``;
-* :mod:`.simulate`: ``simulate``.
+* :mod:`.simulate`: ``simulate``;
+* :mod:`.robustness`: ``robustness``;
+* :mod:`.linear`: ``linearize``, ``linear-report``;
+* :mod:`.fmu`: ``fmu`` (the plant as an FMI 2.0 co-simulation FMU).
 
 Each module has ``add_parser(subparsers)``; :data:`COMMANDS` lists them.
 Imports of the model, CoolProp, numpy-heavy modules and matplotlib happen
@@ -21,7 +24,7 @@ from .._version import __version__
 
 EXIT_USER = 2
 #: this package's modules that add subcommands (``add_parser(subparsers)``)
-COMMANDS = (".point", ".studies", ".simulate")
+COMMANDS = (".point", ".studies", ".simulate", ".robustness", ".linear", ".fmu")
 #: modules of the package root that add subcommands too (``"cli_name"``: ``cryothermal.cli_name``);
 #: a missing one is skipped
 EXTRA_COMMANDS: tuple[str, ...] = ()

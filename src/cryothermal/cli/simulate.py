@@ -58,6 +58,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--resume", action="store_true",
                    help="go on from where an interrupted or killed run of the same scenario into the "
                         "same --out folder stopped (its saved chunks and state)")
+    p.add_argument("--format", choices=("csv", "netcdf"), default="csv",
+                   help="time series as timeseries.csv (default) or timeseries.nc (NetCDF-4, "
+                        "xarray dataset with units and meanings as attributes)")
     p.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="draw a progress bar (default: only on a terminal)")
     p.add_argument("--no-progress", dest="progress", action="store_false")
@@ -107,6 +110,9 @@ def cmd_simulate(args) -> int:
     for w in sc.late_changes():
         print(f"cryothermal: warning: {w}", file=sys.stderr)
     out = f"simulation-{_slug(sc.name)}" if args.out is None else args.out
+    if args.format == "netcdf":
+        from .studies import _check_format
+        _check_format(args)
     try:
         # the folder is checked (and taken) before the run, not after it
         output_dir(out, "out")
@@ -124,6 +130,13 @@ def cmd_simulate(args) -> int:
     finally:
         lock.release()
     files = res.files
+    if args.format == "netcdf":
+        from pathlib import Path
+
+        from ..xarray_io import write_netcdf
+        csv = Path(out) / "timeseries.csv"
+        files = [write_netcdf(res, Path(out) / "timeseries.nc")] + [f for f in files if f != csv]
+        csv.unlink()
     last = res.data.index[-1]
     st = res.trajectory.stats
     print(f"cryothermal simulate: '{sc.name}' - {res.status} at t = {last:g} s "

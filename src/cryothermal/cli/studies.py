@@ -26,6 +26,8 @@ from pathlib import Path
 from ..errors import InputError, as_number
 
 EXIT_INTERRUPTED = 130
+#: file suffix of a table by --format
+_SUFFIX = {"csv": "csv", "netcdf": "nc"}
 
 
 # ----------------------------------------------------------------------------- argument helpers
@@ -60,9 +62,16 @@ def _params(path):
 def _executor(args):
     from ..studies.executor import MAX_WORKERS, WORKERS, make_executor
     from ..studies.validate import count
-    if args.workers is None:
-        return make_executor(None)
-    return make_executor(count("workers", args.workers, WORKERS, 1, MAX_WORKERS))
+    workers = None if args.workers is None else count("workers", args.workers, WORKERS, 1, MAX_WORKERS)
+    if args.executor == "dask" or args.scheduler is not None:
+        if args.executor == "process":
+            raise InputError("--scheduler: a Dask scheduler needs --executor dask (not process)")
+        if args.scheduler is not None and workers is not None:
+            raise InputError("--workers: with --scheduler the cluster's own workers compute the points; "
+                             "start more with 'dask worker ADDRESS'")
+        from ..studies.dask_executor import DaskExecutor
+        return DaskExecutor(scheduler=args.scheduler, workers=workers)
+    return make_executor(workers)
 
 
 def _variant(args) -> dict | None:
@@ -175,12 +184,16 @@ def _lost_points(df) -> int:
     return int((~failed["error_type"].isin(model_error_names())).sum())
 
 
-def _write_study(df, out: Path, stem: str, figure_specs, case: str) -> None:
+def _write_study(df, out: Path, stem: str, figure_specs, case: str, fmt: str = "csv") -> None:
     from ..studies import figures as figs
     from ..studies.tables import counts, write_table, write_units
     from ..studies.validate import output_dir
     output_dir(out / "figures", "out")
-    write_table(df, out / f"{stem}.csv")
+    if fmt == "netcdf":
+        from ..xarray_io import write_netcdf
+        write_netcdf(df, out / f"{stem}.nc")
+    else:
+        write_table(df, out / f"{stem}.csv")
     write_units(list(df.columns), out / "units.csv")
     if counts(df)["ok"]:
         figs.write_figures([figs.draw(df, spec, "point", case) for spec in figure_specs], out / "figures")
@@ -192,6 +205,7 @@ def cmd_sweep_f(args) -> int:
     from ..studies import figures as figs
     from ..studies.defaults import F_COUNT
     from ..studies.sweeps import sweep_f
+    _check_format(args)
     params = _params(args.params)
     g = _grid_sweep(args, F_COUNT)
     out, cp = _output(args, "sweep_f")
@@ -202,14 +216,15 @@ def cmd_sweep_f(args) -> int:
     print(f"f sweep of '{params.case.name}'")
     print_table(df, ["n", "C_r", "f", "p_sc", "T_dew", "T_cs", "T_sc", "P_comp", "CLF"])
     if out is not None:
-        _write_study(df, out, "sweep_f", figs.SWEEP_FIGURES, "")
-    return _finish(df, out, "sweep_f.csv, units.csv and figures/")
+        _write_study(df, out, "sweep_f", figs.SWEEP_FIGURES, "", args.format)
+    return _finish(df, out, f"sweep_f.{_SUFFIX[args.format]}, units.csv and figures/")
 
 
 @_options
 def cmd_map(args) -> int:
     from ..studies import figures as figs
     from ..studies.sweeps import operating_map
+    _check_format(args)
     params = _params(args.params)
     grid = _grid_map(args)
     out, cp = _output(args, "map")
@@ -220,8 +235,8 @@ def cmd_map(args) -> int:
     print_table(df, ["C_r", "P_engine", "p_pcd", "T_sc", "m_ox", "T_3", "p_sc", "g_eox", "g_iox", "m_de",
                      "P_comp", "CLF"])
     if out is not None:
-        _write_study(df, out, "map", figs.MAP_FIGURES, "")
-    return _finish(df, out, "map.csv, units.csv and figures/")
+        _write_study(df, out, "map", figs.MAP_FIGURES, "", args.format)
+    return _finish(df, out, f"map.{_SUFFIX[args.format]}, units.csv and figures/")
 
 
 @_options
@@ -238,12 +253,13 @@ def cmd_report(args) -> int:
         res = run_studies(params, executor=ex, progress=args.progress, **kw, **cp)
         _tell_checkpoint(next(iter(res.tables.values())))
         path = write_report(out, res, executor=ex)
+    from ..studies.claims import headline
     claims = res.claims()
     print(f"report of '{params.case.name}': {path}  ({res.seconds:.1f} s of studies)")
     width = max(len(c.id) for c in claims)
     for c in claims:
-        print(f"  {c.id:<{width}}  {'holds' if c.holds else 'FAILS':<5}  {c.value}")
-    print(f"{sum(c.holds for c in claims)} of {len(claims)} claims hold")
+        print(f"  {c.id:<{width}}  {c.verdict:<14}  {c.kind:<10}  {c.value}")
+    print(headline(claims))
     return _finish(list(res.tables.values()), out, "report.html, the tables, claims.csv and figures/")
 
 
@@ -257,6 +273,11 @@ def _common(p, out_required: bool = False) -> None:
                        help="directory for the table (CSV, units in its 2nd row) and the figures (PNG)")
     p.add_argument("--workers", default=None,
                    help="number of processes computing points (default: one per core; 1 = serial)")
+    p.add_argument("--executor", choices=("process", "dask"), default=None,
+                   help="where points are computed: a local process pool (default) or a Dask cluster")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="address of a Dask scheduler, e.g. tcp://10.0.0.5:8786 (implies --executor dask; "
+                        "without it --executor dask starts a local cluster of --workers processes)")
     p.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
                    help="progress bar on stderr (default: only if stderr is a terminal)")
     p.add_argument("--resume", action="store_true",
@@ -264,6 +285,20 @@ def _common(p, out_required: bool = False) -> None:
                         "and compute only the rest (every run keeps its points there as they finish)")
     p.add_argument("--retry-failed", action="store_true",
                    help="with --resume (implied), also compute again the points that failed")
+
+
+def _check_format(args) -> None:
+    """A NetCDF table needs its libraries: say so before any point is computed."""
+    if args.format == "netcdf":
+        from ..xarray_io import _xr, netcdf_engine
+        _xr()
+        netcdf_engine()
+
+
+def _format_arg(p) -> None:
+    p.add_argument("--format", choices=("csv", "netcdf"), default="csv",
+                   help="file of the table in --out: CSV with a units row (default) or NetCDF-4 "
+                        "(xarray dataset on the study's grid, units and meanings as attributes)")
 
 
 def _sweep_args(p, f_count_default: int) -> None:
@@ -284,13 +319,20 @@ def _map_args(p) -> None:
                    help="engine speeds [rpm], comma-separated (default: the engine map's tabulated speeds)")
     g.add_argument("--speed-count", default=None,
                    help="number of speeds evenly spaced over the engine's range")
-    g.add_argument("--torque-min-fraction", default="0.25",
-                   help="lowest torque as a fraction of C_max(n) (default 0.25)")
+    g.add_argument("--torque-min-fraction", default=None,
+                   help="lowest torque as a fraction of C_max(n) (default: the engine map's lowest load, "
+                        "0.1; points below the mission's 2.5 kW useful are computed and marked)")
     g.add_argument("--torque-count", default="8", help="number of torque levels per speed (default 8)")
     g.add_argument("--torque-fractions", default=None,
                    help="explicit torque fractions of C_max(n), comma-separated")
     g.add_argument("--torques", default=None,
                    help="explicit torques [N m], the same at every speed (points outside the map fail)")
+
+
+def variant_help() -> str:
+    """The variant's changes as the report's help lists them (from defaults.PAPER_VARIANT_CHANGES)."""
+    from ..studies.defaults import PAPER_VARIANT_CHANGES, changes_text
+    return changes_text(PAPER_VARIANT_CHANGES)
 
 
 def add_parser(subparsers) -> None:
@@ -300,26 +342,30 @@ def add_parser(subparsers) -> None:
                               description="Sweep the compressor mass flow coefficient f at the minimum- "
                                           "and maximum-power design points.")
     _common(s)
+    _format_arg(s)
     _sweep_args(s, F_COUNT)
     s.set_defaults(func=cmd_sweep_f)
     m = subparsers.add_parser("map", help="operating map: curves of constant speed over torque (Figs 9-19)",
                               description="Curves of constant engine speed over torque.")
     _common(m)
+    _format_arg(m)
     _map_args(m)
     m.add_argument("--f", dest="f", default=None,
                    help="compressor mass flow coefficient (default: the parameter set's)")
     m.set_defaults(func=cmd_map)
     r = subparsers.add_parser("report", help="both studies for the design case and the variant, claims, HTML",
                               description="Run the f sweep and the operating map for the parameter set "
-                                          "and for the paper's variant (f = 1.12, p_c = 2 bar), evaluate "
-                                          "the claims R1-R11, write DIR/report.html, the tables and the "
-                                          "figures.")
+                                          "and for the paper's variant, evaluate the claims R1-R11, write "
+                                          "DIR/report.html, the tables and the figures. The variant's "
+                                          "changes: " + variant_help() + ". The map of our second "
+                                          "variant (also setpoints.g_sox=0.15, not the paper's) is "
+                                          "computed too, to show what R9 would take.")
     _common(r, out_required=True)
     _sweep_args(r, REPORT_F_COUNT)
     _map_args(r)
     r.add_argument("--variant", action="append", default=None, metavar="SECTION.KEY=VALUE",
-                   help="change of the variant's parameters, added to the default "
-                        "case.f=1.12, setpoints.p_c=2e5 (repeatable), e.g. setpoints.p_so=2.5e5")
+                   help="change of the variant's parameters, added to the default changes "
+                        "(repeatable), e.g. setpoints.p_so=2.5e5")
     r.add_argument("--no-variant", action="store_true", help="do not compute the variant")
     r.set_defaults(func=cmd_report)
 

@@ -39,6 +39,8 @@ EXTRA_COLUMNS: dict[str, tuple[str, str]] = {
     "error_type": ("", "class of the error"),
     "C_max": ("N m", "full-load torque of the engine map at this speed"),
     "seconds": ("s", "time to solve the point"),
+    "below_min_power": ("-", "1 if the point is below the mission's minimum continuous power "
+                             "(2.5 kW useful, paper Table 1), else 0"),
 }
 LEAD = ("case", "study", "point", "status", "error", "n", "C_r", "f_set", "f", "C_max")
 UNITS_ROW = "units"
@@ -138,14 +140,20 @@ def read_table(path: str | Path, units: str | Path | None = None) -> pd.DataFram
     return df
 
 
-def write_units(columns: Sequence[str], path: str | Path) -> Path:
-    """A CSV listing each column with its SI unit, display unit and meaning."""
+def write_units(columns: Sequence[str], path: str | Path,
+                extra: dict[str, tuple[str, str]] | None = None) -> Path:
+    """A CSV listing each column with its SI unit, display unit and meaning.
+
+    `extra` gives ``{column: (unit, meaning)}`` for columns that are not symbols
+    of the nomenclature nor of :data:`EXTRA_COLUMNS`.
+    """
     path = Path(path)
+    extra = extra or {}
     rows = []
     for c in dict.fromkeys(columns):
         s = SYMBOLS.get(c)
-        rows.append({"symbol": c, "unit": unit(c), "display_unit": s.display if s else unit(c),
-                     "meaning": meaning(c)})
+        u, m = extra.get(c, (unit(c), meaning(c)))
+        rows.append({"symbol": c, "unit": u, "display_unit": s.display if s else u, "meaning": m})
     return atomic_write_text(path, pd.DataFrame(rows).to_csv(index=False, lineterminator="\n"))
 
 
