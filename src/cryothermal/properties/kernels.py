@@ -1,4 +1,4 @@
-"""Compiled evaluation of the property tables (cubic Hermite, see :mod:`.tables`).
+"""Compiled evaluation of the property tables (cubic Hermite, see :mod:`cryothermal.properties.tables`).
 
 Every table of one species lives in one flat ``float64`` buffer (layout: the
 ``H_*`` header slots below, then the arrays), so a call passes one array and

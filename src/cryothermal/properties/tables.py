@@ -15,7 +15,7 @@ Hermite interpolants of CoolProp's HEOS, built by
 
 Values and first derivatives are continuous everywhere (Hermite interpolation
 shares node values and slopes between cells).  Accuracy against HEOS is checked
-by ``tests/test_property_tables.py`` (limits there: |dh| <= 0.1 J/kg, rho and cp
+by ``tests/test_property_tables.py`` (limits there: ``|dh| <= 0.1 J/kg``, rho and cp
 within 1e-5 relative).
 
 Outside a table (or in a cell with a node HEOS could not compute) a call falls
@@ -59,7 +59,7 @@ def _cells2(z, key: str) -> np.ndarray:
 
 
 def pack(z, sp: str) -> np.ndarray:
-    """The flat buffer of one species' tables for :mod:`.kernels` (layout there)."""
+    """The flat buffer of one species' tables for :mod:`cryothermal.properties.kernels` (layout there)."""
     head = np.zeros(K.HEADER)
     parts = [head]
     size = [K.HEADER]
