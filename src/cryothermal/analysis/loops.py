@@ -61,12 +61,12 @@ class Loop:
         that the loop closes as ``1 / (1 + L)``).
     gm : float
         Upper gain margin [-]: the factor on the loop gain that makes the loop
-        unstable (inf if the phase never crosses -180 deg above |L| = 1).
+        unstable (inf if the phase never crosses -180 deg above ``|L| = 1``).
     gm_low : float
         Lower gain margin [-] of a conditionally stable loop (a loop with an
         unstable open-loop pole needs a gain above this); 0 if none.
     pm : float
-        Phase margin [deg] (inf if |L| never crosses 1).
+        Phase margin [deg] (inf if ``|L|`` never crosses 1).
     w_pc, w_gc : float
         Phase and gain crossover frequencies [rad/s] (nan if none).
     unstable_poles : int
