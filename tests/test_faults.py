@@ -311,3 +311,15 @@ def test_streamed_run_equals_the_run_in_memory(tmp_path):
     b = simulate(sc)
     pd_testing = pytest.importorskip("pandas.testing")
     pd_testing.assert_frame_equal(a.data, b.data, check_exact=True)
+
+
+@pytest.mark.parametrize("f", [1.001, 1.01, 1.02, 1.05])
+@pytest.mark.parametrize("point", ["max_power", "min_power"])
+def test_f_just_above_one_gives_the_physical_reason(model, design, point, f):
+    """Below f ~ 1.05 there is no stationary point: the solver says why (CO2 would freeze, or the
+    vent gas is so rich in O2 that the vessel pressure leaves the gas domain), not that it failed."""
+    from cryothermal.errors import OperatingPointError
+    d = design[point]
+    with pytest.raises(OperatingPointError, match="triple point") as e:
+        ct.solve_stationary(model, d["n"], d["C_r"], f)
+    assert "did not converge" not in str(e.value)

@@ -42,7 +42,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--out", default=None, help="output directory (default: ./simulation-<name>)")
     p.add_argument("--list", action="store_true", help="list the shipped example scenarios and exit")
     from ..solvers.integrators import METHODS
-    p.add_argument("--method", choices=METHODS, default=None,
+    p.add_argument("--method", choices=METHODS, default=None, type=str.lower,
                    help="integrator (default: the scenario's)")
     p.add_argument("--duration", type=_positive("--duration"), default=None,
                    help="simulated time [s] (default: the scenario's)")

@@ -235,10 +235,59 @@ def solve_stationary(model: CryothermalModel, n: float, C_r: float, f: float | N
         sol = root(F, first_guess(model, n, C_r, f) / scale, method="hybr", options={"xtol": 1e-12})
         r = F(sol.x)
     if not np.all(np.abs(r) < 1e-9):
+        reason = _infeasible_reason(model, n, C_r, f)
+        if reason:
+            raise OperatingPointError(reason)
         raise ConvergenceError(
             f"stationary solver did not converge at n = {n:g} rpm, C_r = {C_r:g} N m, f = {f:g} "
             f"({sol.message.strip()})", dict(zip(REDUCED_EQUATIONS, r)))
     return _assemble(model, sol.x * scale, n, C_r, f)
+
+
+def _infeasible_reason(model: CryothermalModel, n: float, C_r: float, f: float) -> str:
+    """Why no stationary point exists, when Newton found none: "" if no physical reason shows.
+
+    The cold-system balance is looked at with the CO2 vessel just above the CO2
+    triple point, the coldest it may be.  If even there the plant has more cold
+    than the condensation needs, the vessel would settle below the triple point
+    (CO2 freezes).  If the vessel pressure there is already beyond what the
+    compressed gas can hold as a gas (a small f sends a vent gas of nearly pure
+    O2, so ``p_sc = p_sat / (1 - y_iox)`` grows without bound as f -> 1), the
+    gas would condense before the OSH, or CO2 is asked above its critical point.
+    """
+    u = _typical_guess(model, n)
+    u[3] = model.T_triple_CO2 + 0.5
+    T_tp = model.T_triple_CO2 - 273.15
+    try:
+        r = _residuals(model, u, n, C_r, f)
+    except (CryothermalError, ArithmeticError, ValueError) as exc:
+        try:
+            g_deox = _deox_at(model, u, n, C_r)
+        except (CryothermalError, ArithmeticError, ValueError):
+            return ""
+        g_iox = f * g_deox / (f - 1.0 + g_deox)
+        p_sc = co2_vessel.total_pressure(model.fl, u[3], g_iox)
+        return (f"no stationary state at f = {f:g}: the vent gas would be {g_iox:.1%} O2 and the CO2 "
+                f"vessel at p_sc = {p_sc / 1e5:.0f} bar even at the CO2 triple point ({T_tp:.2f} degC), "
+                f"where the compressed gas cannot stay a gas ({' '.join(str(exc).split())[:160]}); "
+                f"raise f")
+    if r[3] < 0.0:
+        return (f"the CO2 vessel would settle below the CO2 triple point ({T_tp:.2f} degC) at "
+                f"f = {f:g}: even there the plant has more cold than the condensation needs, so CO2 "
+                f"would freeze on the evaporator coil (raise f or shorten the OSH)")
+    return ""
+
+
+def _deox_at(model: CryothermalModel, u, n: float, C_r: float) -> float:
+    """O2 mass fraction of the gas the compressor takes, at the reduced state `u`."""
+    d: dict = {}
+    try:
+        _residuals(model, u, n, C_r, 1.5, d)
+    except (CryothermalError, ArithmeticError, ValueError):
+        pass
+    if "g_deox" not in d:
+        raise ConvergenceError("no separator state", {})
+    return d["g_deox"]
 
 
 def _assemble(model: CryothermalModel, u, n: float, C_r: float, f: float) -> StationaryResult:
