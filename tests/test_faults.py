@@ -323,3 +323,18 @@ def test_f_just_above_one_gives_the_physical_reason(model, design, point, f):
     with pytest.raises(OperatingPointError, match="triple point") as e:
         ct.solve_stationary(model, d["n"], d["C_r"], f)
     assert "did not converge" not in str(e.value)
+
+
+def test_interrupted_tables_leave_their_claims_not_evaluated(params):
+    """An interrupted map is no evidence either way: its claims are 'not evaluable', not failures."""
+    from fakes import Interrupting
+
+    from cryothermal.studies import claims
+    sw = sweeps.sweep_f(params, f=[1.2, 1.3, 1.4], points=["max_power"], executor="serial")
+    mp = sweeps.operating_map(params, speed_count=2, torque_count=4, executor=Interrupting(3))
+    assert (mp["status"] == "interrupted").any()
+    by_id = {c.id: c for c in claims.evaluate_claims(sw, mp)}
+    for cid in ("R1", "R2", "R3", "R5", "R9"):
+        assert by_id[cid].verdict == "not evaluable", by_id[cid]
+        assert "the run was interrupted" in by_id[cid].note
+    assert by_id["R4"].verdict != "not evaluable"     # the sweep was complete: judged

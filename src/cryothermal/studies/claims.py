@@ -276,11 +276,28 @@ def evaluate_claims(sweep: pd.DataFrame | None = None, map: pd.DataFrame | None 
         claim_R10,
         claim_R11,
     )
-    return [
+    tables = {"sweep": sweep, "map": map, "variant_map": variant_map, "variant_sweep": variant_sweep,
+              "ours_map": ours_map}
+    cut = [k for k, df in tables.items() if _interrupted(df)]
+    # a table the run did not finish is no evidence either way: its claims are not evaluated
+    sweep, map, variant_map, variant_sweep, ours_map = (None if k in cut else df  # noqa: A001
+                                                        for k, df in tables.items())
+    claims = [
         claim_R1(map), claim_R2(map), claim_R3(map), claim_R4(sweep), claim_R5(map),
         claim_R6(map), claim_R7(map), claim_R8([map]), claim_R9(map, variant_map, ours_map),
         claim_R10(map, [sweep, map]), claim_R11([sweep, map, variant_sweep, variant_map]),
     ]
+    if cut:
+        for c in claims:
+            if not c.evaluable:
+                c.note = (f"not evaluated: the run was interrupted before the points of "
+                          f"{', '.join(cut)} were all computed (--resume completes it). " + c.note).strip()
+    return claims
+
+
+def _interrupted(df: pd.DataFrame | None) -> bool:
+    """Whether a study table has points its run did not reach."""
+    return df is not None and "status" in df.columns and bool((df["status"] == "interrupted").any())
 
 
 def headline(claims: Iterable[Claim]) -> str:
