@@ -338,3 +338,17 @@ def test_interrupted_tables_leave_their_claims_not_evaluated(params):
         assert by_id[cid].verdict == "not evaluable", by_id[cid]
         assert "the run was interrupted" in by_id[cid].note
     assert by_id["R4"].verdict != "not evaluable"     # the sweep was complete: judged
+
+
+def test_absurd_input_stops_with_the_data_written(run, tmp_path):
+    """A step of C_r to 1e308 leaves the model's domain: one line, the data up to then on disk."""
+    import pandas as pd
+    sc = tmp_path / "absurd.toml"
+    sc.write_text('[scenario]\nname = "absurd"\nduration = 3.0\n[inputs]\nn_set = 2400.0\n'
+                  'C_r = { initial = 30.0, steps = [[1.0, 1e308]] }\n[control]\nlox_valve = "average"\n')
+    out = tmp_path / "o"
+    r = run("simulate", str(sc), "--out", str(out), "--no-plots")
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert r.stderr.strip().splitlines()[-1].startswith("cryothermal: error: ")
+    ts = pd.read_csv(out / "timeseries.csv")
+    assert ts["t"].iloc[-1] == pytest.approx(1.0) and len(ts) > 2
