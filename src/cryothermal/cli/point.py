@@ -29,15 +29,22 @@ def format_point(values: dict) -> str:
     return "\n".join(lines)
 
 
-def cmd_point(args) -> int:
-    from .. import CryothermalModel, solve_stationary
-    model = CryothermalModel(_params(args.params))
+def speed_and_torque(args, params) -> tuple[float, float]:
+    """The point a command asks for: ``--speed`` and ``--torque``, each by default the
+    maximum-power design point's (full load at rated speed)."""
     n, C = args.speed, args.torque
     if n is None or C is None:
         from ..studies.design_points import operating_range
-        d = operating_range(model.p)["max_power"]
+        d = operating_range(params)["max_power"]
         n = d["n"] if n is None else n
         C = d["C_r"] if C is None else C
+    return n, C
+
+
+def cmd_point(args) -> int:
+    from .. import CryothermalModel, solve_stationary
+    model = CryothermalModel(_params(args.params))
+    n, C = speed_and_torque(args, model.p)
     res = solve_stationary(model, n, C, args.f)
     if args.json:
         out = {k: float(v) for k, v in res.values.items() if isinstance(v, (int, float))}
