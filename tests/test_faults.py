@@ -57,7 +57,7 @@ def test_a_point_that_kills_every_worker_is_named_lost():
 def test_map_completes_when_a_worker_is_killed(tmp_path):
     """The CLI's map, one worker killed with SIGKILL mid-study: every point, exit 0."""
     out = tmp_path / "map"
-    args = [sys.executable, "-m", "cryothermal", "map", "--speed-count", "2", "--torque-count", "10",
+    args = [sys.executable, "-m", "cryothermal", "map", "--speed-count", "4", "--torque-count", "50",
             "--workers", "2", "--out", str(out), "--progress", "never"]
     proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     cp = out / "map.checkpoint.jsonl"
@@ -75,7 +75,7 @@ def test_map_completes_when_a_worker_is_killed(tmp_path):
     assert killed is not None, "the study ended before a worker could be killed"
     assert proc.returncode == 0, stderr
     df = read_table(out / "map.csv")
-    assert len(df) == 20
+    assert len(df) == 200
     assert (df["status"] == "ok").all(), df[df["status"] != "ok"][["n", "C_r", "error"]]
 
 

@@ -85,14 +85,15 @@ def test_bad_arguments_one_line(run, args, needle):
 
 def test_ctrl_c_still_writes_the_table(tmp_path):
     out = tmp_path / "m"
-    proc = subprocess.Popen([sys.executable, "-m", "cryothermal", "map", "--speed-count", "4",
-                             "--torque-count", "10", "--out", str(out), "--progress", "always",
+    # enough points (each a few ms on the tabulated path) that the run is still going when it is hit
+    proc = subprocess.Popen([sys.executable, "-m", "cryothermal", "map", "--speed-count", "10",
+                             "--torque-count", "40", "--out", str(out), "--progress", "always",
                              "--workers", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     sel = selectors.DefaultSelector()
     sel.register(proc.stderr, selectors.EVENT_READ)
     seen, t_end = b"", time.monotonic() + 120
     # wait until a few points are done (the progress bar shows them), then interrupt
-    while b"3/40" not in seen and b"4/40" not in seen and time.monotonic() < t_end:
+    while b"3/400" not in seen and b"4/400" not in seen and time.monotonic() < t_end:
         if sel.select(timeout=1.0):
             chunk = os.read(proc.stderr.fileno(), 4096)
             if not chunk:
@@ -103,7 +104,7 @@ def test_ctrl_c_still_writes_the_table(tmp_path):
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, (seen + err).decode(errors="replace")
     m = read_table(out / "map.csv")
-    assert len(m) == 40
+    assert len(m) == 400
     st = set(m["status"])
     assert "ok" in st and "interrupted" in st
     assert (out / "figures" / "fig19_CLF.png").exists()

@@ -219,7 +219,10 @@ def test_no_checkpoint_yet_computes_everything(params, tmp_path):
 
 # ----------------------------------------------------------------------------- killed, then resumed
 def test_a_killed_sweep_resumed_gives_the_table_of_one_run(tmp_path, run, monkeypatch):
-    args = ["sweep-f", "--f", "1.15,1.2,1.25,1.3,1.35,1.4", "--points", "max_power", "--workers", "1",
+    # 16 points: on the tabulated path a point takes some 20 ms, so the run is still going when
+    # the second point is in the checkpoint
+    fs = [1.15 + 0.02 * k for k in range(16)]
+    args = ["sweep-f", "--f", ",".join(f"{f:.2f}" for f in fs), "--points", "max_power", "--workers", "1",
             "--progress", "never"]
     out = tmp_path / "killed"
     cp = out / "sweep_f.checkpoint.jsonl"
@@ -235,7 +238,7 @@ def test_a_killed_sweep_resumed_gives_the_table_of_one_run(tmp_path, run, monkey
         proc.wait(timeout=60)
         proc.stderr.close()
     done = point_lines(cp)
-    assert 2 <= done < 6
+    assert 2 <= done < len(fs)
     assert not (out / "sweep_f.csv").exists()  # the table comes at the end; the points are in the checkpoint
     # resume in this process; every file it writes must go through the atomic writer
     replaced, real = [], os.replace
@@ -243,7 +246,7 @@ def test_a_killed_sweep_resumed_gives_the_table_of_one_run(tmp_path, run, monkey
     p = run(*args, "--out", str(out), "--resume")
     monkeypatch.undo()
     assert p.returncode == 0, p.stderr
-    assert f"{done} of 6 points reused, {6 - done} computed" in p.stderr
+    assert f"{done} of {len(fs)} points reused, {len(fs) - done} computed" in p.stderr
     written = {os.fspath(f) for f in out.rglob("*") if f.is_file()}
     assert written <= set(replaced), written - set(replaced)
     assert not [f for f in written if f.endswith(".tmp")]
