@@ -2,7 +2,8 @@
 
 * :mod:`.point`: ``point``, ``engine``;
 * :mod:`.studies`: ``sweep-f``, ``map``, ``report``;
-* :mod:`.simulate`: ``simulate``.
+* :mod:`.simulate`: ``simulate``;
+* :mod:`.mission`: ``mission``.
 
 Each module has ``add_parser(subparsers)``; :data:`COMMANDS` lists them.
 Imports of the model, CoolProp, numpy-heavy modules and matplotlib happen
@@ -21,7 +22,7 @@ from .._version import __version__
 
 EXIT_USER = 2
 #: this package's modules that add subcommands (``add_parser(subparsers)``)
-COMMANDS = (".point", ".studies", ".simulate")
+COMMANDS = (".point", ".studies", ".simulate", ".mission")
 #: modules of the package root that add subcommands too (``"cli_name"``: ``cryothermal.cli_name``);
 #: a missing one is skipped
 EXTRA_COMMANDS: tuple[str, ...] = ()

@@ -138,14 +138,20 @@ def read_table(path: str | Path, units: str | Path | None = None) -> pd.DataFram
     return df
 
 
-def write_units(columns: Sequence[str], path: str | Path) -> Path:
-    """A CSV listing each column with its SI unit, display unit and meaning."""
+def write_units(columns: Sequence[str], path: str | Path, extra: dict | None = None) -> Path:
+    """A CSV listing each column with its SI unit, display unit and meaning.
+
+    `extra` gives ``{column: (unit, meaning)}`` of columns beyond the study
+    tables' (they take precedence).
+    """
     path = Path(path)
+    known = {**EXTRA_COLUMNS, **(extra or {})}
     rows = []
     for c in dict.fromkeys(columns):
         s = SYMBOLS.get(c)
-        rows.append({"symbol": c, "unit": unit(c), "display_unit": s.display if s else unit(c),
-                     "meaning": meaning(c)})
+        u = units.unit_of(c, known)
+        rows.append({"symbol": c, "unit": u, "display_unit": s.display if s and c not in (extra or {}) else u,
+                     "meaning": units.meaning_of(c, known)})
     return atomic_write_text(path, pd.DataFrame(rows).to_csv(index=False, lineterminator="\n"))
 
 

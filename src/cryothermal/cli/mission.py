@@ -1,0 +1,81 @@
+"""``cryothermal mission``: a whole AUV mission in time, its vessels, masses and specific energy.
+
+::
+
+    cryothermal mission MISSION.toml --out DIR
+    cryothermal mission design --out DIR        # a shipped mission by name
+    cryothermal mission --list                  # the shipped missions
+
+Writes the report, tables and figures of :func:`cryothermal.missions.report.write_mission`.
+A mission that ends early (LOX or fuel exhausted, a limit of the plant) still
+writes everything up to that time and says why.
+"""
+
+from __future__ import annotations
+
+
+def add_parser(subparsers) -> None:
+    """Add the ``mission`` subcommand to the CLI's subparsers."""
+    p = subparsers.add_parser("mission", help="a whole AUV mission: inventories, vessels, specific energy",
+                              description="Run a mission (TOML legs of useful power, depth, sea water) in "
+                                          "time, size its vessels and machinery, and judge the paper's R12.")
+    p.add_argument("mission", nargs="?", help="mission file (TOML) or the name of a shipped mission")
+    p.add_argument("--out", default=None, help="output directory (default: ./mission-<name>)")
+    p.add_argument("--list", action="store_true", help="list the shipped missions and exit")
+    p.add_argument("--progress", dest="progress", action="store_true", default=None,
+                   help="draw a progress bar (default: only on a terminal)")
+    p.add_argument("--no-progress", dest="progress", action="store_false")
+    p.set_defaults(func=cmd_mission)
+
+
+def cmd_mission(args) -> int:
+    from ..errors import InputError
+    from ..io import FolderLock
+    from ..missions import example_names, load_mission
+    from ..studies.validate import output_dir
+    from .simulate import _slug
+
+    if args.list:
+        for name in example_names():
+            m = load_mission(name)
+            print(f"{name:<8} {m.duration / 3600:>7.3g} h {m.E_useful / 3.6e6:>7.4g} kWh  {m.description or m.name}")
+        return 0
+    if not args.mission:
+        raise InputError("mission needs a mission file or the name of a shipped mission (or --list)")
+    m = load_mission(args.mission)
+    out = f"mission-{_slug(m.name)}" if args.out is None else args.out
+    try:
+        output_dir(out, "out")
+        lock = FolderLock(out)
+    except InputError as exc:
+        raise InputError(f"--out: {exc}") from None
+    from ..missions.report import evaluate, write_mission
+    from ..missions.run import run_mission
+    try:
+        res = run_mission(m, progress=args.progress)
+        ev = evaluate(res)
+        files = write_mission(res, out, ev)
+    finally:
+        lock.release()
+    _print(res, ev)
+    print(f"  wrote {len(files)} files to {out}")
+    return 0
+
+
+def _print(res, ev) -> None:
+    f, m = res.final, res.mission
+    print(f"cryothermal mission: '{m.name}' - {res.status} at t = {res.t_end / 3600:.4g} h of "
+          f"{m.duration / 3600:.4g} h (run {res.wall_time:.1f} s)")
+    if res.reason:
+        print(f"  ended early: {res.reason}")
+    print(f"  useful energy {f['E_useful'] / 3.6e6:.1f} kWh of {m.E_useful / 3.6e6:.1f} kWh asked; engine "
+          f"{f['E_engine'] / 3.6e6:.1f} kWh, compressor {f['E_comp'] / 3.6e6:.1f} kWh")
+    print(f"  fuel burnt {f['M_fuel_burnt']:.1f} of {m.M_fuel0:g} kg, LOX evaporated {f['M_ox_evap']:.1f} of "
+          f"{m.M_lox0:g} kg, CO2 stored {f['M_co2_stored']:.1f} kg, water {f['M_H2O']:.1f} kg, "
+          f"p_sc max {res.sim.data['p_sc'].max() / 1e5:.2f} bar")
+    for mat, by in ev["systems"].items():
+        a, b = by["atmosphere"], by["depth"]
+        print(f"  {mat:<10} atmosphere {a['M_system']:7.0f} kg {a['e_system']:6.0f} Wh/kg | {b['rating']:>7} "
+              f"{b['M_system']:7.0f} kg {b['e_system']:6.0f} Wh/kg  (reactants {a['e_reactants']:.0f} Wh/kg)")
+    c = ev["claim"]
+    print(f"  R12: {c.verdict} - {c.value}")
