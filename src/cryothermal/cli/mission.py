@@ -38,7 +38,8 @@ def cmd_mission(args) -> int:
     if args.list:
         for name in example_names():
             m = load_mission(name)
-            print(f"{name:<8} {m.duration / 3600:>7.3g} h {m.E_useful / 3.6e6:>7.4g} kWh  {m.description or m.name}")
+            print(f"{name:<8} {m.duration / 3600:>7.3g} h {m.E_useful / 3.6e6:>7.4g} kWh  "
+                  f"{m.description or m.name}")
         return 0
     if not args.mission:
         raise InputError("mission needs a mission file or the name of a shipped mission (or --list)")

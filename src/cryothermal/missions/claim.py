@@ -87,7 +87,8 @@ def judge_r12(results: dict, depth_rating: float = 6000.0) -> ClaimRecord:
     M_r = any_r["masses"]["fuel"] + any_r["masses"]["LOX"]
     E_Wh = e_r * M_r
     note = (f"reproduced within {TOLERANCE:.0%}: atmosphere by {', '.join(ok_a) or 'no material'}, 6000 m "
-            f"by {', '.join(ok_b) or 'no material'}. The reactants alone give {e_r:.0f} Wh/kg (fuel and "
+            f"by {', '.join(ok_b) or 'no material'}; the verdict rests on that material, the others are "
+            f"listed in the value. The reactants alone give {e_r:.0f} Wh/kg (fuel and "
             f"LOX loaded), a bound on any system. What drives the difference: with the atmosphere "
             f"rating the machinery and thin vessels add only "
             f"{any_r['M_system'] - M_r:.0f} kg to the {M_r:.0f} kg of reactants here, against the "

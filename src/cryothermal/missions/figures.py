@@ -11,8 +11,10 @@ from ..studies.report import _fig_html
 from .claim import ALTERNATIVES, E_ATMOSPHERE, E_DEPTH
 
 
-def _fig(key: str, title: str, caption: str, draw) -> RenderedFigure:
+def _fig(key: str, title: str, caption: str, draw, left: float | None = None) -> RenderedFigure:
     fig, ax = _new()
+    if left is not None:
+        fig.subplots_adjust(left=left)
     draw(ax)
     ax.grid(True, alpha=0.3)
     ax.set_title(title, fontsize=10)
@@ -78,7 +80,9 @@ def render(res, ev: dict) -> list[RenderedFigure]:
         lo += [E_ATMOSPHERE, E_DEPTH] + [a[1] for a in ALTERNATIVES]
         hi += [E_ATMOSPHERE, E_DEPTH] + [a[2] for a in ALTERNATIVES]
         y = np.arange(len(names))
-        ax.barh(y, np.array(hi) - np.array(lo) + 4.0, left=np.array(lo) - 2.0, color="tab:gray")
+        n_model = 2 * len(mats)
+        colours = ["tab:blue"] * n_model + ["k", "k"] + ["tab:gray"] * len(ALTERNATIVES)
+        ax.barh(y, np.array(hi) - np.array(lo) + 4.0, left=np.array(lo) - 2.0, color=colours)
         ax.set_yticks(y, names, fontsize=6)
         ax.set_xlabel("specific energy [Wh/kg]")
 
@@ -92,7 +96,8 @@ def render(res, ev: dict) -> list[RenderedFigure]:
         _fig("mission_specific_energy_depth", "Specific energy against depth rating",
              "Vessels rated for the depth (b).", curve),
         _fig("mission_comparison", "Specific energy: this system, the paper, the alternatives",
-             "Bars span the cited ranges; see comparison.csv for the sources.", comparison),
+             "Blue: this model; black: the paper's R12; grey: the cited ranges of the alternatives "
+             "(comparison.csv gives the sources).", comparison, left=0.42),
     ]
 
 

@@ -177,7 +177,8 @@ def _leg(d, k: int, src: str, prop: dict | None) -> Leg:
     depth = _num(d["depth"], f"{w} depth", lo=0.0, hi=MAX_DEPTH, unit="m")
     T_e = _num(d["T_e"], f"{w} T_e", lo=T_E_RANGE[0], hi=T_E_RANGE[1], unit="K")
     if ("P_useful" in d) == ("speed" in d):
-        raise InputError(f"{w}: give either P_useful [W] or speed [m/s], not {'both' if 'speed' in d else 'neither'}")
+        which = "both" if "speed" in d else "neither"
+        raise InputError(f"{w}: give either P_useful [W] or speed [m/s], not {which}")
     speed = None
     if "speed" in d:
         speed = _num(d["speed"], f"{w} speed", lo=0.0, hi=20.0, unit="m/s")
@@ -252,10 +253,10 @@ def mission_from_dict(d: dict, source: str = "", base_dir: Path | None = None) -
     ves = d.get("vessels", {})
     rating = _num(ves.get("depth_rating", max(leg.depth for leg in legs)),
                   f"{src}: [vessels] depth_rating", lo=0.0, hi=MAX_DEPTH, unit="m")
-    if rating < max(leg.depth for leg in legs):
+    deepest = max(leg.depth for leg in legs)
+    if rating < deepest:
         raise InputError(f"{src}: [vessels] depth_rating = {rating:g} m is less than the deepest leg "
-                         f"({max(leg.depth for leg in legs):g} m); allowed [{max(leg.depth for leg in legs):g}, "
-                         f"{MAX_DEPTH:g}] m")
+                         f"({deepest:g} m); allowed [{deepest:g}, {MAX_DEPTH:g}] m")
     material = _choice(ves.get("material", "Ti-6Al-4V"), f"{src}: [vessels] material", tuple(MATERIALS))
     duration = sum(leg.duration for leg in legs)
     solver = solver_options(d.get("solver", {}), duration, lambda k: f"{src}: [solver] {k}")

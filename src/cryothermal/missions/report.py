@@ -100,7 +100,7 @@ def tables(res, ev: dict) -> dict[str, pd.DataFrame]:
     """The CSV tables (SI)."""
     masses, vessels = [], []
     for m, by in ev["systems"].items():
-        for key, s in by.items():
+        for s in by.values():
             for item, v in s["masses"].items():
                 masses.append({"material": m, "rating": s["rating"], "item": item, "mass": v})
             masses.append({"material": m, "rating": s["rating"], "item": "total", "mass": s["M_system"]})
@@ -114,7 +114,8 @@ def tables(res, ev: dict) -> dict[str, pd.DataFrame]:
             for m, by in ev["systems"].items() for s in by.values()]
     comp += [{"system": "paper R12, atmosphere", "e_low": E_ATMOSPHERE, "e_high": E_ATMOSPHERE,
               "source": "paper, introduction"},
-             {"system": "paper R12, 6000 m", "e_low": E_DEPTH, "e_high": E_DEPTH, "source": "paper, introduction"}]
+             {"system": "paper R12, 6000 m", "e_low": E_DEPTH, "e_high": E_DEPTH,
+              "source": "paper, introduction"}]
     comp += [{"system": a[0], "e_low": a[1], "e_high": a[2], "source": a[4]} for a in ALTERNATIVES]
     c = ev["claim"]
     claim = pd.DataFrame([{"id": c.id, "statement": c.statement, "value": c.value, "verdict": c.verdict,
