@@ -66,6 +66,10 @@ def test_inventories_balance_the_flows(one_leg):
     assert f["M_lox_left"] + f["M_ox_evap"] == pytest.approx(50.0, rel=1e-12)
     # the stored CO2 is the heel plus what the fuel formed less what the gas volumes took up
     assert f["M_co2_stored"] - 5.0 == pytest.approx(one_leg.sim.final["M_lcd"], rel=1e-12)
+    # the heat leak's share of the LOX evaporated: Q_ox_s / h_fg over the run
+    st = one_leg.points[0]["stationary"]
+    assert f["M_lox_leak"] == pytest.approx(st["Q_ox_s"] / st["h_fg_so"] * 1200.0, rel=1e-3)
+    assert 0.0 < f["M_lox_leak"] < f["M_ox_evap"]
 
 
 def test_useful_energy_equals_the_profile(one_leg):
@@ -128,3 +132,14 @@ def test_specific_energy_by_hand():
     assert s["M_system"] == pytest.approx(M, rel=1e-9)
     assert s["e_system"] == pytest.approx(1000e3 / M, rel=1e-9)
     assert s["e_reactants"] == pytest.approx(1000e3 / 400.0, rel=1e-12)
+
+
+def test_cli_lists_and_refuses(run, tmp_path):
+    r = run("mission", "--list")
+    assert r.returncode == 0 and "design" in r.stdout and "short" in r.stdout
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[mission]\nname = 'x'\n[[legs]]\nduration = 10.0\nP_useful = 1e3\ndepth = -5.0\n"
+                   "T_e = 288.15\n[inventories]\nM_lox0 = 1.0\nM_fuel0 = 1.0\nM_co2_0 = 0.0\n")
+    r = run("mission", str(bad), "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "depth = -5 m is out of range" in r.stderr
+    assert not (tmp_path / "o").exists()

@@ -30,10 +30,8 @@ def add_parser(subparsers) -> None:
 
 def cmd_mission(args) -> int:
     from ..errors import InputError
-    from ..io import FolderLock
     from ..missions import example_names, load_mission
-    from ..studies.validate import output_dir
-    from .simulate import _slug
+    from .simulate import _slug, take_folder
 
     if args.list:
         for name in example_names():
@@ -45,11 +43,7 @@ def cmd_mission(args) -> int:
         raise InputError("mission needs a mission file or the name of a shipped mission (or --list)")
     m = load_mission(args.mission)
     out = f"mission-{_slug(m.name)}" if args.out is None else args.out
-    try:
-        output_dir(out, "out")
-        lock = FolderLock(out)
-    except InputError as exc:
-        raise InputError(f"--out: {exc}") from None
+    lock = take_folder(out)
     from ..missions.report import evaluate, write_mission
     from ..missions.run import run_mission
     try:
@@ -74,6 +68,8 @@ def _print(res, ev) -> None:
     print(f"  fuel burnt {f['M_fuel_burnt']:.1f} of {m.M_fuel0:g} kg, LOX evaporated {f['M_ox_evap']:.1f} of "
           f"{m.M_lox0:g} kg, CO2 stored {f['M_co2_stored']:.1f} kg, water {f['M_H2O']:.1f} kg, "
           f"p_sc max {res.sim.data['p_sc'].max() / 1e5:.2f} bar")
+    print(f"  LOX evaporated by the heat leak {f['M_lox_leak']:.1f} kg (used by the engine); boil-off if the "
+          f"plant stopped {res.summary()['m_boiloff_idle'] * 86400:.1f} kg/day")
     for mat, by in ev["systems"].items():
         a, b = by["atmosphere"], by["depth"]
         print(f"  {mat:<10} atmosphere {a['M_system']:7.0f} kg {a['e_system']:6.0f} Wh/kg | {b['rating']:>7} "

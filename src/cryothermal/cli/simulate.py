@@ -69,10 +69,8 @@ OPTION_NAMES = {"method": "--method", "rtol": "--rtol", "time_steps": "--dt", "d
 def cmd_simulate(args) -> int:
     from ..errors import InputError
     from ..experiments import example_names, load_scenario
-    from ..io import FolderLock
     from ..simulation import simulate
     from ..solvers.dynamic import SimulationStopped
-    from ..studies.validate import output_dir
 
     if args.list:
         from ..experiments import example_path
@@ -104,12 +102,7 @@ def cmd_simulate(args) -> int:
     for w in sc.late_changes():
         print(f"cryothermal: warning: {w}", file=sys.stderr)
     out = f"simulation-{_slug(sc.name)}" if args.out is None else args.out
-    try:
-        # the folder is checked (and taken) before the run, not after it
-        output_dir(out, "out")
-        lock = FolderLock(out)
-    except InputError as exc:
-        raise InputError(f"--out: {exc}") from None
+    lock = take_folder(out)
     try:
         res = simulate(sc, progress=args.progress)
         files = res.write(out, plots=False if args.no_plots else None)
@@ -139,6 +132,18 @@ def cmd_simulate(args) -> int:
     if res.status != "completed":
         raise SimulationStopped(f"{res.message}; the data up to t = {last:g} s are in {out}", float(last))
     return 0
+
+
+def take_folder(out: str):
+    """Check and lock the output folder `out` before a run (not after it); returns the lock."""
+    from ..errors import InputError
+    from ..io import FolderLock
+    from ..studies.validate import output_dir
+    try:
+        output_dir(out, "out")
+        return FolderLock(out)
+    except InputError as exc:
+        raise InputError(f"--out: {exc}") from None
 
 
 def _slug(name: str) -> str:

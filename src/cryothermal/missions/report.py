@@ -39,6 +39,7 @@ COLUMNS = {
     "M_fuel_burnt": ("kg", "fuel burnt since the start"), "M_fuel_left": ("kg", "fuel left in the tank"),
     "M_ox_evap": ("kg", "liquid O2 evaporated since the start"), "M_lox_left": ("kg", "liquid O2 left"),
     "M_co2_stored": ("kg", "liquid CO2 in the vessel (heel included)"),
+    "M_lox_leak": ("kg", "liquid O2 evaporated by the LOX vessel's heat leak (part of M_ox_evap)"),
     "M_H2O": ("kg", "water drained and stored"), "E_engine": ("J", "engine shaft work"),
     "E_comp": ("J", "compressor electric energy"), "E_useful": ("J", "useful electric energy delivered"),
     "P_demand": ("W", "useful power the profile asks for"), "P_useful": ("W", "useful power delivered"),

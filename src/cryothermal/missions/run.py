@@ -90,7 +90,7 @@ class MissionResult:
     sim : SimulationResult
         The run (time series, balances, events).
     inventories : pandas.DataFrame
-        Against time [s]: ``M_fuel_left, M_fuel_burnt, M_lox_left, M_ox_evap, M_co2_stored, M_H2O``
+        Against time [s]: ``M_fuel_left, M_fuel_burnt, M_lox_left, M_ox_evap, M_lox_leak, M_co2_stored, M_H2O``
         [kg], ``E_useful, E_engine, E_comp`` [J], ``P_demand`` [W].
     status : str
         ``"completed"`` or ``"ended early"``.
@@ -121,6 +121,9 @@ class MissionResult:
         """Plain numbers of the run (SI)."""
         f = self.final
         d = {k: float(f[k]) for k in self.inventories.columns}
+        data = self.sim.data
+        # the dewar's boil-off rate if the plant stopped (heat leak at the last state) [kg/s]
+        d["m_boiloff_idle"] = float(data["Q_ox_s"].iloc[-1] / data["h_fg_so"].iloc[-1])
         d.update(status=self.status, reason=self.reason, t_end=self.t_end, duration=self.mission.duration,
                  E_demand=self.mission.E_useful, wall_time=self.wall_time,
                  p_sc_max=float(self.sim.data["p_sc"].max()), T_sc_min=float(self.sim.data["T_sc"].min()),
@@ -142,6 +145,10 @@ def _inventories(m: Mission, data: pd.DataFrame, eta_gen: float) -> pd.DataFrame
     inv["M_fuel_left"] = m.M_fuel0 - inv["M_fuel_burnt"]
     inv["M_ox_evap"] = data["M_ox_evap"].to_numpy()
     inv["M_lox_left"] = m.M_lox0 - inv["M_ox_evap"]
+    # liquid O2 the heat leak into the LOX vessel evaporates (Q_ox_s / h_fg, trapezoid between rows):
+    # used by the engine while it runs; the boil-off of a stopped plant would be vented
+    leak = (data["Q_ox_s"] / data["h_fg_so"]).to_numpy()
+    inv["M_lox_leak"] = np.concatenate([[0.0], np.cumsum(0.5 * (leak[1:] + leak[:-1]) * np.diff(t))])
     inv["M_co2_stored"] = m.M_co2_0 + data["M_lcd"].to_numpy()
     inv["M_H2O"] = data["M_H2O"].to_numpy()
     inv["E_engine"] = data["E_engine"].to_numpy()
