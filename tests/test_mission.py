@@ -143,3 +143,8 @@ def test_cli_lists_and_refuses(run, tmp_path):
     r = run("mission", str(bad), "--out", str(tmp_path / "o"))
     assert r.returncode == 2 and "depth = -5 m is out of range" in r.stderr
     assert not (tmp_path / "o").exists()
+
+
+def test_ug27_refuses_thick_shells():
+    with pytest.raises(InputError, match="beyond UG-27"):
+        sz.t_cylinder_internal(0.4 * 138e6, 0.5, 138e6)

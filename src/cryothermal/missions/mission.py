@@ -156,7 +156,7 @@ def profile_energy(m: Mission) -> float:
         E += leg.P_useful * leg.duration
         if k > 0:
             # the ramp starts at the leg change and runs into this leg
-            E += 0.5 * (m.legs[k - 1].P_useful - leg.P_useful) * min(m.ramp, leg.duration)
+            E += 0.5 * (m.legs[k - 1].P_useful - leg.P_useful) * min(m.ramp, 0.5 * leg.duration)
     return E
 
 

@@ -90,8 +90,8 @@ class MissionResult:
     sim : SimulationResult
         The run (time series, balances, events).
     inventories : pandas.DataFrame
-        Against time [s]: ``M_fuel_left, M_fuel_burnt, M_lox_left, M_ox_evap, M_lox_leak, M_co2_stored, M_H2O``
-        [kg], ``E_useful, E_engine, E_comp`` [J], ``P_demand`` [W].
+        Against time [s]: ``M_fuel_left, M_fuel_burnt, M_lox_left, M_ox_evap, M_lox_leak,
+        M_co2_stored, M_H2O`` [kg], ``E_useful, E_engine, E_comp`` [J], ``P_demand, P_useful`` [W].
     status : str
         ``"completed"`` or ``"ended early"``.
     reason : str

@@ -32,6 +32,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..errors import InputError
+
 #: gravity [m/s2] and sea water density [kg/m3] (UNESCO 1981 at 35 psu, 2 degC and ~300 bar
 #: averages 1040; at the surface 1027; we take 1030 for the pressure and the buoyancy)
 G = 9.80665
@@ -96,12 +98,24 @@ def pressure_at(depth: float) -> float:
 
 
 def t_cylinder_internal(P: float, R: float, S: float, E: float = E_JOINT) -> float:
-    """UG-27(c)(1): cylinder wall [m] for internal gauge pressure `P` [Pa], inside radius `R` [m]."""
+    """UG-27(c)(1): cylinder wall [m] for internal gauge pressure `P` [Pa], inside radius `R` [m].
+
+    Valid for P <= 0.385 S E (thin shells); beyond it the code sends to Appendix 1-2.
+    """
+    if P > 0.385 * S * E:
+        raise InputError(f"internal pressure {P:g} Pa is beyond UG-27(c)(1)'s range; allowed "
+                         f"<= 0.385 S E = {0.385 * S * E:g} Pa")
     return P * R / (S * E - 0.6 * P)
 
 
 def t_sphere_internal(P: float, R: float, S: float, E: float = E_JOINT) -> float:
-    """UG-27(d): spherical shell or hemispherical head wall [m] for internal gauge pressure `P` [Pa]."""
+    """UG-27(d): spherical shell or hemispherical head wall [m] for internal gauge pressure `P` [Pa].
+
+    Valid for P <= 0.665 S E; beyond it the code sends to Appendix 1-3.
+    """
+    if P > 0.665 * S * E:
+        raise InputError(f"internal pressure {P:g} Pa is beyond UG-27(d)'s range; allowed "
+                         f"<= 0.665 S E = {0.665 * S * E:g} Pa")
     return P * R / (2.0 * S * E - 0.2 * P)
 
 
