@@ -21,7 +21,7 @@ def main(name: str = "design") -> None:
     t1 = time.perf_counter()
     ev = evaluate(res)
     t2 = time.perf_counter()
-    st, f = res.sim.trajectory.stats, res.final
+    st, f = res.sims[0].trajectory.stats, res.final
     print(f"mission '{res.mission.name}': {res.status}, {res.t_end / 3600:.4g} h simulated")
     print(f"  run {t1 - t0:.1f} s ({st.get('method')}, {st.get('n_steps')} steps, {st.get('n_eval')} "
           f"evaluations), sizing {t2 - t1:.2f} s")

@@ -59,13 +59,13 @@ def test_leg_needs_power_or_speed():
 
 
 def test_inventories_balance_the_flows(one_leg):
-    bal = one_leg.sim.balances
+    bal = one_leg.sims[0].balances
     worst = max(abs(v["relative"]) for k, v in bal.items() if "defect" not in k)
     assert worst < 1e-6
     f = one_leg.final
     assert f["M_lox_left"] + f["M_ox_evap"] == pytest.approx(50.0, rel=1e-12)
     # the stored CO2 is the heel plus what the fuel formed less what the gas volumes took up
-    assert f["M_co2_stored"] - 5.0 == pytest.approx(one_leg.sim.final["M_lcd"], rel=1e-12)
+    assert f["M_co2_stored"] - 5.0 == pytest.approx(one_leg.data["M_lcd"].iloc[-1], rel=1e-12)
     # the heat leak's share of the LOX evaporated: Q_ox_s / h_fg over the run
     st = one_leg.points[0]["stationary"]
     assert f["M_lox_leak"] == pytest.approx(st["Q_ox_s"] / st["h_fg_so"] * 1200.0, rel=1e-3)
@@ -148,3 +148,23 @@ def test_cli_lists_and_refuses(run, tmp_path):
 def test_ug27_refuses_thick_shells():
     with pytest.raises(InputError, match="beyond UG-27"):
         sz.t_cylinder_internal(0.4 * 138e6, 0.5, 138e6)
+
+
+def test_stopped_plant_boils_off_its_lox(one_leg):
+    """A leg of zero power: the plant stops, the LOX boils off at the heat leak's rate and is vented;
+    the run after it starts again with the LOX left."""
+    from cryothermal.missions.run import boil_off_rate, run_mission
+    run_leg = {"duration": 600.0, "P_useful": 5000.0, "depth": 100.0, "T_e": 288.15}
+    stop = {"duration": 86400.0, "P_useful": 0.0, "depth": 100.0, "T_e": 288.15}
+    res = run_mission(_mission(legs=[run_leg, stop, run_leg]))
+    assert res.status == "completed" and len(res.sims) == 2
+    f = res.final
+    rate = boil_off_rate(res.params, 288.15)
+    assert f["M_lox_vented"] == pytest.approx(rate * 86400.0, rel=1e-12)
+    assert f["M_lox_left"] == pytest.approx(50.0 - f["M_ox_evap"] - f["M_lox_vented"], rel=1e-12)
+    # the heat leak with the plant stopped is the one it has running (the same insulation, T_so)
+    st = one_leg.points[0]["stationary"]
+    assert rate == pytest.approx(st["Q_ox_s"] / st["h_fg_so"], rel=1e-3)
+    assert res.t_end == pytest.approx(600.0 + 86400.0 + 600.0)
+    # both runs' useful energy, none while stopped
+    assert f["E_useful"] == pytest.approx(res.mission.E_useful, rel=1e-5)

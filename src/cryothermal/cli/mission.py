@@ -67,9 +67,10 @@ def _print(res, ev) -> None:
           f"{f['E_engine'] / 3.6e6:.1f} kWh, compressor {f['E_comp'] / 3.6e6:.1f} kWh")
     print(f"  fuel burnt {f['M_fuel_burnt']:.1f} of {m.M_fuel0:g} kg, LOX evaporated {f['M_ox_evap']:.1f} of "
           f"{m.M_lox0:g} kg, CO2 stored {f['M_co2_stored']:.1f} kg, water {f['M_H2O']:.1f} kg, "
-          f"p_sc max {res.sim.data['p_sc'].max() / 1e5:.2f} bar")
-    print(f"  LOX evaporated by the heat leak {f['M_lox_leak']:.1f} kg (used by the engine); boil-off if the "
-          f"plant stopped {res.summary()['m_boiloff_idle'] * 86400:.1f} kg/day")
+          f"p_sc max {res.data['p_sc'].max() / 1e5:.2f} bar")
+    print(f"  LOX evaporated by the heat leak {f['M_lox_leak']:.1f} kg (drawn by the engine), boiled off "
+          f"while stopped {f['M_lox_vented']:.1f} kg; boil-off of a stopped plant "
+          f"{res.summary()['m_boiloff_idle'] * 86400:.1f} kg/day")
     for mat, by in ev["systems"].items():
         a, b = by["atmosphere"], by["depth"]
         print(f"  {mat:<10} atmosphere {a['M_system']:7.0f} kg {a['e_system']:6.0f} Wh/kg | {b['rating']:>7} "

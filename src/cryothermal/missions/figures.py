@@ -29,14 +29,15 @@ def render(res, ev: dict) -> list[RenderedFigure]:
     def power(ax):
         ax.plot(t_h, inv["P_demand"] / 1e3, "k--", label="asked (profile)")
         ax.plot(t_h, inv["P_useful"] / 1e3, "tab:blue", label="delivered (P_useful)")
-        ax.plot(t_h, res.sim.data["P_comp"].to_numpy() / 1e3, "tab:red", label="compressor P_comp")
+        ax.plot(t_h, inv["P_comp"] / 1e3, "tab:red", label="compressor P_comp")
         ax.set_xlabel("time [h]")
         ax.set_ylabel("power [kW]")
         ax.legend(fontsize=8)
 
     def inventories(ax):
         for col, lab in (("M_fuel_left", "fuel left"), ("M_lox_left", "LOX left"),
-                         ("M_ox_evap", "LOX evaporated"), ("M_co2_stored", "CO2 stored"),
+                         ("M_ox_evap", "LOX evaporated"), ("M_lox_vented", "LOX boiled off, stopped"),
+                         ("M_co2_stored", "CO2 stored"),
                          ("M_H2O", "water drained")):
             ax.plot(t_h, inv[col], label=lab)
         ax.set_xlabel("time [h]")

@@ -11,7 +11,7 @@ A mission file (see ``cryothermal/missions/examples``)::
     [[legs]]                      # in order; each leg gives P_useful or speed
     name = "survey"
     duration = 72000.0            # [s]
-    P_useful = 12000.0            # [W] useful electric power asked of the plant
+    P_useful = 12000.0            # [W] useful electric power asked of the plant (0: plant stopped)
     # speed = 2.5                 # [m/s] instead: P_useful = P_hotel + k speed^3
     depth = 6000.0                # [m]
     T_e = 275.15                  # [K] sea-water temperature
@@ -154,8 +154,8 @@ def profile_energy(m: Mission) -> float:
     E = 0.0
     for k, leg in enumerate(m.legs):
         E += leg.P_useful * leg.duration
-        if k > 0:
-            # the ramp starts at the leg change and runs into this leg
+        if k > 0 and leg.P_useful > 0.0 and m.legs[k - 1].P_useful > 0.0:
+            # the ramp starts at the leg change and runs into this leg (a stopped plant: none)
             E += 0.5 * (m.legs[k - 1].P_useful - leg.P_useful) * min(m.ramp, 0.5 * leg.duration)
     return E
 
@@ -186,7 +186,8 @@ def _leg(d, k: int, src: str, prop: dict | None) -> Leg:
             raise InputError(f"{w}: a leg given by speed needs the [propulsion] P_hotel and k")
         P = prop["P_hotel"] + prop["k"] * speed ** 3
     else:
-        P = _num(d["P_useful"], f"{w} P_useful", lo=0.0, lo_open=True, hi=1e6, unit="W")
+        # zero: the plant is stopped for the leg (its LOX boils off and is vented)
+        P = _num(d["P_useful"], f"{w} P_useful", lo=0.0, hi=1e6, unit="W")
     return Leg(name, dur, P, depth, T_e, speed)
 
 
@@ -234,6 +235,9 @@ def mission_from_dict(d: dict, source: str = "", base_dir: Path | None = None) -
         prop = {k: _num(pr.get(k), f"{src}: [propulsion] {k}", lo=0.0, unit=u)
                 for k, u in (("P_hotel", "W"), ("k", "W s3/m3"))}
     legs = tuple(_leg(leg, k, src, prop) for k, leg in enumerate(d["legs"]))
+    if all(leg.P_useful == 0.0 for leg in legs):
+        raise InputError(f"{src}: [[legs]] every leg has P_useful = 0 (the plant stopped); at least one "
+                         f"must run the plant, P_useful > 0 W")
     ol = d.get("operating_line", {})
     rule = _choice(ol.get("rule", "best_efficiency"), f"{src}: [operating_line] rule", RULES)
     speeds = ()

@@ -39,6 +39,8 @@ COLUMNS = {
     "M_fuel_burnt": ("kg", "fuel burnt since the start"), "M_fuel_left": ("kg", "fuel left in the tank"),
     "M_ox_evap": ("kg", "liquid O2 evaporated since the start"), "M_lox_left": ("kg", "liquid O2 left"),
     "M_co2_stored": ("kg", "liquid CO2 in the vessel (heel included)"),
+    "M_lox_vented": ("kg", "liquid O2 boiled off and vented while the plant was stopped"),
+    "P_comp": ("W", "compressor electric power"),
     "M_lox_leak": ("kg", "liquid O2 evaporated by the LOX vessel's heat leak (part of M_ox_evap)"),
     "M_H2O": ("kg", "water drained and stored"), "E_engine": ("J", "engine shaft work"),
     "E_comp": ("J", "compressor electric energy"), "E_useful": ("J", "useful electric energy delivered"),
@@ -64,7 +66,7 @@ DEPTHS = np.arange(0.0, 6001.0, 500.0)
 def needs_of(res) -> Needs:
     """What the mission's run asks of the vessels (densities from CoolProp)."""
     import CoolProp.CoolProp as CP
-    d, p = res.sim.data, res.sim.params
+    d, p = res.data, res.params
     fl = default_fluids()
     f = res.final
     rho_lox = fl.saturation_p("O2", float(d["p_so"].max()), "liquid").rho
@@ -148,7 +150,7 @@ def write_mission(res, out_dir: str | Path, ev: dict | None = None) -> list[Path
     (out / "figures").mkdir(parents=True, exist_ok=True)
     ev = ev or evaluate(res)
     files = []
-    ts = res.sim.data.reset_index()
+    ts = res.data.reset_index()
     files.append(write_table(ts, out / "timeseries.csv"))
     tabs = tables(res, ev)
     for name, df in tabs.items():

@@ -8,7 +8,10 @@ seconds adds nothing but run time).  The loaded LOX becomes the LOX vessel's
 ``M_lox0``, so the run stops at the ``lox_exhausted`` limit when it has all
 evaporated; the fuel loaded is checked against the fuel burnt along the time
 series (the plant has no fuel-tank state).  The CO2 vessel is sized from the
-run, so its capacity limit is lifted.
+run, so its capacity limit is lifted.  A leg of zero useful power stops the
+plant: the legs between stops are run one stretch at a time, each from its
+stationary state (the start-up transient of the engine is not modelled), and
+during a stop the LOX boils off through the heat leak and is vented.
 
 :func:`run_mission` returns a :class:`MissionResult`: the simulation, the
 inventories against time, the energies and why the mission ended early.
@@ -17,7 +20,7 @@ inventories against time, the energies and why the mission ended early.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -86,31 +89,37 @@ class MissionResult:
     ----------
     mission : Mission
     points : list of dict
-        Each leg's operating point.
-    sim : SimulationResult
-        The run (time series, balances, events).
+        Each leg's operating point (None for a leg with the plant stopped).
+    sims : list of SimulationResult
+        One run per stretch of legs with the plant running (time series, balances, events).
+    data : pandas.DataFrame
+        The plant's time series of every run, on the mission's time [s] (the
+        quadrature columns such as ``M_fuel`` count from the start of each run).
     inventories : pandas.DataFrame
-        Against time [s]: ``M_fuel_left, M_fuel_burnt, M_lox_left, M_ox_evap, M_lox_leak,
-        M_co2_stored, M_H2O`` [kg], ``E_useful, E_engine, E_comp`` [J], ``P_demand, P_useful`` [W].
+        Against the mission's time [s]: ``M_fuel_left, M_fuel_burnt, M_lox_left, M_ox_evap,
+        M_lox_leak, M_lox_vented, M_co2_stored, M_H2O`` [kg], ``E_useful, E_engine, E_comp`` [J],
+        ``P_demand, P_useful, P_comp`` [W].
     status : str
         ``"completed"`` or ``"ended early"``.
     reason : str
         Why it ended early ("" if completed).
     t_end : float
         When the mission ended [s].
+    params : Parameters
     wall_time : float
         [s]
     """
 
     mission: Mission
     points: list
-    sim: object
+    sims: list
+    data: pd.DataFrame
     inventories: pd.DataFrame
     status: str
     reason: str
     t_end: float
+    params: Parameters | None = None
     wall_time: float = 0.0
-    extra: dict = field(default_factory=dict)
 
     @property
     def final(self) -> pd.Series:
@@ -119,58 +128,91 @@ class MissionResult:
 
     def summary(self) -> dict:
         """Plain numbers of the run (SI)."""
-        f = self.final
+        f, data = self.final, self.data
         d = {k: float(f[k]) for k in self.inventories.columns}
-        data = self.sim.data
-        # the dewar's boil-off rate if the plant stopped (heat leak at the last state) [kg/s]
-        d["m_boiloff_idle"] = float(data["Q_ox_s"].iloc[-1] / data["h_fg_so"].iloc[-1])
         d.update(status=self.status, reason=self.reason, t_end=self.t_end, duration=self.mission.duration,
                  E_demand=self.mission.E_useful, wall_time=self.wall_time,
-                 p_sc_max=float(self.sim.data["p_sc"].max()), T_sc_min=float(self.sim.data["T_sc"].min()),
-                 balance_worst=max((abs(v["relative"]) for k, v in self.sim.balances.items()
+                 m_boiloff_idle=boil_off_rate(self.params, max(leg.T_e for leg in self.mission.legs)),
+                 p_sc_max=float(data["p_sc"].max()), T_sc_min=float(data["T_sc"].min()),
+                 balance_worst=max((abs(v["relative"]) for sim in self.sims for k, v in sim.balances.items()
                                     if "defect" not in k), default=float("nan")))
         return d
 
 
-def demand(m: Mission, t: np.ndarray) -> np.ndarray:
-    """Useful power the profile asks for at times `t` [W] (ramps linear in power)."""
-    sig = _table(m, [leg.P_useful for leg in m.legs])
-    return np.array([sig.value(float(v)) for v in t])
+def boil_off_rate(params: Parameters, T_e: float) -> float:
+    """LOX boiled off by the heat leak with the plant stopped [kg/s]: ``UA (T_e - T_so) / h_fg``
+    at the LOX vessel's set pressure (the vapour is vented, none is drawn by the engine)."""
+    from ..plant.heat_leaks import heat_leak
+    from ..properties.fluids import default_fluids
+    fl = default_fluids()
+    p_so = params.setpoints.p_so
+    liq, vap = fl.saturation_p("O2", p_so, "liquid"), fl.saturation_p("O2", p_so, "vapour")
+    return heat_leak(params.lox_vessel.UA_leak, T_e, liq.T) / (vap.h - liq.h)
 
 
-def _inventories(m: Mission, data: pd.DataFrame, eta_gen: float) -> pd.DataFrame:
+def _inventories(m: Mission, data: pd.DataFrame, eta_gen: float, base: dict) -> pd.DataFrame:
+    """Inventories of one run of the plant, on the mission's time, counted from `base`."""
     t = data.index.to_numpy(float)
-    inv = pd.DataFrame(index=pd.Index(t, name="t"))
-    inv["M_fuel_burnt"] = data["M_fuel"].to_numpy()
+    inv = pd.DataFrame(index=pd.Index(t + base["t"], name="t"))
+    inv["M_fuel_burnt"] = base["fuel"] + data["M_fuel"].to_numpy()
     inv["M_fuel_left"] = m.M_fuel0 - inv["M_fuel_burnt"]
-    inv["M_ox_evap"] = data["M_ox_evap"].to_numpy()
-    inv["M_lox_left"] = m.M_lox0 - inv["M_ox_evap"]
+    inv["M_ox_evap"] = base["evap"] + data["M_ox_evap"].to_numpy()
     # liquid O2 the heat leak into the LOX vessel evaporates (Q_ox_s / h_fg, trapezoid between rows):
-    # used by the engine while it runs; the boil-off of a stopped plant would be vented
+    # drawn by the engine while it runs; with the plant stopped it is vented (M_lox_vented)
     leak = (data["Q_ox_s"] / data["h_fg_so"]).to_numpy()
-    inv["M_lox_leak"] = np.concatenate([[0.0], np.cumsum(0.5 * (leak[1:] + leak[:-1]) * np.diff(t))])
-    inv["M_co2_stored"] = m.M_co2_0 + data["M_lcd"].to_numpy()
-    inv["M_H2O"] = data["M_H2O"].to_numpy()
-    inv["E_engine"] = data["E_engine"].to_numpy()
-    inv["E_comp"] = data["E_comp"].to_numpy()
+    inv["M_lox_leak"] = base["leak"] + np.concatenate([[0.0], np.cumsum(0.5 * (leak[1:] + leak[:-1])
+                                                                         * np.diff(t))])
+    inv["M_lox_vented"] = base["vented"]
+    inv["M_lox_left"] = m.M_lox0 - inv["M_ox_evap"] - inv["M_lox_vented"]
+    inv["M_co2_stored"] = base["co2"] + data["M_lcd"].to_numpy()
+    inv["M_H2O"] = base["h2o"] + data["M_H2O"].to_numpy()
+    inv["E_engine"] = base["E_engine"] + data["E_engine"].to_numpy()
+    inv["E_comp"] = base["E_comp"] + data["E_comp"].to_numpy()
     inv["E_useful"] = eta_gen * inv["E_engine"] - inv["E_comp"]
-    inv["P_demand"] = demand(m, t)
+    inv["P_demand"] = demand(replace(m, legs=base["legs"]), t)
     inv["P_useful"] = data["P_useful"].to_numpy()
+    inv["P_comp"] = data["P_comp"].to_numpy()
     return inv
 
 
-def _fuel_out(m: Mission, inv: pd.DataFrame) -> float | None:
-    """Time [s] the loaded fuel is burnt (linear between rows), None if it lasts."""
-    left = inv["M_fuel_left"].to_numpy()
+def _idle(m: Mission, leg, last: pd.Series, rate: float, t0: float) -> pd.DataFrame:
+    """Two rows for a leg with the plant stopped: the LOX boils off and is vented."""
+    rows = pd.DataFrame([last, last], index=pd.Index([t0, t0 + leg.duration], name="t"))
+    rows.iloc[1, rows.columns.get_loc("M_lox_vented")] += rate * leg.duration
+    rows.iloc[1, rows.columns.get_loc("M_lox_left")] -= rate * leg.duration
+    rows[["P_demand", "P_useful", "P_comp"]] = 0.0
+    return rows
+
+
+def _stretches(m: Mission) -> list[tuple]:
+    """The legs in stretches: ``("run", [legs...])`` of running legs, ``("idle", leg)``."""
+    out: list = []
+    for leg in m.legs:
+        if leg.P_useful == 0.0:
+            out.append(("idle", leg))
+        elif out and out[-1][0] == "run":
+            out[-1][1].append(leg)
+        else:
+            out.append(("run", [leg]))
+    return out
+
+
+def _ran_out(inv: pd.DataFrame, col: str) -> float | None:
+    """Time [s] the inventory `col` reaches zero (linear between rows), None if it lasts."""
+    left = inv[col].to_numpy()
     if left[-1] > 0.0:
         return None
     t = inv.index.to_numpy(float)
     k = int(np.argmax(left <= 0.0))
-    return float(np.interp(0.0, [left[k], left[k - 1]], [t[k], t[k - 1]]))
+    return float(np.interp(0.0, [left[k], left[k - 1]], [t[k], t[k - 1]])) if k > 0 else float(t[0])
 
 
 def run_mission(mission: Mission | str | Path, *, progress: bool | None = None) -> MissionResult:
     """Run a mission in time (see the module docstring).
+
+    Each stretch of legs with the plant running is one scenario run from its
+    stationary state; a leg of zero power stops the plant: its LOX boils off
+    and is vented (:func:`boil_off_rate`), the other inventories hold.
 
     Parameters
     ----------
@@ -183,16 +225,64 @@ def run_mission(mission: Mission | str | Path, *, progress: bool | None = None) 
     wall = time.perf_counter()
     m = mission if isinstance(mission, Mission) else load_mission(mission)
     params = load_parameters(m.parameters)
-    points = leg_points(m, params)
-    sim = simulate(mission_scenario(m, params, points), progress=progress)
-    inv = _inventories(m, sim.data, params.mission.eta_gen)
-    status, reason, t_end = "completed", "", float(inv.index[-1])
-    t_fuel = _fuel_out(m, inv)
-    if sim.status != "completed":
-        status, reason = "ended early", sim.message
-    if t_fuel is not None and t_fuel <= t_end:
-        status, t_end = "ended early", t_fuel
-        reason = (f"the fuel is exhausted at t = {t_fuel:.6g} s: the {m.M_fuel0:g} kg loaded "
-                  f"([inventories] M_fuel0) have been burnt")
-        inv = inv[inv.index <= t_fuel]
-    return MissionResult(m, points, sim, inv, status, reason, t_end, time.perf_counter() - wall)
+    running = [leg for leg in m.legs if leg.P_useful > 0.0]
+    pts = iter(leg_points(replace(m, legs=tuple(running)), params) if running else [])
+    points = [None if leg.P_useful == 0.0 else next(pts) for leg in m.legs]
+    base = dict(t=0.0, fuel=0.0, evap=0.0, leak=0.0, vented=0.0, co2=m.M_co2_0, h2o=0.0,
+                E_engine=0.0, E_comp=0.0)
+    pieces, datas, sims, k = [], [], [], 0
+    status, reason = "completed", ""
+    for kind, what in _stretches(m):
+        if kind == "idle":
+            last = pieces[-1].iloc[-1] if pieces else _start_row(m, base)
+            pieces.append(_idle(m, what, last, boil_off_rate(params, what.T_e), base["t"]))
+            base.update(t=base["t"] + what.duration, vented=float(pieces[-1]["M_lox_vented"].iloc[-1]))
+            k += 1
+            continue
+        lox_left = float(m.M_lox0 - base["evap"] - base["vented"])
+        if lox_left <= 0.0:
+            break
+        sub = replace(m, legs=tuple(what), M_lox0=lox_left)
+        sim = simulate(mission_scenario(sub, params, points[k:k + len(what)]), progress=progress)
+        k += len(what)
+        sims.append(sim)
+        datas.append(sim.data.set_axis(sim.data.index + base["t"], axis=0))
+        piece = _inventories(m, sim.data, params.mission.eta_gen, {**base, "legs": sub.legs})
+        pieces.append(piece)
+        last = piece.iloc[-1]
+        base.update(t=float(piece.index[-1]), fuel=float(last["M_fuel_burnt"]), evap=float(last["M_ox_evap"]),
+                    leak=float(last["M_lox_leak"]), co2=float(last["M_co2_stored"]),
+                    h2o=float(last["M_H2O"]), E_engine=float(last["E_engine"]), E_comp=float(last["E_comp"]))
+        if sim.status != "completed":
+            status, reason = "ended early", sim.message
+            break
+    inv = pd.concat(pieces)
+    t_end = float(inv.index[-1])
+    checks = [("M_fuel_left", f"the fuel is exhausted at t = {{:.6g}} s: the {m.M_fuel0:g} kg loaded "
+                              f"([inventories] M_fuel0) have been burnt")]
+    if not reason:
+        # a run stops itself at the lox_exhausted limit; this finds the LOX boiled off while stopped
+        checks.append(("M_lox_left", f"the LOX is exhausted at t = {{:.6g}} s: the {m.M_lox0:g} kg "
+                                     f"loaded have been used or boiled off while the plant was stopped"))
+    for col, why in checks:
+        t_out = _ran_out(inv, col)
+        if t_out is not None and t_out <= t_end:
+            status, t_end, reason = "ended early", t_out, why.format(t_out)
+            inv = inv[inv.index <= t_out]
+    data = pd.concat(datas) if datas else pd.DataFrame()
+    return MissionResult(m, points, sims, data, inv, status, reason, t_end, params,
+                         time.perf_counter() - wall)
+
+
+def _start_row(m: Mission, base: dict) -> pd.Series:
+    """The inventories at the start (a mission that begins with the plant stopped)."""
+    return pd.Series({"M_fuel_burnt": 0.0, "M_fuel_left": m.M_fuel0, "M_ox_evap": 0.0, "M_lox_leak": 0.0,
+                      "M_lox_vented": 0.0, "M_lox_left": m.M_lox0, "M_co2_stored": m.M_co2_0, "M_H2O": 0.0,
+                      "E_engine": 0.0, "E_comp": 0.0, "E_useful": 0.0, "P_demand": 0.0, "P_useful": 0.0,
+                      "P_comp": 0.0})
+
+
+def demand(m: Mission, t: np.ndarray) -> np.ndarray:
+    """Useful power the profile of running legs `m.legs` asks for at times `t` [W] (ramps linear)."""
+    sig = _table(m, [leg.P_useful for leg in m.legs])
+    return np.array([sig.value(float(v)) for v in t])
