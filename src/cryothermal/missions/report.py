@@ -136,7 +136,16 @@ def summary(res, ev: dict) -> dict:
                          for k, s in by.items()} for m, by in ev["systems"].items()}
     c = ev["claim"]
     out["R12"] = {"verdict": c.verdict, "value": c.value, "note": c.note}
-    return out
+    return _no_nan(out)
+
+
+def _no_nan(v):
+    """NaN (a quantity that does not apply, e.g. buoyancy inside a hull) as null in JSON."""
+    if isinstance(v, dict):
+        return {k: _no_nan(x) for k, x in v.items()}
+    if isinstance(v, float) and v != v:
+        return None
+    return v
 
 
 def write_mission(res, out_dir: str | Path, ev: dict | None = None) -> list[Path]:
@@ -161,6 +170,7 @@ def write_mission(res, out_dir: str | Path, ev: dict | None = None) -> list[Path
     figs = render(res, ev)
     for f in figs:
         files.append(atomic_write_bytes(out / "figures" / f"{f.key}.png", f.png))
-    files.append(atomic_write_text(out / "summary.json", json.dumps(summary(res, ev), indent=2, default=str)))
+    files.append(atomic_write_text(out / "summary.json", json.dumps(summary(res, ev), indent=2, default=str,
+                                                                        allow_nan=False)))
     files.append(atomic_write_text(out / "report.html", report_html(res, ev, tabs, figs)))
     return files
