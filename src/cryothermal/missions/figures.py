@@ -52,14 +52,17 @@ def render(res, ev: dict) -> list[RenderedFigure]:
         items = list(dict.fromkeys(i for m, k in cases for i in ev["systems"][m][k]["masses"]))
         x = np.arange(len(cases))
         bottoms = np.zeros(len(cases))
-        for item in items:
+        import matplotlib
+        colours = matplotlib.colormaps["tab20"]
+        for j, item in enumerate(items):
             v = np.array([ev["systems"][m][k]["masses"].get(item, 0.0) for m, k in cases])
-            ax.bar(x, v, bottom=bottoms, label=item)
+            ax.bar(x, v, bottom=bottoms, label=item, color=colours(j % 20))
             bottoms += v
         labels = [f"{m}\n{ev['systems'][m][k]['rating']}" for m, k in cases]
         ax.set_xticks(x, labels, fontsize=7)
         ax.set_ylabel("mass [kg]")
-        ax.legend(fontsize=6, ncol=2)
+        ax.set_ylim(0.0, 1.45 * bottoms.max())
+        ax.legend(fontsize=6, ncol=3, loc="upper left")
 
     def curve(ax):
         for m, rows in ev["curve"].items():
