@@ -21,6 +21,27 @@ def _fig(key: str, title: str, caption: str, draw, left: float | None = None) ->
     return RenderedFigure(key, title, caption, _png(fig), "mission")
 
 
+def _comparison(ax, ev: dict) -> None:
+    """This system (both ratings, each material), the paper's R12 and the alternatives' ranges."""
+    mats = list(ev["systems"])
+    names, lo, hi = [], [], []
+    for m in mats:
+        for k in ("atmosphere", "depth"):
+            s = ev["systems"][m][k]
+            names.append(f"cryothermal {m}, {s['rating']}")
+            lo.append(s["e_system"])
+            hi.append(s["e_system"])
+    names += ["paper R12, atmosphere", "paper R12, 6000 m"] + [a[0] for a in ALTERNATIVES]
+    lo += [E_ATMOSPHERE, E_DEPTH] + [a[1] for a in ALTERNATIVES]
+    hi += [E_ATMOSPHERE, E_DEPTH] + [a[2] for a in ALTERNATIVES]
+    y = np.arange(len(names))
+    n_model = 2 * len(mats)
+    colours = ["tab:blue"] * n_model + ["k", "k"] + ["tab:gray"] * len(ALTERNATIVES)
+    ax.barh(y, np.array(hi) - np.array(lo) + 4.0, left=np.array(lo) - 2.0, color=colours)
+    ax.set_yticks(y, names, fontsize=6)
+    ax.set_xlabel("specific energy [Wh/kg]")
+
+
 def render(res, ev: dict) -> list[RenderedFigure]:
     """Power profile, inventories, mass breakdown, specific energy against depth, comparison."""
     inv = res.inventories
@@ -72,24 +93,6 @@ def render(res, ev: dict) -> list[RenderedFigure]:
         ax.set_ylabel("specific energy [Wh/kg]")
         ax.legend(fontsize=8)
 
-    def comparison(ax):
-        names, lo, hi = [], [], []
-        for m in mats:
-            for k in ("atmosphere", "depth"):
-                s = ev["systems"][m][k]
-                names.append(f"cryothermal {m}, {s['rating']}")
-                lo.append(s["e_system"])
-                hi.append(s["e_system"])
-        names += ["paper R12, atmosphere", "paper R12, 6000 m"] + [a[0] for a in ALTERNATIVES]
-        lo += [E_ATMOSPHERE, E_DEPTH] + [a[1] for a in ALTERNATIVES]
-        hi += [E_ATMOSPHERE, E_DEPTH] + [a[2] for a in ALTERNATIVES]
-        y = np.arange(len(names))
-        n_model = 2 * len(mats)
-        colours = ["tab:blue"] * n_model + ["k", "k"] + ["tab:gray"] * len(ALTERNATIVES)
-        ax.barh(y, np.array(hi) - np.array(lo) + 4.0, left=np.array(lo) - 2.0, color=colours)
-        ax.set_yticks(y, names, fontsize=6)
-        ax.set_xlabel("specific energy [Wh/kg]")
-
     return [
         _fig("mission_power", "Useful power: asked and delivered", "Useful power is the generator's "
              "output less the compressor's.", power),
@@ -101,7 +104,7 @@ def render(res, ev: dict) -> list[RenderedFigure]:
              "Vessels rated for the depth (b).", curve),
         _fig("mission_comparison", "Specific energy: this system, the paper, the alternatives",
              "Blue: this model; black: the paper's R12; grey: the cited ranges of the alternatives "
-             "(comparison.csv gives the sources).", comparison, left=0.42),
+             "(comparison.csv gives the sources).", lambda ax: _comparison(ax, ev), left=0.42),
     ]
 
 
