@@ -99,3 +99,13 @@ def judge_r12(results: dict, depth_rating: float = 6000.0) -> ClaimRecord:
             f"strength and stiffness per density. The machinery masses rest on scaling laws with "
             f"assumed coefficients (see system.EQUIPMENT).")
     return ClaimRecord("R12", STATEMENT, value, verdict, "emergent", note)
+
+
+def evaluate_r12(mission: str = "design") -> ClaimRecord:
+    """R12 on a mission (by default the shipped design mission, about a minute): run, size, judge.
+
+    The one call a claims table needs; the record's fields are those of the other claims.
+    """
+    from .report import evaluate
+    from .run import run_mission
+    return evaluate(run_mission(mission, progress=False))["claim"]
