@@ -119,7 +119,7 @@ def report_html(res, ev: dict, tabs: dict, figs: list[RenderedFigure]) -> str:
     head = (f"<h1>{e(m.name)}</h1><p>{e(m.description)}</p>"
             f"<p>Status: <b>{e(res.status)}</b> at t = {res.t_end / 3600:.3g} h of {m.duration / 3600:.3g} h"
             f"{(': ' + e(res.reason)) if res.reason else ''}. Useful energy delivered "
-            f"{f['E_useful'] / 3.6e9:.4g} MWh of {m.E_useful / 3.6e9:.4g} MWh asked; run time "
+            f"{f['E_useful'] / 3.6e6:.1f} kWh of {m.E_useful / 3.6e6:.1f} kWh asked; run time "
             f"{res.wall_time:.1f} s.</p>")
     claim = (f"<h2>Claim R12</h2><p>{e(c.statement)}</p><p>Model: {e(c.value)}. Verdict: "
              f"<b>{e(c.verdict)}</b> ({e(c.kind)}). {e(c.note)}</p>")
