@@ -133,6 +133,19 @@ def write_table_csv(path: str | Path, df, *, index: bool = False, index_label: s
     return atomic_write_text(path, text)
 
 
+def write_table_with_units(path: str | Path, df, units: list[str]) -> Path:
+    """A table whose columns' units are not those of the nomenclature (matrices, margins): the
+    CSV as :func:`write_table_csv` writes it and ``<name>.units.csv`` beside it (column, unit)."""
+    import pandas as pd
+
+    path = Path(path)
+    if len(units) != len(df.columns):
+        raise ValueError(f"{len(units)} units for {len(df.columns)} columns")
+    write_table_csv(path.with_name(f"{path.stem}.units.csv"),
+                    pd.DataFrame({"column": list(df.columns), "unit": list(units)}))
+    return write_table_csv(path, df)
+
+
 def figure_png(fig, dpi: int = 100) -> bytes:
     """A matplotlib figure rendered to PNG bytes (to be written atomically)."""
     import io as _io

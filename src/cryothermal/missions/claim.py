@@ -55,6 +55,13 @@ class ClaimRecord:
     verdict: str
     kind: str
     note: str
+    basis: str = ("machinery masses from scaling laws with assumed coefficients (missions/system.py "
+                  "EQUIPMENT); vessel walls from the cited code formulas and material data")
+
+    def to_claim(self):
+        """The record as a :class:`cryothermal.studies.claims.Claim` (for the claims table)."""
+        from ..studies.claims import Claim
+        return Claim(self.id, self.statement, self.value, self.verdict, self.note, self.kind, self.basis)
 
 
 def _close(model: float, paper: float) -> bool:
