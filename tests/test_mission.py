@@ -85,7 +85,7 @@ def test_lox_exhausted_when_the_inventory_predicts(one_leg):
     M = 0.5 * rate * 1200.0
     res = run_mission(_mission(M_lox0=M))
     assert res.status == "ended early" and "LOX is exhausted" in res.reason
-    assert res.t_end == pytest.approx(M / rate, rel=1e-3)
+    assert res.t_end == pytest.approx(M / rate, rel=1e-6)
 
 
 # ---- vessel walls: the cited formulas worked by hand ----------------------------------------
