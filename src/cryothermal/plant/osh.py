@@ -42,8 +42,9 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ..errors import OperatingPointError
-from ..properties import Fluids
+from ..properties import Fluids, fluids
 from ..properties import mixtures as mx
+from ..properties.kernels import njit
 
 BLOCK = "OSH"
 
@@ -176,18 +177,12 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     # cold side: O2 vapour at p_so from T_so to T_1 (fixed grid, smooth properties)
     Tc_grid = np.linspace(T_so, T_1, N + 1)
     Tc_grid[0] = T_so * (1 + 1e-9) + 1e-6
-    hc = np.empty_like(Tc_grid)
-    mu_c = np.empty_like(Tc_grid)
-    k_c = np.empty_like(Tc_grid)
-    cp_c = np.empty_like(Tc_grid)
-    for j, T in enumerate(Tc_grid):
-        st = fl.gas("O2", T, p_so, BLOCK)
-        hc[j], cp_c[j] = st.h, st.cp
+    hc, _, _, cp_c = fluids.gas_array(fl, "O2", Tc_grid, p_so, BLOCK)
     # transport properties are smooth in T: evaluated at every third node, interpolated
     sub = _subset(len(Tc_grid))
-    tr = np.array([fl.transport("O2", Tc_grid[j], p_so, BLOCK) for j in sub])
-    mu_c[:] = np.interp(Tc_grid, Tc_grid[sub], tr[:, 0])
-    k_c[:] = np.interp(Tc_grid, Tc_grid[sub], tr[:, 1])
+    mu_s, k_s = fluids.transport_array(fl, "O2", Tc_grid[sub], p_so, BLOCK)
+    mu_c = np.interp(Tc_grid, Tc_grid[sub], mu_s)
+    k_c = np.interp(Tc_grid, Tc_grid[sub], k_s)
     hc[0] = h_c_in
     A_c = math.pi / 4.0 * (geo.D_s**2 - geo.D_o**2)
     Dh_c = geo.D_s - geo.D_o
@@ -208,15 +203,12 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
         else:
             Th = np.linspace(T_a, T_1, n + 1)
             j_dew = 0
-        states = [mx.condensing_stream(fl, T, p_1, g_ox, T_dew, BLOCK) for T in Th]
-        H = np.array([s.h for s in states])
-        cp_g = np.array([s.cp_gas for s in states])
-        m_gas = np.array([s.m_gas for s in states])
+        st = mx.condensing_streams(fl, Th, p_1, g_ox, T_dew, BLOCK)
+        H, cp_g, m_gas = st.h, st.cp_gas, st.m_gas
         sub = np.union1d(_subset(len(Th)), [j_dew])
-        tr = np.array([mx.transport(fl, states[j].T, p_1, mx.dry(states[j].g_ox_gas), BLOCK)
-                       for j in sub])
-        mu_h = np.interp(Th, Th[sub], tr[:, 0])
-        k_h = np.interp(Th, Th[sub], tr[:, 1])
+        mu_s, k_s = mx.transport_array(fl, Th[sub], p_1, st.g_ox_gas[sub], BLOCK)
+        mu_h = np.interp(Th, Th[sub], mu_s)
+        k_h = np.interp(Th, Th[sub], k_s)
         Re_h = m_h / geo.n_tubes * m_gas * geo.D_i / (A_i * mu_h)
         h_gas = _nu(Re_h, cp_g * mu_h / k_h) * k_h / geo.D_i
         dHdT = np.gradient(H, Th)
@@ -227,24 +219,9 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     def profile(T_out: float, grid):
         """Hot/cold temperature profile and required area for a hot outlet T_out."""
         Th, H, h_hot = grid
-        H_out = float(np.interp(T_out, Th, H))
-        sel = Th > T_out
-        Th_s = np.concatenate([[T_out], Th[sel]])
-        H_s = np.concatenate([[H_out], H[sel]])
-        hh_s = np.concatenate([[np.interp(T_out, Th, h_hot)], h_hot[sel]])
-        q = m_h * (H_s - H_out)  # heat released between outlet and each node [W]
-        h_cold_node = h_c_in + q / m_c
-        if h_cold_node[-1] > hc[-1]:
-            return Th_s, None, math.inf, q
-        Tc_s = np.interp(h_cold_node, hc, Tc_grid)
-        dT = Th_s - Tc_s
-        if np.any(dT <= 0.0):
-            return Th_s, Tc_s, math.inf, q
-        hcold_s = np.interp(Tc_s, Tc_grid, h_cold)
-        U = 1.0 / (1.0 / hh_s + R_wall + geo.D_i / (geo.D_o * hcold_s))
-        integrand = 1.0 / (U * dT)
-        A_req = float(np.sum(0.5 * (integrand[1:] + integrand[:-1]) * np.diff(q)))
-        return Th_s, Tc_s, A_req, q
+        Th_s, Tc_s, A_req, q = _profile(T_out, Th, H, h_hot, hc, Tc_grid, h_cold, m_h, m_c,
+                                        h_c_in, R_wall, geo.D_i / geo.D_o)
+        return Th_s, (Tc_s if len(Tc_s) else None), A_req, q
 
     def resid(T_out: float, grid) -> float:
         A_req = profile(T_out, grid)[2]
@@ -280,6 +257,36 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     T_wall = Th_s - U * dT / hh_s
     return OSHResult(Q, T_3, h_3, T_cs, out.h, out.x_liq, T_dew, Th_s, Tc_s, float(dT.min()),
                      float(T_wall.min()), Q / _lmtd_like(dT, q))
+
+
+@njit(cache=True)
+def _profile(T_out, Th, H, h_hot, hc, Tc_grid, h_cold, m_h, m_c, h_c_in, R_wall, Di_Do):
+    """Temperature profiles and area required for a hot outlet `T_out` (compiled).
+
+    The hot nodes above `T_out` with `T_out` itself; the cold temperatures from the
+    energy balance of each section; the area ``integral dQ / (U (T_h - T_c))`` by the
+    trapezoidal rule [m2].  Returns (T_hot, T_cold, A_req, q); ``A_req`` is inf and
+    ``T_cold`` empty when the O2 would have to leave above the hot inlet, inf when the
+    streams would cross.
+    """
+    H_out = np.interp(T_out, Th, H)
+    sel = Th > T_out
+    Th_s = np.concatenate((np.array([T_out]), Th[sel]))
+    H_s = np.concatenate((np.array([H_out]), H[sel]))
+    hh_s = np.concatenate((np.array([np.interp(T_out, Th, h_hot)]), h_hot[sel]))
+    q = m_h * (H_s - H_out)  # heat released between outlet and each node [W]
+    h_cold_node = h_c_in + q / m_c
+    if h_cold_node[-1] > hc[-1]:
+        return Th_s, np.empty(0), math.inf, q
+    Tc_s = np.interp(h_cold_node, hc, Tc_grid)
+    dT = Th_s - Tc_s
+    if np.any(dT <= 0.0):
+        return Th_s, Tc_s, math.inf, q
+    hcold_s = np.interp(Tc_s, Tc_grid, h_cold)
+    U = 1.0 / (1.0 / hh_s + R_wall + Di_Do / hcold_s)
+    integrand = 1.0 / (U * dT)
+    A_req = np.sum(0.5 * (integrand[1:] + integrand[:-1]) * (q[1:] - q[:-1]))
+    return Th_s, Tc_s, A_req, q
 
 
 def _lmtd_like(dT: np.ndarray, q: np.ndarray) -> float:

@@ -18,12 +18,16 @@ fixed composition are used).
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from typing import Protocol
 
-import CoolProp.CoolProp as CP
+import numpy as np
 
-from ..errors import PropertyDomainError
+from ..errors import InputError, PropertyDomainError
+
+#: CoolProp's module, imported by the first :class:`CoolPropFluids` (importing it takes seconds)
+CP = None
 
 #: Species the plant handles.
 SPECIES = ("O2", "CO2", "H2O")
@@ -116,6 +120,8 @@ class CoolPropFluids:
     """
 
     def __init__(self, backend: str = "HEOS"):
+        global CP
+        import CoolProp.CoolProp as CP
         self.backend = backend
         self._as = {sp: CP.AbstractState(backend, sp) for sp in SPECIES}
         # the reference is always taken from the full equation of state, so
@@ -151,6 +157,19 @@ class CoolPropFluids:
         st = self._update(fluid, CP.PT_INPUTS, p, T, where, f"T={T:.6g} K, p={p:.6g} Pa",
                           CP.iphase_gas)
         return GasState(st.hmass() - self._h0[fluid], st.smass(), st.rhomass(), st.cpmass())
+
+    def gas_slopes(self, fluid: str, T: float, p: float, where: str = "") -> tuple:
+        """Gas state and its slopes at (`T` [K], `p` [Pa]).
+
+        Returns
+        -------
+        (GasState, dh_dT [J/(kg K)], dh_dp [J/(kg Pa)], drho_dT [kg/(m3 K)], drho_dp [kg/(m3 Pa)])
+        """
+        g = self.gas(fluid, T, p, where)
+        st = self._as[fluid]
+        d = st.first_partial_deriv
+        return (g, g.cp, d(CP.iHmass, CP.iP, CP.iT), d(CP.iDmass, CP.iT, CP.iP),
+                d(CP.iDmass, CP.iP, CP.iT))
 
     def liquid(self, fluid: str, T: float, p: float, where: str = "") -> GasState:
         """Compressed-liquid state at `T` [K] and `p` [Pa]."""
@@ -194,6 +213,14 @@ class CoolPropFluids:
         st = self._update(fluid, CP.PQ_INPUTS, p, q, where, f"saturated {phase} at p={p:.6g} Pa")
         return self._sat(st, fluid)
 
+    def saturation_p_slopes(self, fluid: str, p: float, phase: str, where: str = "") -> tuple:
+        """Saturated ``phase`` at `p` [Pa] and dT/dp [K/Pa], dh/dp [J/(kg Pa)], drho/dp
+        [kg/(m3 Pa)] along the saturation line (CoolProp's saturation derivatives)."""
+        sat = self.saturation_p(fluid, p, phase, where)
+        st = self._as[fluid]
+        d = st.first_saturation_deriv
+        return sat, d(CP.iT, CP.iP), d(CP.iHmass, CP.iP), d(CP.iDmass, CP.iP)
+
     def p_sat(self, fluid: str, T: float, where: str = "") -> float:
         """Saturation pressure [Pa] at `T` [K]."""
         return self._update(fluid, CP.QT_INPUTS, 1.0, T, where, f"saturation at T={T:.6g} K").p()
@@ -209,11 +236,93 @@ class CoolPropFluids:
         return st.T()
 
 
-_DEFAULT: dict[str, CoolPropFluids] = {}
+def _row(st) -> tuple:
+    """(h, s, rho, cp) of a GasState, (p, h, rho, cp) of a SatState."""
+    if isinstance(st, SatState):
+        return st.p, st.h, st.rho, st.cp
+    return st.h, st.s, st.rho, st.cp
 
 
-def default_fluids(backend: str = "HEOS") -> CoolPropFluids:
-    """The shared :class:`CoolPropFluids` of a backend (created once per process)."""
-    if backend not in _DEFAULT:
-        _DEFAULT[backend] = CoolPropFluids(backend)
-    return _DEFAULT[backend]
+def gas_array(fl: Fluids, fluid: str, T, p, where: str = "") -> np.ndarray:
+    """h, s, rho, cp (rows, arrays) of the gas at each (T[i] [K], p[i] [Pa]).
+
+    One compiled call on the tables; one call per state on a backend without
+    ``gas_array``.
+    """
+    if hasattr(fl, "gas_array"):
+        return fl.gas_array(fluid, T, p, where)
+    T, p = np.broadcast_arrays(np.asarray(T, float), np.asarray(p, float))
+    return np.array([_row(fl.gas(fluid, a, b, where)) for a, b in zip(T, p)]).reshape(-1, 4).T
+
+
+def transport_array(fl: Fluids, fluid: str, T, p, where: str = "") -> np.ndarray:
+    """mu [Pa s], k [W/(m K)] (rows) of the gas at each (T[i], p[i]); see :func:`gas_array`."""
+    if hasattr(fl, "transport_array"):
+        return fl.transport_array(fluid, T, p, where)
+    T, p = np.broadcast_arrays(np.asarray(T, float), np.asarray(p, float))
+    return np.array([fl.transport(fluid, a, b, where) for a, b in zip(T, p)]).reshape(-1, 2).T
+
+
+def saturation_T_array(fl: Fluids, fluid: str, T, phase: str, where: str = "") -> np.ndarray:
+    """p, h, rho, cp (rows) of the saturated ``phase`` at each T[i] [K]; see :func:`gas_array`."""
+    if hasattr(fl, "saturation_T_array"):
+        return fl.saturation_T_array(fluid, T, phase, where)
+    return np.array([_row(fl.saturation_T(fluid, a, phase, where))
+                     for a in np.asarray(T, float)]).reshape(-1, 4).T
+
+
+#: the two property paths: ``"tables"`` (Hermite tables, the default) and ``"exact"`` (HEOS)
+PATHS = ("tables", "exact")
+_DEFAULT: dict[str, Fluids] = {}
+#: environment variable naming the default path (read at import; set by ``set_default_path``,
+#: so spawned worker processes follow the parent)
+PATH_VARIABLE = "CRYOTHERMAL_PROPERTIES"
+#: the path :func:`default_fluids` gives without an argument (``set_default_path`` changes it)
+_DEFAULT_PATH = [os.environ.get(PATH_VARIABLE) or "tables"]
+
+
+def _check_path(path: str) -> str:
+    if path not in PATHS and path not in ("HEOS",) and "&" not in path:
+        raise InputError(f"property path {path!r} is unknown; allowed: {', '.join(PATHS)}")
+    return "exact" if path == "HEOS" else path
+
+
+def make_fluids(path: str = "tables") -> Fluids:
+    """A new property backend: ``"tables"`` (:class:`.tables.TableFluids`) or ``"exact"``.
+
+    ``"exact"`` is CoolProp's HEOS (:class:`CoolPropFluids`); a CoolProp backend
+    string such as ``"BICUBIC&HEOS"`` gives that backend.
+    """
+    path = _check_path(path)
+    if path == "tables":
+        from .tables import TableFluids
+        return TableFluids()
+    return CoolPropFluids("HEOS" if path == "exact" else path)
+
+
+def set_default_path(path: str) -> None:
+    """Make ``path`` (``"tables"`` or ``"exact"``) what :func:`default_fluids` gives.
+
+    The command line's ``--properties`` calls it; worker processes forked
+    afterwards inherit it.
+    """
+    _DEFAULT_PATH[0] = _check_path(path)
+    os.environ[PATH_VARIABLE] = _DEFAULT_PATH[0]
+
+
+def default_path() -> str:
+    """The property path models get when none is given (``"tables"`` unless changed)."""
+    return _DEFAULT_PATH[0]
+
+
+def default_fluids(backend: str | None = None) -> Fluids:
+    """The shared backend of a property path (created once per process).
+
+    ``None`` is the current default path (:func:`set_default_path`); ``"HEOS"`` is
+    the exact path, as before.
+    """
+    path = _check_path(backend or _check_path(_DEFAULT_PATH[0]))
+    key = backend if backend and "&" in backend else path
+    if key not in _DEFAULT:
+        _DEFAULT[key] = make_fluids(key)
+    return _DEFAULT[key]
