@@ -31,7 +31,7 @@ import pandas as pd
 from ..io import atomic_write_bytes, atomic_write_text
 from ..properties.fluids import default_fluids
 from .claim import ALTERNATIVES, E_ATMOSPHERE, E_DEPTH, judge_r12
-from .sizing import MATERIALS, P_ATM
+from .sizing import MATERIALS
 from .system import Needs, depth_curve, size_system
 
 #: columns of the mission's tables that are not model symbols: (unit, meaning)
@@ -63,22 +63,30 @@ COLUMNS = {
 DEPTHS = np.arange(0.0, 6001.0, 500.0)
 
 
+def rho_fuel(T: float) -> float:
+    """Density of liquid n-dodecane at 1 atm [kg/m3], the fuel surrogate ([fuel] x_C = 12).
+
+    A line through CoolProp's n-dodecane equation of state (Lemmon and Huber 2004) at 1 atm:
+    753.15 kg/m3 at 288.15 K, -0.7438 kg/(m3 K); within 0.02 % of it from 273 to 313 K (the
+    range of sea temperatures); it spares importing CoolProp, which the tabulated property
+    path does not load.
+    """
+    return 753.15 - 0.7438 * (T - 288.15)
+
+
 def needs_of(res) -> Needs:
     """What the mission's run asks of the vessels (densities from CoolProp)."""
-    import CoolProp.CoolProp as CP
     d, p = res.data, res.params
-    fl = default_fluids()
+    fl = res.fluids or default_fluids()
     f = res.final
     rho_lox = fl.saturation_p("O2", float(d["p_so"].max()), "liquid").rho
     rho_co2 = fl.saturation_T("CO2", float(d["T_sc"].iloc[-1]), "liquid").rho
     T_e = max(leg.T_e for leg in res.mission.legs)
-    # n-dodecane, the fuel surrogate of the parameter set ([fuel] x_C = 12)
-    rho_fuel = CP.PropsSI("D", "T", T_e, "P", P_ATM, "n-Dodecane")
     em = p.engine_map
     from ..plant import engine
     P_rated = max(engine.C_max(em, float(n)) * float(n) * np.pi / 30.0 for n in em.n)
     return Needs(E_useful=float(f["E_useful"]), M_fuel0=res.mission.M_fuel0, M_lox0=res.mission.M_lox0,
-                 M_co2=float(f["M_co2_stored"]), M_H2O=float(f["M_H2O"]), rho_fuel=float(rho_fuel),
+                 M_co2=float(f["M_co2_stored"]), M_H2O=float(f["M_H2O"]), rho_fuel=rho_fuel(T_e),
                  rho_lox=float(rho_lox), rho_co2=float(rho_co2), p_so_max=float(d["p_so"].max()),
                  p_sc_max=float(d["p_sc"].max()), V_g=p.co2_vessel.V_g, P_rated=P_rated,
                  P_comp_max=float(d["P_comp"].max()))

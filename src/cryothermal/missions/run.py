@@ -126,25 +126,32 @@ class MissionResult:
         """The inventories and energies at the end."""
         return self.inventories.iloc[-1]
 
+    @property
+    def fluids(self):
+        """The property backend the runs used."""
+        return self.sims[0].model.fl if self.sims and self.sims[0].model is not None else None
+
     def summary(self) -> dict:
         """Plain numbers of the run (SI)."""
         f, data = self.final, self.data
         d = {k: float(f[k]) for k in self.inventories.columns}
         d.update(status=self.status, reason=self.reason, t_end=self.t_end, duration=self.mission.duration,
                  E_demand=self.mission.E_useful, wall_time=self.wall_time,
-                 m_boiloff_idle=boil_off_rate(self.params, max(leg.T_e for leg in self.mission.legs)),
+                 m_boiloff_idle=boil_off_rate(self.params, max(leg.T_e for leg in self.mission.legs),
+                                              self.fluids),
                  p_sc_max=float(data["p_sc"].max()), T_sc_min=float(data["T_sc"].min()),
                  balance_worst=max((abs(v["relative"]) for sim in self.sims for k, v in sim.balances.items()
                                     if "defect" not in k), default=float("nan")))
         return d
 
 
-def boil_off_rate(params: Parameters, T_e: float) -> float:
+def boil_off_rate(params: Parameters, T_e: float, fl=None) -> float:
     """LOX boiled off by the heat leak with the plant stopped [kg/s]: ``UA (T_e - T_so) / h_fg``
-    at the LOX vessel's set pressure (the vapour is vented, none is drawn by the engine)."""
+    at the LOX vessel's set pressure (the vapour is vented, none is drawn by the engine).
+    `fl` is the property backend (default: a new one)."""
     from ..plant.heat_leaks import heat_leak
     from ..properties.fluids import default_fluids
-    fl = default_fluids()
+    fl = fl or default_fluids()
     p_so = params.setpoints.p_so
     liq, vap = fl.saturation_p("O2", p_so, "liquid"), fl.saturation_p("O2", p_so, "vapour")
     return heat_leak(params.lox_vessel.UA_leak, T_e, liq.T) / (vap.h - liq.h)
@@ -235,7 +242,8 @@ def run_mission(mission: Mission | str | Path, *, progress: bool | None = None) 
     for kind, what in _stretches(m):
         if kind == "idle":
             last = pieces[-1].iloc[-1] if pieces else _start_row(m, base)
-            pieces.append(_idle(m, what, last, boil_off_rate(params, what.T_e), base["t"]))
+            fl = sims[0].model.fl if sims else None
+            pieces.append(_idle(m, what, last, boil_off_rate(params, what.T_e, fl), base["t"]))
             base.update(t=base["t"] + what.duration, vented=float(pieces[-1]["M_lox_vented"].iloc[-1]))
             k += 1
             continue
