@@ -311,3 +311,44 @@ def test_streamed_run_equals_the_run_in_memory(tmp_path):
     b = simulate(sc)
     pd_testing = pytest.importorskip("pandas.testing")
     pd_testing.assert_frame_equal(a.data, b.data, check_exact=True)
+
+
+@pytest.mark.parametrize("f", [1.001, 1.01, 1.02, 1.05])
+@pytest.mark.parametrize("point", ["max_power", "min_power"])
+def test_f_just_above_one_gives_the_physical_reason(model, design, point, f):
+    """Below f ~ 1.05 there is no stationary point: the solver says why (CO2 would freeze, or the
+    vent gas is so rich in O2 that the vessel pressure leaves the gas domain), not that it failed."""
+    from cryothermal.errors import OperatingPointError
+    d = design[point]
+    with pytest.raises(OperatingPointError, match="triple point") as e:
+        ct.solve_stationary(model, d["n"], d["C_r"], f)
+    assert "did not converge" not in str(e.value)
+
+
+def test_interrupted_tables_leave_their_claims_not_evaluated(params):
+    """An interrupted map is no evidence either way: its claims are 'not evaluable', not failures."""
+    from fakes import Interrupting
+
+    from cryothermal.studies import claims
+    sw = sweeps.sweep_f(params, f=[1.2, 1.3, 1.4], points=["max_power"], executor="serial")
+    mp = sweeps.operating_map(params, speed_count=2, torque_count=4, executor=Interrupting(3))
+    assert (mp["status"] == "interrupted").any()
+    by_id = {c.id: c for c in claims.evaluate_claims(sw, mp)}
+    for cid in ("R1", "R2", "R3", "R5", "R9"):
+        assert by_id[cid].verdict == "not evaluable", by_id[cid]
+        assert "the run was interrupted" in by_id[cid].note
+    assert by_id["R4"].verdict != "not evaluable"     # the sweep was complete: judged
+
+
+def test_absurd_input_stops_with_the_data_written(run, tmp_path):
+    """A step of C_r to 1e308 leaves the model's domain: one line, the data up to then on disk."""
+    import pandas as pd
+    sc = tmp_path / "absurd.toml"
+    sc.write_text('[scenario]\nname = "absurd"\nduration = 3.0\n[inputs]\nn_set = 2400.0\n'
+                  'C_r = { initial = 30.0, steps = [[1.0, 1e308]] }\n[control]\nlox_valve = "average"\n')
+    out = tmp_path / "o"
+    r = run("simulate", str(sc), "--out", str(out), "--no-plots")
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert r.stderr.strip().splitlines()[-1].startswith("cryothermal: error: ")
+    ts = pd.read_csv(out / "timeseries.csv")
+    assert ts["t"].iloc[-1] == pytest.approx(1.0) and len(ts) > 2
