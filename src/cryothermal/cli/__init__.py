@@ -5,7 +5,8 @@
 * :mod:`.simulate`: ``simulate``;
 * :mod:`.robustness`: ``robustness``;
 * :mod:`.linear`: ``linearize``, ``linear-report``;
-* :mod:`.fmu`: ``fmu`` (the plant as an FMI 2.0 co-simulation FMU).
+* :mod:`.fmu`: ``fmu`` (the plant as an FMI 2.0 co-simulation FMU);
+* :mod:`.mission`: ``mission``.
 
 Each module has ``add_parser(subparsers)``; :data:`COMMANDS` lists them.
 Imports of the model, CoolProp, numpy-heavy modules and matplotlib happen
@@ -24,7 +25,7 @@ from .._version import __version__
 
 EXIT_USER = 2
 #: this package's modules that add subcommands (``add_parser(subparsers)``)
-COMMANDS = (".point", ".studies", ".simulate", ".robustness", ".linear", ".fmu")
+COMMANDS = (".point", ".studies", ".simulate", ".robustness", ".linear", ".fmu", ".mission")
 #: modules of the package root that add subcommands too (``"cli_name"``: ``cryothermal.cli_name``);
 #: a missing one is skipped
 EXTRA_COMMANDS: tuple[str, ...] = ()

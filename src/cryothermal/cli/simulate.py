@@ -75,10 +75,8 @@ OPTION_NAMES = {"method": "--method", "rtol": "--rtol", "time_steps": "--dt", "d
 def cmd_simulate(args) -> int:
     from ..errors import InputError
     from ..experiments import example_names, load_scenario
-    from ..io import FolderLock
     from ..simulation import simulate
     from ..solvers.dynamic import SimulationStopped
-    from ..studies.validate import output_dir
 
     if args.list:
         from ..experiments import example_path
@@ -113,12 +111,7 @@ def cmd_simulate(args) -> int:
     if args.format == "netcdf":
         from .studies import _check_format
         _check_format(args)
-    try:
-        # the folder is checked (and taken) before the run, not after it
-        output_dir(out, "out")
-        lock = FolderLock(out)
-    except InputError as exc:
-        raise InputError(f"--out: {exc}") from None
+    lock = take_folder(out)
     try:
         res = simulate(sc, progress=args.progress, out_dir=out, resume=args.resume,
                        plots=False if args.no_plots else None)
@@ -161,6 +154,18 @@ def cmd_simulate(args) -> int:
     if res.status != "completed":
         raise SimulationStopped(f"{res.message}; the data up to t = {last:g} s are in {out}", float(last))
     return 0
+
+
+def take_folder(out: str):
+    """Check and lock the output folder `out` before a run (not after it); returns the lock."""
+    from ..errors import InputError
+    from ..io import FolderLock
+    from ..studies.validate import output_dir
+    try:
+        output_dir(out, "out")
+        return FolderLock(out)
+    except InputError as exc:
+        raise InputError(f"--out: {exc}") from None
 
 
 def _slug(name: str) -> str:
