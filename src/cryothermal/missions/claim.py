@@ -64,8 +64,22 @@ class ClaimRecord:
         return Claim(self.id, self.statement, self.value, self.verdict, self.note, self.kind, self.basis)
 
 
-def _close(model: float, paper: float) -> bool:
-    return abs(model - paper) <= TOLERANCE * paper
+def _close(model: float, paper: float, band: float = TOLERANCE) -> bool:
+    return abs(model - paper) <= band * paper
+
+
+#: the relative band of R10's "about 450 degC" (30 K), the stationary claims' reading of "about"
+R10_BAND = 30.0 / 450.0
+
+
+def _strict_text(a: dict, b: dict) -> str:
+    """Which materials reproduce each figure within :data:`R10_BAND`."""
+    ok_a = [m for m in a if _close(a[m], E_ATMOSPHERE, R10_BAND)]
+    ok_b = [m for m in b if _close(b[m], E_DEPTH, R10_BAND)]
+    if not ok_a and not ok_b:
+        return "no material reproduces either figure"
+    return (f"the atmosphere figure is reproduced by {', '.join(ok_a) or 'no material'} and the 6000 m "
+            f"one by {', '.join(ok_b) or 'no material'}")
 
 
 def judge_r12(results: dict, depth_rating: float = 6000.0) -> ClaimRecord:
@@ -104,7 +118,11 @@ def judge_r12(results: dict, depth_rating: float = 6000.0) -> ClaimRecord:
             f"its equipment masses, reserves and hull share are not stated); at 6000 m the walls are set by "
             f"the buckling and yield of the vacuum jackets and tanks, so the figure follows the material's "
             f"strength and stiffness per density. The machinery masses rest on scaling laws with "
-            f"assumed coefficients (see system.EQUIPMENT).")
+            f"assumed coefficients (see system.EQUIPMENT). Caution: the {TOLERANCE:.0%} band reads the "
+            f"paper's 'about'/'ca.' for a whole-system estimate whose equipment masses it does not "
+            f"give, and it was chosen after a first sizing with estimated inventories, not blind, so "
+            f"this verdict is weaker than the others; with the reading of 'about' the stationary claims "
+            f"use (R10: {R10_BAND:.0%}) {_strict_text(a, b)}.")
     return ClaimRecord("R12", STATEMENT, value, verdict, "emergent", note)
 
 
