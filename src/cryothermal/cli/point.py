@@ -14,12 +14,8 @@ def _params(path):
 
 def format_point(values: dict) -> str:
     """A readable table of a stationary point in engineering units, grouped by block."""
-    from ..nomenclature import SYMBOLS
-    groups: dict[str, list] = {}
-    for name, sym in SYMBOLS.items():
-        if sym.group == "internal" or name not in values:
-            continue
-        groups.setdefault(sym.group, []).append(sym)
+    from ..result_views import grouped
+    groups = grouped(values)
     lines = []
     for g, syms in groups.items():
         lines.append(f"-- {g} " + "-" * max(0, 66 - len(g)))

@@ -160,6 +160,23 @@ class SimulationResult:
             "balances": self.balances,
         }
 
+    def plot(self, name: str = "co2_vessel", t_window: tuple[float, float] | None = None):
+        """One time plot of the run as a matplotlib Figure.
+
+        Parameters
+        ----------
+        name : str
+            ``engine``, ``gas_loop``, ``co2_vessel``, ``lox_vessel`` or ``inventories``.
+        t_window : (float, float), optional
+            Time window to show [s].
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from ..studies.figures import run_figures
+        return run_figures(self, [name], t_window)[name]
+
     def write(self, out_dir: str | Path, plots: bool | None = None) -> list[Path]:
         """Write the results into `out_dir` (see :func:`cryothermal.simulation.outputs.write_results`)."""
         from .outputs import write_results

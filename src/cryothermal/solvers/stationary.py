@@ -82,6 +82,30 @@ class StationaryResult:
     def __getitem__(self, key: str) -> float:
         return self.values[key]
 
+    @property
+    def states(self) -> dict[str, float]:
+        """The 12 states by name (SI units, speeds in rpm); ``x`` is the same as an array."""
+        return states.as_dict(self.x)
+
+    def to_series(self):
+        """Every reported symbol as a :class:`pandas.Series` in SI units.
+
+        Returns
+        -------
+        pandas.Series
+            Indexed by symbol; ``attrs["units"]`` maps each symbol to its SI unit.
+        """
+        from ..result_views import point_series
+        return point_series(self.values)
+
+    def __repr__(self) -> str:
+        from ..result_views import point_repr
+        return point_repr(self.values)
+
+    def _repr_html_(self) -> str:
+        from ..result_views import point_html
+        return point_html(self.values)
+
 
 def _residuals(model: CryothermalModel, u, n: float, C_r: float, f: float, out: dict | None = None):
     """Reduced residuals at u = (p_b, T_b, p_c, T_sc) scaled; fills `out` with the point.

@@ -34,7 +34,7 @@ class FigureSpec:
 
 @dataclass
 class RenderedFigure:
-    """A figure drawn to PNG."""
+    """A figure drawn to PNG (for the report) and, if asked, to SVG or PDF (for the file)."""
 
     key: str
     title: str
@@ -42,6 +42,13 @@ class RenderedFigure:
     png: bytes
     case: str = ""
     section: str = ""
+    #: the figure file's format and bytes (``png`` reuses `png`)
+    fmt: str = "png"
+    data: bytes = b""
+
+    def file_bytes(self) -> bytes:
+        """The bytes of ``<key>.<fmt>``."""
+        return self.data if self.fmt != "png" and self.data else self.png
 
 
 SWEEP_FIGURES = (
@@ -73,23 +80,67 @@ _MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
 _FEW = ("tab:blue", "tab:red", "tab:green")
 
 
-def axis_label(symbol: str) -> str:
+#: the figures' formats and the default resolution of raster files [dots per inch]
+FORMATS = ("png", "svg", "pdf")
+DPI = 200
+
+
+def _chem(text: str) -> str:
+    """Subscript digits of the chemical formulas of the plant (CO2, O2, H2O)."""
+    for a, b in (("CO2", "CO₂"), ("H2O", "H₂O"), ("O2", "O₂")):
+        text = text.replace(a, b)
+    return text
+
+
+def axis_label(symbol: str, unit: str | None = None) -> str:
+    """Axis label with meaning, symbol and display unit: ``CO₂ vessel total pressure p_sc [bar]``.
+
+    Parameters
+    ----------
+    symbol : str
+        Symbol of :data:`cryothermal.nomenclature.SYMBOLS` (else shown as given).
+    unit : str, optional
+        Display unit to show instead of the symbol's.
+
+    Returns
+    -------
+    str
+        The label; a dimensionless ratio shows ``[–]``.
+    """
+    from ..result_views import pretty_unit
     s = SYMBOLS.get(symbol)
     if s is None:
-        return symbol
-    unit = s.display if s.display != "-" else "-"
-    return f"{symbol} [{unit}]"
+        return f"{symbol} [{pretty_unit(unit)}]" if unit else symbol
+    meaning = _chem(s.meaning.split(" (")[0].split(" / ")[0])
+    return f"{meaning} {symbol} [{pretty_unit(unit or s.display)}]"
 
 
 def _new():
     # fixed margins: a layout engine would double the drawing time
     fig = Figure(figsize=(6.4, 4.3))
-    fig.subplots_adjust(left=0.13, right=0.97, bottom=0.11, top=0.92)
+    fig.subplots_adjust(left=0.13, right=0.97, bottom=0.12, top=0.91)
     return fig, fig.add_subplot()
 
 
-def _png(fig: Figure) -> bytes:
-    return figure_png(fig, 100)
+def figure_bytes(fig: Figure, fmt: str = "png", dpi: int = DPI) -> bytes:
+    """`fig` rendered to `fmt` (png, svg or pdf) at `dpi` (raster parts)."""
+    import io as _io
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    if fmt not in FORMATS:
+        raise ValueError(f"figure format {fmt!r}; allowed: {', '.join(FORMATS)}")
+    if fmt == "png":
+        return figure_png(fig, dpi)
+    FigureCanvasAgg(fig)
+    buf = _io.BytesIO()
+    fig.savefig(buf, format=fmt, dpi=dpi, metadata={"Creator": "cryothermal"} if fmt == "pdf" else None)
+    return buf.getvalue()
+
+
+def _rendered(fig: Figure, key: str, title: str, caption: str, case: str, fmt: str, dpi: int):
+    png = figure_png(fig, dpi)
+    data = figure_bytes(fig, fmt, dpi) if fmt != "png" else b""
+    return RenderedFigure(key, title, caption, png, case, fmt=fmt, data=data)
 
 
 def _curves(ax, df: pd.DataFrame, x: str, ys: tuple[str, ...], group: str, sort_key=None,
@@ -138,8 +189,25 @@ def _mark_below(ax, sub: pd.DataFrame, x: str, y: str, colour) -> None:
             label=None if seen else BELOW_LABEL)
 
 
-def draw(df: pd.DataFrame, spec: FigureSpec, group: str = "point", case: str = "") -> RenderedFigure:
-    """Draw one figure of a study table."""
+def draw_figure(df: pd.DataFrame, spec: FigureSpec, group: str = "point", case: str = "") -> Figure:
+    """One figure of a study table as a matplotlib :class:`~matplotlib.figure.Figure`.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        A study table (:mod:`cryothermal.studies.tables`), SI units.
+    spec : FigureSpec
+        What to draw.
+    group : str
+        Column whose values make one curve each.
+    case : str
+        Case name shown in the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (not written anywhere).
+    """
     fig, ax = _new()
     sort_key, names = None, None
     if spec.x == "C_r" and "n" in df.columns and len(df):
@@ -147,25 +215,61 @@ def draw(df: pd.DataFrame, spec: FigureSpec, group: str = "point", case: str = "
         sort_key = speeds.get
     elif {"n", "C_r"} <= set(df.columns) and len(df):
         first = df.groupby(group)[["n", "C_r"]].first()
-        names = {g: f"{str(g).replace('_', ' ')} ({r.n:g} rpm, {r.C_r:.3g} N m)" for g, r in first.iterrows()}
+        names = {g: f"{str(g).replace('_', ' ')} ({r.n:g} rpm, {r.C_r:.3g} N·m)" for g, r in first.iterrows()}
     _curves(ax, df, spec.x, spec.y, group, sort_key, names=names)
     ax.set_xlabel(axis_label(spec.x))
-    ax.set_ylabel(", ".join(spec.y) + " [" + (SYMBOLS[spec.y[0]].display if spec.y[0] in SYMBOLS else "")
-                  + "]")
+    ax.set_ylabel(axis_label(spec.y[0]) if len(spec.y) == 1 else
+                  _chem(spec.title.split(" vs ")[0]) + " " + ", ".join(spec.y)
+                  + f" [{axis_label(spec.y[0]).rsplit('[', 1)[1]}")
     ax.grid(True, alpha=0.3)
     head = f"{spec.paper}: " if spec.paper else ""
-    ax.set_title(f"{head}{spec.title}" + (f" ({case})" if case else ""), fontsize=9)
+    ax.set_title(_chem(f"{head}{spec.title}") + (f" ({case})" if case else ""), fontsize=10)
     if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=7, ncol=2 if len(spec.y) * df[group].nunique() > 6 else 1)
+        ax.legend(fontsize=8, ncol=2 if len(spec.y) * df[group].nunique() > 6 else 1, framealpha=0.85)
     else:
         ax.text(0.5, 0.5, "no solved point", ha="center", va="center", transform=ax.transAxes)
-    c = counts(df)
-    cap = _caption(spec, c)
+    return fig
+
+
+def draw(df: pd.DataFrame, spec: FigureSpec, group: str = "point", case: str = "",
+         fmt: str = "png", dpi: int = DPI) -> RenderedFigure:
+    """Draw one figure of a study table, rendered to PNG (and `fmt`) at `dpi`."""
+    fig = draw_figure(df, spec, group, case)
+    cap = _caption(spec, counts(df))
     if "below_min_power" in df.columns and (ok(df)["below_min_power"] > 0).any():
         cap += (" Hollow rings: points below the mission's minimum continuous power (2.5 kW useful, "
                 "paper Table 1), computed and kept.")
     key = spec.key + (f"_{case}" if case else "")
-    return RenderedFigure(key, f"{head}{spec.title}", cap, _png(fig), case)
+    head = f"{spec.paper}: " if spec.paper else ""
+    return _rendered(fig, key, _chem(f"{head}{spec.title}"), cap, case, fmt, dpi)
+
+
+def plot(df: pd.DataFrame, y: str = "CLF", x: str | None = None, group: str = "point",
+         case: str = "") -> Figure:
+    """A figure of one quantity of a study table (the paper's figure when there is one).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        A table of :func:`cryothermal.studies.sweeps.sweep_f` or ``operating_map``.
+    y : str
+        Symbol to plot.
+    x : str, optional
+        Abscissa: ``f`` for an f sweep, ``C_r`` for a map (default: whichever varies).
+    group, case : str
+        As in :func:`draw_figure`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if x is None:
+        x = "f" if "f" in df.columns and df["f"].nunique() > 1 and df[group].nunique() <= 3 else "C_r"
+    spec = next((s for s in SWEEP_FIGURES + MAP_FIGURES if s.x == x and s.y == (y,)), None)
+    if spec is None:
+        m = SYMBOLS[y].meaning if y in SYMBOLS else y
+        spec = FigureSpec(y, "", x, (y,), f"{m} vs {x}")
+    return draw_figure(df, spec, group, case)
 
 
 def _caption(spec: FigureSpec, c: dict) -> str:
@@ -186,7 +290,8 @@ def _caption(spec: FigureSpec, c: dict) -> str:
 
 
 def compare(design: pd.DataFrame, variant: pd.DataFrame, y: str = "CLF",
-            key: str = "figR9_CLF_design_vs_variant", label: str = "variant") -> RenderedFigure:
+            key: str = "figR9_CLF_design_vs_variant", label: str = "variant",
+            fmt: str = "png", dpi: int = DPI) -> RenderedFigure:
     """One quantity of two maps against torque: design solid, variant dashed, per speed."""
     fig, ax = _new()
     for df, ls, suffix in ((design, ("-",), " design"), (variant, ("--",), f" {label}")):
@@ -196,27 +301,29 @@ def compare(design: pd.DataFrame, variant: pd.DataFrame, y: str = "CLF",
     ax.set_xlabel(axis_label("C_r"))
     ax.set_ylabel(axis_label(y))
     ax.grid(True, alpha=0.3)
-    ax.set_title(f"{y} of the {label} (dashed) against the design case (solid)", fontsize=9)
+    ax.set_title(f"R9: {y} of the {label} (dashed) against the design case (solid)", fontsize=10)
     if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=6, ncol=2)
+        ax.legend(fontsize=7, ncol=2, framealpha=0.85)
     cap = (f"{y}: {SYMBOLS[y].meaning}. Design case solid, {label} dashed, one colour per speed.")
     nv = counts(variant)
     if nv["ok"] == 0:
         cap += " The variant has no solved point."
-    return RenderedFigure(key, f"{y}: {label} against design case", cap, _png(fig), "comparison")
+    return _rendered(fig, key, f"R9: {y}, {label} against design case", cap, "comparison", fmt, dpi)
 
 
 def sweep_figures(df: pd.DataFrame, case: str = "") -> list[RenderedFigure]:
+    """The f-sweep figures (paper Figs 6-8) of a sweep table."""
     return [draw(df, s, "point", case) for s in SWEEP_FIGURES]
 
 
 def map_figures(df: pd.DataFrame, case: str = "") -> list[RenderedFigure]:
+    """The map figures (paper Figs 9-19) of a map table."""
     return [draw(df, s, "point", case) for s in MAP_FIGURES]
 
 
 def write_figures(figures: list[RenderedFigure], folder: str | Path) -> list[Path]:
-    """Write every figure as ``folder/<key>.png``, each atomically (:mod:`cryothermal.io`)."""
-    return [atomic_write_bytes(Path(folder) / f"{f.key}.png", f.png) for f in figures]
+    """Write every figure as ``folder/<key>.<fmt>``, each atomically (:mod:`cryothermal.io`)."""
+    return [atomic_write_bytes(Path(folder) / f"{f.key}.{f.fmt}", f.file_bytes()) for f in figures]
 
 
 _SPECS = {s.key: s for s in SWEEP_FIGURES + MAP_FIGURES}
@@ -296,8 +403,98 @@ def _display(col: str) -> tuple[str, float, float]:
     return s.display, s.scale, s.offset
 
 
-def plot_run(res, folder: str | Path) -> list[Path]:
-    """PNG plots of the main variables of a run (matplotlib, Agg canvas).
+def _time_axis(t: np.ndarray) -> tuple[str, float]:
+    span = t[-1] - t[0] if len(t) > 1 else 1.0
+    return ("h", 3600.0) if span > 7200 else (("min", 60.0) if span > 600 else ("s", 1.0))
+
+
+def markers(res) -> list[tuple[float, str]]:
+    """Times [s] and names of the input steps and the plant events of a run (valve switches left out)."""
+    from ..events import VALVE_EVENTS
+    out = [(t, "input change") for t in res.scenario.breakpoints() if t > 0.0]
+    out += [(e.t, e.kind) for e in res.trajectory.events if e.kind not in VALVE_EVENTS]
+    return out
+
+
+def _panel(ax, df, t, t_div, cols, res, name, title) -> None:
+    unit, sc, off = _display(cols[0][0])
+    for c, lab in cols:
+        _, sc2, off2 = _display(c)
+        style = "--" if "set" in lab else "-"
+        ax.plot(t / t_div, df[c].to_numpy(float) * sc2 + off2, style, lw=1.2, label=_chem(lab))
+    if name == "lox_vessel" and title == "LOX vessel pressure" and res.params is not None:
+        half = 0.5 * res.params.controllers.dp_so_band
+        for sgn in (-1.0, 1.0):
+            ax.plot(t / t_div, (df["p_so_set"].to_numpy(float) + sgn * half) * sc + off, ":",
+                    color="grey", lw=1.0, label="band" if sgn > 0 else None)
+    from ..result_views import pretty_unit
+    first = cols[0][0]
+    ax.set_title(_chem(title), fontsize=10)
+    ax.set_ylabel(axis_label(_DISPLAY_ALIAS.get(first, first), unit) if len(cols) == 1
+                  else f"{_chem(title)} [{pretty_unit(unit)}]", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    if len(cols) > 1:
+        ax.legend(fontsize=8, framealpha=0.85)
+
+
+def run_figures(res, names=None, t_window: tuple[float, float] | None = None) -> dict[str, Figure]:
+    """The time plots of a run as matplotlib Figures, by name (see :data:`PLOTS`).
+
+    Parameters
+    ----------
+    res : cryothermal.simulation.SimulationResult
+        The run.
+    names : iterable of str, optional
+        Which plots (default: all of :data:`PLOTS`).
+    t_window : (float, float), optional
+        Time window to show [s] (default: the whole run).
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+        Dotted vertical lines mark the input steps and the plant events.
+    """
+    df = res.data
+    if t_window is not None:
+        lo, hi = (float(v) for v in t_window)
+        if not hi > lo:
+            from ..errors import InputError
+            raise InputError(f"time window ({lo:g}, {hi:g}) s: the end must be after the start")
+        df = df[(df.index >= lo) & (df.index <= hi)]
+    t = df.index.to_numpy(float)
+    t_unit, t_div = _time_axis(t)
+    marks = [(tm, k) for tm, k in markers(res) if len(t) and t[0] <= tm <= t[-1]]
+    out = {}
+    for name in (names or PLOTS):
+        if name not in PLOTS:
+            from ..errors import InputError
+            raise InputError(f"unknown plot {name!r}; plots are {', '.join(PLOTS)}")
+        panels = [(title, [(c, lab) for c, lab in cols if c in df.columns]) for title, cols in PLOTS[name]]
+        panels = [p for p in panels if p[1]]
+        nrow = (len(panels) + 1) // 2
+        fig = Figure(figsize=(11, 2.9 * nrow))
+        axes = fig.subplots(nrow, 2, squeeze=False, sharex=True)
+        for ax, (title, cols) in zip(axes.flat, panels):
+            _panel(ax, df, t, t_div, cols, res, name, title)
+            for tm, _ in marks:
+                ax.axvline(tm / t_div, color="0.4", ls=":", lw=0.9)
+        for ax in axes.flat[len(panels):]:
+            ax.set_visible(False)
+        for ax in axes[-1]:
+            ax.set_xlabel(f"time t [{t_unit}]")
+        status = "" if res.status == "completed" else f" - stopped at t = {res.data.index[-1]:.4g} s"
+        kinds = sorted({k for _, k in marks})
+        note = f" (dotted lines: {', '.join(kinds)})" if kinds else ""
+        fig.suptitle(f"{res.scenario.name}{status}{note}", fontsize=11)
+        fig.subplots_adjust(left=0.08, right=0.98, bottom=0.5 / nrow / 2.9 + 0.06 / nrow,
+                            top=1.0 - 0.7 / (2.9 * nrow), hspace=0.4, wspace=0.18)
+        out[name] = fig
+    return out
+
+
+def plot_run(res, folder: str | Path, fmt: str = "png", dpi: int = DPI,
+             t_window: tuple[float, float] | None = None) -> list[Path]:
+    """Write the time plots of a run (:func:`run_figures`) into `folder`.
 
     Parameters
     ----------
@@ -305,58 +502,24 @@ def plot_run(res, folder: str | Path) -> list[Path]:
         The run.
     folder : str or Path
         Where to write (created if needed).
+    fmt : str
+        ``png``, ``svg`` or ``pdf``.
+    dpi : int
+        Resolution of raster output [dots per inch].
+    t_window : (float, float), optional
+        Time window [s].
 
     Returns
     -------
     list of Path
-        The files written: ``engine.png``, ``gas_loop.png``, ``co2_vessel.png``,
-        ``lox_vessel.png``, ``inventories.png``.
+        The files written: ``engine``, ``gas_loop``, ``co2_vessel``,
+        ``lox_vessel``, ``inventories`` with the suffix of `fmt`.
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    df = res.data
-    t = df.index.to_numpy(float)
-    span = t[-1] - t[0] if len(t) > 1 else 1.0
-    t_unit, t_div = ("h", 3600.0) if span > 7200 else (("min", 60.0) if span > 600 else ("s", 1.0))
-    files = []
-    for name, panels in PLOTS.items():
-        panels = [(title, [(c, lab) for c, lab in cols if c in df.columns]) for title, cols in panels]
-        panels = [p for p in panels if p[1]]
-        ncol = 2
-        nrow = (len(panels) + 1) // 2
-        fig = Figure(figsize=(11, 2.9 * nrow))
-        FigureCanvasAgg(fig)
-        axes = fig.subplots(nrow, ncol, squeeze=False, sharex=True)
-        for ax, (title, cols) in zip(axes.flat, panels):
-            unit, sc, off = _display(cols[0][0])
-            for c, lab in cols:
-                u2, sc2, off2 = _display(c)
-                style = "--" if "set" in lab else "-"
-                ax.plot(t / t_div, df[c].to_numpy(float) * sc2 + off2, style, lw=1.2, label=lab)
-            if name == "lox_vessel" and title == "LOX vessel pressure" and res.params is not None:
-                half = 0.5 * res.params.controllers.dp_so_band
-                for sgn in (-1.0, 1.0):
-                    ax.plot(t / t_div, (df["p_so_set"].to_numpy(float) + sgn * half) * sc + off, ":",
-                            color="grey", lw=1.0, label="band" if sgn > 0 else None)
-            ax.set_title(title, fontsize=10)
-            ax.set_ylabel(unit)
-            ax.grid(True, alpha=0.3)
-            if len(cols) > 1:
-                ax.legend(fontsize=8)
-        for ax in axes.flat[len(panels):]:
-            ax.set_visible(False)
-        for ax in axes[-1]:
-            ax.set_xlabel(f"t [{t_unit}]")
-        status = "" if res.status == "completed" else f" - stopped at t = {t[-1]:.4g} s"
-        fig.suptitle(f"{res.scenario.name}{status}", fontsize=11)
-        fig.subplots_adjust(left=0.08, right=0.98, bottom=0.5 / nrow / 2.9 + 0.06 / nrow,
-                            top=1.0 - 0.7 / (2.9 * nrow), hspace=0.4, wspace=0.18)
-        path = folder / f"{name}.png"
-        atomic_write_bytes(path, figure_png(fig, 90))
-        files.append(path)
-    return files
+    return [atomic_write_bytes(folder / f"{name}.{fmt}", figure_bytes(fig, fmt, dpi))
+            for name, fig in run_figures(res, t_window=t_window).items()]
 
-__all__ = ["MAP_FIGURES", "PLOTS", "SWEEP_FIGURES", "FigureSpec", "RenderedFigure", "axis_label",
-           "compare", "draw", "map_figures", "plot_run", "render_item", "sweep_figures", "write_figures"]
+__all__ = ["DPI", "FORMATS", "MAP_FIGURES", "PLOTS", "SWEEP_FIGURES", "FigureSpec", "RenderedFigure",
+           "axis_label", "compare", "draw", "draw_figure", "figure_bytes", "map_figures", "markers", "plot",
+           "plot_run", "render_item", "run_figures", "sweep_figures", "write_figures"]
