@@ -83,3 +83,21 @@ def test_simulation_plot_marks_the_step_and_has_units(step_run):
     assert x.min() >= 0.5 and x.max() <= 2.0
     for f in figs.run_figures(step_run).values():
         _check_labels(f)
+
+
+def test_cli_figure_format_dpi_and_time_window(tmp_path, run):
+    sc = tmp_path / "step.toml"
+    sc.write_text('[scenario]\nname = "step"\nduration = 3.0\n[inputs]\nn_set = 2400.0\n'
+                  'C_r = { initial = 30.0, steps = [[1.0, 32.0]] }\n[control]\nlox_valve = "average"\n'
+                  '[solver]\nmethod = "bdf"\nrtol = 1e-5\noutput_interval = 0.5\n')
+    out = tmp_path / "sim"
+    p = run("simulate", str(sc), "--out", str(out), "--figure-format", "svg", "--t-window", "0.5,2")
+    assert p.returncode == 0, p.stderr
+    assert (out / "plots" / "engine.svg").read_bytes().lstrip().startswith(b"<?xml")
+    assert not (out / "plots" / "engine.png").exists()
+    p = run("simulate", str(sc), "--out", str(tmp_path / "s2"), "--dpi", "20")
+    assert p.returncode == 2 and "--dpi 20" in p.stderr and "50 to 1200" in p.stderr
+    p = run("map", "--speeds", "2400", "--torque-count", "2", "--workers", "1", "--out", str(tmp_path / "m"),
+            "--figure-format", "pdf")
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "m" / "figures" / "fig14_p_sc.pdf").read_bytes().startswith(b"%PDF")

@@ -54,7 +54,11 @@ def add_parser(subparsers) -> None:
                    help="time between rows of the time series [s]")
     p.add_argument("--lox-valve", choices=("on_off", "average"), default=None,
                    help="LOX valve: discrete on/off or its time average (default: the scenario's)")
-    p.add_argument("--no-plots", action="store_true", help="do not write the PNG plots")
+    p.add_argument("--no-plots", action="store_true", help="do not write the plots")
+    from .studies import figure_args
+    figure_args(p)
+    p.add_argument("--t-window", default=None, metavar="T0,T1",
+                   help="time window of the plots [s], e.g. 5,20 (default: the whole run)")
     p.add_argument("--resume", action="store_true",
                    help="go on from where an interrupted or killed run of the same scenario into the "
                         "same --out folder stopped (its saved chunks and state)")
@@ -110,6 +114,7 @@ def cmd_simulate(args) -> int:
     for w in sc.late_changes():
         print(f"cryothermal: warning: {w}", file=sys.stderr)
     out = f"simulation-{_slug(sc.name)}" if args.out is None else args.out
+    plots = False if args.no_plots else _plot_options(args, sc.plots)
     if args.format == "netcdf":
         from .studies import _check_format
         _check_format(args)
@@ -121,7 +126,7 @@ def cmd_simulate(args) -> int:
         raise InputError(f"--out: {exc}") from None
     try:
         res = simulate(sc, progress=args.progress, out_dir=out, resume=args.resume,
-                       plots=False if args.no_plots else None)
+                       plots=plots)
     except KeyboardInterrupt:
         print(f"cryothermal: interrupted; the time series up to the last saved chunk is in "
               f"{out}/timeseries.parts; run the same command with --resume to go on from there",
@@ -161,6 +166,22 @@ def cmd_simulate(args) -> int:
     if res.status != "completed":
         raise SimulationStopped(f"{res.message}; the data up to t = {last:g} s are in {out}", float(last))
     return 0
+
+
+def _plot_options(args, scenario_plots: bool):
+    """The plots' options (format, dpi, time window), or False if the scenario writes none."""
+    from ..errors import InputError, as_number
+    from .studies import figure_options
+    opts = figure_options(args)
+    if args.t_window is not None:
+        parts = [t for t in args.t_window.replace(";", ",").split(",") if t.strip()]
+        if len(parts) != 2:
+            raise InputError(f"--t-window {args.t_window}: give two times T0,T1 [s]")
+        t0, t1 = (as_number("--t-window", t.strip()) for t in parts)
+        if not t1 > t0:
+            raise InputError(f"--t-window {args.t_window}: the end must be after the start")
+        opts["t_window"] = (t0, t1)
+    return opts if scenario_plots else False
 
 
 def _slug(name: str) -> str:

@@ -184,7 +184,8 @@ def _lost_points(df) -> int:
     return int((~failed["error_type"].isin(model_error_names())).sum())
 
 
-def _write_study(df, out: Path, stem: str, figure_specs, case: str, fmt: str = "csv") -> None:
+def _write_study(df, out: Path, stem: str, figure_specs, case: str, fmt: str = "csv",
+                 fig: dict | None = None) -> None:
     from ..studies import figures as figs
     from ..studies.tables import counts, write_table, write_units
     from ..studies.validate import output_dir
@@ -196,7 +197,8 @@ def _write_study(df, out: Path, stem: str, figure_specs, case: str, fmt: str = "
         write_table(df, out / f"{stem}.csv")
     write_units(list(df.columns), out / "units.csv")
     if counts(df)["ok"]:
-        figs.write_figures([figs.draw(df, spec, "point", case) for spec in figure_specs], out / "figures")
+        figs.write_figures([figs.draw(df, spec, "point", case, **(fig or {})) for spec in figure_specs],
+                           out / "figures")
 
 
 # ----------------------------------------------------------------------------- commands
@@ -206,6 +208,7 @@ def cmd_sweep_f(args) -> int:
     from ..studies.defaults import F_COUNT
     from ..studies.sweeps import sweep_f
     _check_format(args)
+    fig = figure_options(args)
     params = _params(args.params)
     g = _grid_sweep(args, F_COUNT)
     out, cp = _output(args, "sweep_f")
@@ -216,7 +219,7 @@ def cmd_sweep_f(args) -> int:
     print(f"f sweep of '{params.case.name}'")
     print_table(df, ["n", "C_r", "f", "p_sc", "T_dew", "T_cs", "T_sc", "P_comp", "CLF"])
     if out is not None:
-        _write_study(df, out, "sweep_f", figs.SWEEP_FIGURES, "", args.format)
+        _write_study(df, out, "sweep_f", figs.SWEEP_FIGURES, "", args.format, fig)
     return _finish(df, out, f"sweep_f.{_SUFFIX[args.format]}, units.csv and figures/")
 
 
@@ -225,6 +228,7 @@ def cmd_map(args) -> int:
     from ..studies import figures as figs
     from ..studies.sweeps import operating_map
     _check_format(args)
+    fig = figure_options(args)
     params = _params(args.params)
     grid = _grid_map(args)
     out, cp = _output(args, "map")
@@ -235,7 +239,7 @@ def cmd_map(args) -> int:
     print_table(df, ["C_r", "P_engine", "p_pcd", "T_sc", "m_ox", "T_3", "p_sc", "g_eox", "g_iox", "m_de",
                      "P_comp", "CLF"])
     if out is not None:
-        _write_study(df, out, "map", figs.MAP_FIGURES, "", args.format)
+        _write_study(df, out, "map", figs.MAP_FIGURES, "", args.format, fig)
     return _finish(df, out, f"map.{_SUFFIX[args.format]}, units.csv and figures/")
 
 
@@ -243,6 +247,7 @@ def cmd_map(args) -> int:
 def cmd_report(args) -> int:
     from ..studies.defaults import REPORT_F_COUNT
     from ..studies.report import CHECKPOINT, make_variant, run_studies, write_report
+    fig = figure_options(args)
     params = _params(args.params)
     variant = _variant(args)
     if variant is not None and args.variant:
@@ -252,7 +257,7 @@ def cmd_report(args) -> int:
     with _executor(args) as ex:
         res = run_studies(params, executor=ex, progress=args.progress, **kw, **cp)
         _tell_checkpoint(next(iter(res.tables.values())))
-        path = write_report(out, res, executor=ex)
+        path = write_report(out, res, executor=ex, **fig)
     from ..studies.claims import headline
     claims = res.claims()
     print(f"report of '{params.case.name}': {path}  ({res.seconds:.1f} s of studies)")
@@ -278,6 +283,7 @@ def _common(p, out_required: bool = False) -> None:
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="address of a Dask scheduler, e.g. tcp://10.0.0.5:8786 (implies --executor dask; "
                         "without it --executor dask starts a local cluster of --workers processes)")
+    figure_args(p)
     p.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
                    help="progress bar on stderr (default: only if stderr is a terminal)")
     p.add_argument("--resume", action="store_true",
@@ -285,6 +291,23 @@ def _common(p, out_required: bool = False) -> None:
                         "and compute only the rest (every run keeps its points there as they finish)")
     p.add_argument("--retry-failed", action="store_true",
                    help="with --resume (implied), also compute again the points that failed")
+
+
+def figure_args(p) -> None:
+    """``--figure-format`` and ``--dpi`` of the commands that draw figures."""
+    from ..studies.figures import DPI, FORMATS
+    p.add_argument("--figure-format", choices=FORMATS, default="png", type=str.lower,
+                   help="file format of the figures (default png; svg and pdf are vector)")
+    p.add_argument("--dpi", default=str(DPI), help=f"resolution of raster figures [dots per inch] "
+                                                   f"(default {DPI}, 50 to 1200)")
+
+
+def figure_options(args) -> dict:
+    """``fmt`` and ``dpi`` of the figures, checked (one line on a bad ``--dpi``)."""
+    dpi = as_number("--dpi", args.dpi)
+    if not (dpi == int(dpi) and 50 <= dpi <= 1200):
+        raise InputError(f"--dpi {args.dpi}: must be a whole number from 50 to 1200")
+    return {"fmt": args.figure_format, "dpi": int(dpi)}
 
 
 def _check_format(args) -> None:

@@ -12,7 +12,7 @@ from ..io import atomic_write_text, write_table_csv
 from .result import meaning_of, unit_of
 
 
-def write_results(res, out_dir: str | Path, plots: bool | None = None) -> list[Path]:
+def write_results(res, out_dir: str | Path, plots: bool | dict | None = None) -> list[Path]:
     """Write the results into `out_dir` (created if needed).
 
     Files
@@ -32,7 +32,10 @@ def write_results(res, out_dir: str | Path, plots: bool | None = None) -> list[P
     ``summary.json``
         Status, message, counts, wall time, conservation checks.
     ``plots/*.png``
-        Engine, gas loop, CO2 vessel, LOX vessel and inventories over time.
+        Engine, gas loop, CO2 vessel, LOX vessel and inventories over time
+        (`plots` may be a dict of options of
+        :func:`cryothermal.studies.figures.plot_run`: ``fmt``, ``dpi``,
+        ``t_window``).
 
     Returns
     -------
@@ -64,5 +67,5 @@ def write_results(res, out_dir: str | Path, plots: bool | None = None) -> list[P
     files.append(sm)
     if res.scenario.plots if plots is None else plots:
         from ..studies.figures import plot_run
-        files += plot_run(res, out / "plots")
+        files += plot_run(res, out / "plots", **(plots if isinstance(plots, dict) else {}))
     return files

@@ -177,7 +177,7 @@ class SimulationResult:
         from ..studies.figures import run_figures
         return run_figures(self, [name], t_window)[name]
 
-    def write(self, out_dir: str | Path, plots: bool | None = None) -> list[Path]:
+    def write(self, out_dir: str | Path, plots: bool | dict | None = None) -> list[Path]:
         """Write the results into `out_dir` (see :func:`cryothermal.simulation.outputs.write_results`)."""
         from .outputs import write_results
         return write_results(self, out_dir, plots)

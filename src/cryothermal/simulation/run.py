@@ -93,7 +93,7 @@ def params_at(params: Parameters, schedule: ScenarioSchedule, t: float, left: bo
 
 def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
              model: CryothermalModel | None = None, out_dir: str | Path | None = None,
-             resume: bool = False, plots: bool | None = None, **solver) -> SimulationResult:
+             resume: bool = False, plots: bool | dict | None = None, **solver) -> SimulationResult:
     """Run a scenario.
 
     Parameters
@@ -112,8 +112,9 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
     resume : bool
         With `out_dir`: go on from the last chunk an earlier, interrupted run
         of the same scenario and parameters left there (else start afresh).
-    plots : bool, optional
-        With `out_dir`: write the PNG plots (default: the scenario's choice).
+    plots : bool or dict, optional
+        With `out_dir`: write the plots (default: the scenario's choice); a
+        dict gives the options of :func:`cryothermal.studies.figures.plot_run`.
     **solver
         Overrides of the scenario's solver options (``method``, ``rtol``,
         ``max_step``, ``time_steps``, ``output_interval``).

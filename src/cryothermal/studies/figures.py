@@ -56,7 +56,8 @@ SWEEP_FIGURES = (
     FigureSpec("fig07_condensation_T_vs_f", "Fig. 7", "f", ("T_dew", "T_cs", "T_sc"),
                "CO2 condensation temperatures vs f"),
     FigureSpec("fig08_CLF_vs_f", "Fig. 8", "f", ("CLF",), "compression loss factor vs f"),
-    FigureSpec("fig08b_P_comp_vs_f", "", "f", ("P_comp",), "compressor electric power vs f"),
+    FigureSpec("fig08b_P_comp_vs_f", "", "f", ("P_comp",),
+               "compressor electric power vs f (not a figure of the paper)"),
 )
 
 MAP_FIGURES = (
@@ -329,22 +330,23 @@ def write_figures(figures: list[RenderedFigure], folder: str | Path) -> list[Pat
 _SPECS = {s.key: s for s in SWEEP_FIGURES + MAP_FIGURES}
 
 
-def render_item(item: tuple) -> RenderedFigure:
+def render_item(item: tuple, fmt: str = "png", dpi: int = DPI) -> RenderedFigure:
     """Draw one figure from a picklable description (for executors).
 
     ``("draw", table, spec key, case, section)`` or
-    ``("compare", design table, variant table, symbol, section)``.
+    ``("compare", design table, variant table, symbol, section)``; rendered to
+    PNG and `fmt` at `dpi`.
     """
     kind = item[0]
     if kind == "draw":
         _, df, key, case, section = item
-        f = draw(df, _SPECS[key], "point", case)
+        f = draw(df, _SPECS[key], "point", case, fmt, dpi)
     elif kind == "compare":
         _, dm, vm, y, section = item
         if section == "comparison_ours":
-            f = compare(dm, vm, y, key=f"figR9_{y}_design_vs_ours", label="our variant")
+            f = compare(dm, vm, y, key=f"figR9_{y}_design_vs_ours", label="our variant", fmt=fmt, dpi=dpi)
         else:
-            f = compare(dm, vm, y)
+            f = compare(dm, vm, y, fmt=fmt, dpi=dpi)
     else:
         raise ValueError(f"unknown figure item '{kind}'")
     f.section = section

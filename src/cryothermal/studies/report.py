@@ -34,6 +34,7 @@ computes only the points its checkpoint lacks.
 from __future__ import annotations
 
 import base64
+import functools
 import html
 import time
 from collections.abc import Mapping, Sequence
@@ -203,7 +204,7 @@ def _fig_html(f: figs.RenderedFigure) -> str:
     b64 = base64.b64encode(f.png).decode("ascii")
     return (f'<figure id="{_e(f.key)}"><img src="data:image/png;base64,{b64}" alt="{_e(f.title)}">'
             f'<figcaption><b>{_e(f.title)}</b> ({_e(f.case)}). {_e(f.caption)} '
-            f'File: <code>figures/{_e(f.key)}.png</code></figcaption></figure>')
+            f'File: <code>figures/{_e(f.key)}.{_e(f.fmt)}</code></figcaption></figure>')
 
 
 def _claims_html(claims: Sequence[Claim]) -> str:
@@ -417,10 +418,11 @@ def figure_items(res: StudyResults) -> list[tuple]:
     return items
 
 
-def render_figures(res: StudyResults, executor: Executor | str | int | None = "serial"
-                   ) -> tuple[list[figs.RenderedFigure], bool]:
+def render_figures(res: StudyResults, executor: Executor | str | int | None = "serial",
+                   fmt: str = "png", dpi: int = figs.DPI) -> tuple[list[figs.RenderedFigure], bool]:
     """Every figure of the report, in report order; (figures, interrupted).
 
+    Each is rendered to PNG (embedded in the report) and to `fmt` at `dpi`.
     An interrupt keeps the figures drawn so far.
     """
     items = figure_items(res)
@@ -429,7 +431,7 @@ def render_figures(res: StudyResults, executor: Executor | str | int | None = "s
     ex = make_executor(executor)
     interrupted = False
     try:
-        for c in ex.imap_unordered(figs.render_item, items):
+        for c in ex.imap_unordered(functools.partial(figs.render_item, fmt=fmt, dpi=dpi), items):
             if c.error is not None:
                 raise c.error
             got[c.index] = c.result
@@ -442,13 +444,15 @@ def render_figures(res: StudyResults, executor: Executor | str | int | None = "s
 
 
 def write_report(out_dir: str | Path, res: StudyResults, title: str | None = None,
-                 executor: Executor | str | int | None = "serial") -> Path:
+                 executor: Executor | str | int | None = "serial", fmt: str = "png",
+                 dpi: int = figs.DPI) -> Path:
     """Write the report, the tables, the claims and the figures into `out_dir`; returns report.html.
 
     The tables are written first, then the figures are drawn (on `executor`,
     serially by default); an interrupt while drawing still writes the report
     with the figures drawn so far.  Every file is written atomically
     (:mod:`cryothermal.io`): an interruption leaves the old file or the new one.
+    The figure files are in `fmt` (png, svg or pdf) at `dpi`.
     """
     out = output_dir(out_dir)
     output_dir(out / "figures", "out_dir")
@@ -461,7 +465,7 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
     atomic_write_text(out / "claims.csv", claims_frame(claims).to_csv(index=False, lineterminator="\n"))
     atomic_write_text(out / "calibration.csv",
                       calibration_table(res.params).to_csv(index=False, lineterminator="\n"))
-    rendered, fig_interrupted = render_figures(res, executor)
+    rendered, fig_interrupted = render_figures(res, executor, fmt, dpi)
     figs.write_figures(rendered, out / "figures")
     title = title or f"cryothermal: stationary analysis of '{res.params.case.name}'"
     path = out / "report.html"
