@@ -28,3 +28,28 @@ def range_text(lo: float | None, hi: float | None, lo_open: bool = False, hi_ope
     lo_t = "-inf" if lo is None else f"{lo:g}"
     hi_t = "inf" if hi is None else f"{hi:g}"
     return f"{a}{lo_t}, {hi_t}{b}" + (f" {unit}" if unit else "")
+
+
+def tidy_numbers(obj, digits: int = 12):
+    """`obj` with every float rounded to `digits` significant digits (``42.300000000000004`` -> 42.3).
+
+    Parameters
+    ----------
+    obj : object
+        Floats, and dicts, lists and tuples of them (other values are returned as they are).
+    digits : int
+        Significant digits kept.
+
+    Returns
+    -------
+    object
+        The same structure, for JSON output.
+    """
+    import math
+    if isinstance(obj, float):
+        return float(f"{obj:.{digits}g}") if math.isfinite(obj) else obj
+    if isinstance(obj, dict):
+        return {k: tidy_numbers(v, digits) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [tidy_numbers(v, digits) for v in obj]
+    return obj

@@ -84,6 +84,8 @@ def add_report_parser(subparsers) -> None:
     p.add_argument("--workers", default=None, help="worker processes (default: one per core)")
     p.add_argument("--resume", action="store_true", help="reuse the map points of the checkpoint in --out")
     p.add_argument("--retry-failed", action="store_true", help="with --resume, recompute failed points")
+    from .studies import progress_args
+    progress_args(p)
     p.set_defaults(func=cmd_linear_report)
 
 
@@ -98,6 +100,6 @@ def _linear_report(args) -> int:
     from .studies import _executor, _list
     path = linear_report(args.out, load_parameters(args.params), speeds=_list(args.speeds),
                          torque_count=args.torque_count, executor=_executor(args), resume=args.resume,
-                         retry_failed=args.retry_failed)
+                         retry_failed=args.retry_failed, progress=args.progress)
     print(f"cryothermal linear-report: wrote {path}")
     return 0

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+import sys
 
 from .._version import __version__
+from ..text import tidy_numbers
 
 
 def _params(path):
@@ -25,6 +27,15 @@ def format_point(values: dict) -> str:
     return "\n".join(lines)
 
 
+def _warn_below_mission(params, v: dict) -> None:
+    """A warning line if the point is below the mission's minimum continuous useful power."""
+    P_min = params.mission.P_useful_min
+    if v.get("P_useful", P_min) < P_min * (1 - 1e-9):
+        print(f"cryothermal: warning: P_useful = {v['P_useful'] / 1e3:.3g} kW is below the mission's "
+              f"minimum continuous power, {P_min / 1e3:g} kW useful (paper Table 1); the point is "
+              f"solved, but the plant is not meant to run there", file=sys.stderr)
+
+
 def cmd_point(args) -> int:
     from .. import CryothermalModel, solve_stationary
     model = CryothermalModel(_params(args.params))
@@ -35,9 +46,10 @@ def cmd_point(args) -> int:
         n = d["n"] if n is None else n
         C = d["C_r"] if C is None else C
     res = solve_stationary(model, n, C, args.f)
+    _warn_below_mission(model.p, res.values)
     if args.json:
         out = {k: float(v) for k, v in res.values.items() if isinstance(v, (int, float))}
-        print(json.dumps(out, indent=1, allow_nan=True))
+        print(json.dumps(tidy_numbers(out), indent=1, allow_nan=True))
     else:
         v = res.values
         print(f"cryothermal {__version__} - stationary point of '{model.p.case.name}': "
@@ -52,13 +64,14 @@ def cmd_engine(args) -> int:
     from ..studies.design_points import operating_range
     r = operating_range(_params(args.params))
     if args.json:
-        print(json.dumps(r, indent=1))
+        print(json.dumps(tidy_numbers(r), indent=1))
         return 0
     print(f"engine map {r['map']}: V_d = {r['V_d'] * 1e3:.3f} L, closed-cycle derate {r['derate']:g}")
     print(f"  {'n [rpm]':>8} {'C_min [N m]':>12} {'C_max [N m]':>12} {'P_max [kW]':>11}")
     for n, cmin, cmax, pm in zip(r["n"], r["C_min"], r["C_max"], r["P_max"]):
         print(f"  {n:8.0f} {cmin:12.2f} {cmax:12.2f} {pm / 1e3:11.2f}")
-    for key in ("rated", "max_power", "min_power", "average_power"):
+    # "rated" (full load at the highest speed) is the max_power point: printed once
+    for key in ("max_power", "min_power", "average_power"):
         d = r[key]
         print(f"  {key:<14} n = {d['n']:6.0f} rpm  C_r = {d['C_r']:6.2f} N m  "
               f"P_engine = {d['P_engine'] / 1e3:6.2f} kW")

@@ -65,9 +65,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--format", choices=("csv", "netcdf"), default="csv",
                    help="time series as timeseries.csv (default) or timeseries.nc (NetCDF-4, "
                         "xarray dataset with units and meanings as attributes)")
-    p.add_argument("--progress", dest="progress", action="store_true", default=None,
-                   help="draw a progress bar (default: only on a terminal)")
-    p.add_argument("--no-progress", dest="progress", action="store_false")
+    from .studies import progress_args
+    progress_args(p)
     p.set_defaults(func=cmd_simulate)
 
 
@@ -156,7 +155,7 @@ def cmd_simulate(args) -> int:
         err = res.settling_error()
         worst = max(err, key=lambda k: abs(err[k]))
         print(f"  end state vs the stationary solution for the final inputs: largest relative "
-              f"difference {abs(err[worst]):.2e} ({worst})")
+              f"difference {abs(err[worst]):.2e} ({worst}); {settling_verdict(abs(err[worst]))}")
     else:
         print(f"  {res.end_note}")
     if st.get("method") == "milne" and st.get("milne_error_max", 0.0) > 1e-4:
@@ -166,6 +165,19 @@ def cmd_simulate(args) -> int:
     if res.status != "completed":
         raise SimulationStopped(f"{res.message}; the data up to t = {last:g} s are in {out}", float(last))
     return 0
+
+
+#: relative difference of the end state from the stationary solution below which a run has settled
+SETTLED = 1e-3
+
+
+def settling_verdict(worst: float) -> str:
+    """Whether the end state's difference from the final stationary state matters, in words."""
+    if worst <= SETTLED:
+        return f"settled (below {SETTLED:g})"
+    return (f"not settled yet (above {SETTLED:g}): expected for a short run, since the CO2 vessel's "
+            f"temperature is the plant's slowest mode, with a time constant of hours (about 30 h with "
+            f"the design vessel); simulate longer to reach the new stationary state")
 
 
 def _plot_options(args, scenario_plots: bool):

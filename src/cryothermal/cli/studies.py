@@ -284,13 +284,21 @@ def _common(p, out_required: bool = False) -> None:
                    help="address of a Dask scheduler, e.g. tcp://10.0.0.5:8786 (implies --executor dask; "
                         "without it --executor dask starts a local cluster of --workers processes)")
     figure_args(p)
-    p.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
-                   help="progress bar on stderr (default: only if stderr is a terminal)")
+    progress_args(p)
     p.add_argument("--resume", action="store_true",
                    help="reuse the points of the checkpoint in --out computed with the same parameters "
                         "and compute only the rest (every run keeps its points there as they finish)")
     p.add_argument("--retry-failed", action="store_true",
                    help="with --resume (implied), also compute again the points that failed")
+
+
+def progress_args(p) -> None:
+    """``--progress`` / ``--no-progress`` of every long command (``--progress auto|always|never`` too)."""
+    p.add_argument("--progress", nargs="?", const="always", default="auto",
+                   choices=("auto", "always", "never"),
+                   help="draw a progress bar on stderr (default auto: only if stderr is a terminal)")
+    p.add_argument("--no-progress", dest="progress", action="store_const", const="never",
+                   help="never draw the progress bar")
 
 
 def figure_args(p) -> None:

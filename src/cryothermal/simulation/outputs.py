@@ -9,6 +9,7 @@ import pandas as pd
 
 from ..errors import CryothermalError
 from ..io import atomic_write_text, write_table_csv
+from ..text import tidy_numbers
 from .result import meaning_of, unit_of
 
 
@@ -63,7 +64,7 @@ def write_results(res, out_dir: str | Path, plots: bool | dict | None = None) ->
                                        columns=["t", "kind"]).to_csv(index=False, float_format="%.10g"))
     files.append(ev)
     sm = out / "summary.json"
-    atomic_write_text(sm, json.dumps(res.summary(), indent=1, default=float))
+    atomic_write_text(sm, json.dumps(tidy_numbers(res.summary()), indent=1, default=float))
     files.append(sm)
     if res.scenario.plots if plots is None else plots:
         from ..studies.figures import plot_run

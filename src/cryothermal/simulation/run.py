@@ -43,8 +43,8 @@ from .stream import SeriesStream, fingerprint, load_restart
 class SimulationProgress(ProgressBar):
     """The progress bar over simulated time: ``bar(t)`` moves it to time `t` [s]."""
 
-    def __init__(self, t_end: float, enabled: bool | None = None, stream=None):
-        super().__init__(t_end, "simulate", None if enabled is None else bool(enabled), stream)
+    def __init__(self, t_end: float, enabled: bool | str | None = None, stream=None):
+        super().__init__(t_end, "simulate", enabled, stream)
 
     def __call__(self, t: float) -> None:
         self.set(t, f"t = {t:.5g} / {self.total:.5g} s")
@@ -91,7 +91,7 @@ def params_at(params: Parameters, schedule: ScenarioSchedule, t: float, left: bo
 
 
 
-def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
+def simulate(scenario: Scenario | str | Path, *, progress: bool | str | None = None,
              model: CryothermalModel | None = None, out_dir: str | Path | None = None,
              resume: bool = False, plots: bool | dict | None = None, **solver) -> SimulationResult:
     """Run a scenario.
@@ -100,8 +100,9 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
     ----------
     scenario : Scenario, str or Path
         The scenario, a TOML file, or the name of a shipped example.
-    progress : bool, optional
-        Draw a progress bar on standard error; by default only if it is a terminal.
+    progress : bool or str, optional
+        Draw a progress bar on standard error (``True``/``"always"``, ``False``/``"never"``);
+        by default (``None``/``"auto"``) only if it is a terminal.
     model : CryothermalModel, optional
         A model to reuse for its property backend (its parameters are not used:
         the scenario's are).

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-#: f sweep: `F_COUNT` values of f from `F_MIN` to `F_MAX` (step 0.05)
+#: f sweep: `F_COUNT` values of f from `F_MIN` to `F_MAX` (step 0.05, so every f prints round)
 F_MIN, F_MAX, F_COUNT = 1.05, 2.0, 20
-#: f values of the report's sweeps: fewer, to keep the report quick
-REPORT_F_COUNT = 16
+#: f values of the report's sweeps: the same grid as ``sweep-f``'s, so both tables agree
+REPORT_F_COUNT = F_COUNT
 #: the design points of the f sweep
 SWEEP_POINTS = ("min_power", "max_power")
 #: operating map: `TORQUE_COUNT` torques from the lowest torque of the engine map (None: its

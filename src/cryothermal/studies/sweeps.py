@@ -79,7 +79,7 @@ def f_grid(f_min: float = F_MIN, f_max: float = F_MAX, f_count: int = F_COUNT,
         if not lo < hi:
             raise check.StudyInputError(("f_min", "f_max"), f"f range [{lo:g}, {hi:g}] is empty; "
                                                             f"f_min must be below f_max")
-        values = np.linspace(lo, hi, k)
+        values = np.round(np.linspace(lo, hi, k), 12)  # 1.15, not 1.1500000000000001
     return list(dict.fromkeys(_f_value("f", v) for v in check.items("f", _listed(values), "f values")))
 
 

@@ -107,6 +107,11 @@ def flag(argument: str, value) -> bool:
     raise StudyInputError(argument, f"{argument} must be True or False, got {value!r}")
 
 
+#: suffixes of file names that are not taken for output folders (``map --out map.csv``)
+FILE_SUFFIXES = (".csv", ".nc", ".html", ".htm", ".json", ".png", ".svg", ".pdf", ".txt", ".toml",
+                 ".parquet", ".xlsx", ".zip", ".jsonl")
+
+
 def output_dir(path, argument: str = "out_dir") -> Path:
     """The output folder `path`, created if needed and checked to be writable."""
     if path is None or (isinstance(path, str) and not path.strip()):
@@ -114,6 +119,9 @@ def output_dir(path, argument: str = "out_dir") -> Path:
     p = Path(path)
     if p.exists() and not p.is_dir():
         raise StudyInputError(argument, f"the output folder '{p}' is a file; give a folder")
+    if not p.exists() and p.suffix.lower() in FILE_SUFFIXES:
+        raise StudyInputError(argument, f"'{p}' looks like a file name ({p.suffix}); the output is a "
+                                        f"folder: give one, e.g. '{p.with_suffix('')}'")
     try:
         p.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
