@@ -66,6 +66,8 @@ def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     from ..errors import CryothermalError
     args = build_parser().parse_args(argv)
+    from ..provenance import set_command
+    set_command(argv)
     if getattr(args, "properties", None):
         from ..properties.fluids import set_default_path
         set_default_path(args.properties)

@@ -21,6 +21,7 @@ import functools
 import math
 import re
 import sys
+import time
 from pathlib import Path
 
 from ..errors import InputError, as_number
@@ -185,7 +186,7 @@ def _lost_points(df) -> int:
 
 
 def _write_study(df, out: Path, stem: str, figure_specs, case: str, fmt: str = "csv",
-                 fig: dict | None = None) -> None:
+                 fig: dict | None = None, params=None, t0: float | None = None) -> None:
     from ..studies import figures as figs
     from ..studies.tables import counts, write_table, write_units
     from ..studies.validate import output_dir
@@ -196,6 +197,8 @@ def _write_study(df, out: Path, stem: str, figure_specs, case: str, fmt: str = "
     else:
         write_table(df, out / f"{stem}.csv")
     write_units(list(df.columns), out / "units.csv")
+    from ..provenance import study_times, write_provenance
+    write_provenance(out, params, None if t0 is None else time.perf_counter() - t0, **study_times([df]))
     if counts(df)["ok"]:
         figs.write_figures([figs.draw(df, spec, "point", case, **(fig or {})) for spec in figure_specs],
                            out / "figures")
@@ -209,6 +212,7 @@ def cmd_sweep_f(args) -> int:
     from ..studies.sweeps import sweep_f
     _check_format(args)
     fig = figure_options(args)
+    t0 = time.perf_counter()
     params = _params(args.params)
     g = _grid_sweep(args, F_COUNT)
     out, cp = _output(args, "sweep_f")
@@ -219,8 +223,8 @@ def cmd_sweep_f(args) -> int:
     print(f"f sweep of '{params.case.name}'")
     print_table(df, ["n", "C_r", "f", "p_sc", "T_dew", "T_cs", "T_sc", "P_comp", "CLF"])
     if out is not None:
-        _write_study(df, out, "sweep_f", figs.SWEEP_FIGURES, "", args.format, fig)
-    return _finish(df, out, f"sweep_f.{_SUFFIX[args.format]}, units.csv and figures/")
+        _write_study(df, out, "sweep_f", figs.SWEEP_FIGURES, "", args.format, fig, params, t0)
+    return _finish(df, out, f"sweep_f.{_SUFFIX[args.format]}, units.csv, provenance.json and figures/")
 
 
 @_options
@@ -229,6 +233,7 @@ def cmd_map(args) -> int:
     from ..studies.sweeps import operating_map
     _check_format(args)
     fig = figure_options(args)
+    t0 = time.perf_counter()
     params = _params(args.params)
     grid = _grid_map(args)
     out, cp = _output(args, "map")
@@ -239,8 +244,8 @@ def cmd_map(args) -> int:
     print_table(df, ["C_r", "P_engine", "p_pcd", "T_sc", "m_ox", "T_3", "p_sc", "g_eox", "g_iox", "m_de",
                      "P_comp", "CLF"])
     if out is not None:
-        _write_study(df, out, "map", figs.MAP_FIGURES, "", args.format, fig)
-    return _finish(df, out, f"map.{_SUFFIX[args.format]}, units.csv and figures/")
+        _write_study(df, out, "map", figs.MAP_FIGURES, "", args.format, fig, params, t0)
+    return _finish(df, out, f"map.{_SUFFIX[args.format]}, units.csv, provenance.json and figures/")
 
 
 @_options

@@ -158,7 +158,18 @@ class SimulationResult:
             "end_stationary": self.end_note,
             "settling_error_max": max((abs(v) for v in settle.values()), default=None),
             "balances": self.balances,
+            "provenance": self.provenance(),
         }
+
+    def provenance(self) -> dict:
+        """Versions, parameter fingerprint, command line and wall time of the run
+        (:func:`cryothermal.provenance.provenance`); a resumed run gives the time of
+        its last part and the simulated time it resumed at."""
+        from ..provenance import provenance
+        extra = {}
+        if "resumed_at" in self.trajectory.stats:
+            extra["resumed_at_t"] = float(self.trajectory.stats["resumed_at"])
+        return provenance(self.params, self.wall_time, **extra)
 
     def plot(self, name: str = "co2_vessel", t_window: tuple[float, float] | None = None):
         """One time plot of the run as a matplotlib Figure.

@@ -48,6 +48,7 @@ from .._version import __version__
 from ..errors import CryothermalError, InputError
 from ..io import atomic_write_text
 from ..parameters import Parameters, design_case
+from ..provenance import provenance, study_times, write_provenance
 from . import figures as figs
 from .calibration import calibration_table
 from .checkpoint import path_for as checkpoint_path
@@ -329,15 +330,27 @@ def _resumed(res: StudyResults) -> str:
     return f" ({st['reused']} of {st['total']} points reused from the checkpoint of an earlier run)"
 
 
+def _provenance_html(prov: dict) -> str:
+    """The report's provenance line: versions, parameter fingerprint, command line, times."""
+    v = ", ".join(f"{k} {x}" for k, x in prov["versions"].items())
+    return (f'<p id="provenance" class="note">Provenance: {_e(v)}; parameter fingerprint '
+            f'<code>{_e(prov.get("params_key", ""))}</code>; command <code>{_e(prov["command"])}</code>; '
+            f'this run took {prov["wall_time_s"]:.1f} s of wall time, its points '
+            f'{prov["points_seconds"]:.1f} s of computing in all '
+            f'({prov["points_reused"]} reused from the checkpoint of an earlier run); also in '
+            f'<code>provenance.json</code>.</p>')
+
+
 def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.RenderedFigure],
-          title: str, figures_interrupted: bool = False) -> str:
+          title: str, figures_interrupted: bool = False, prov: dict | None = None) -> str:
     p = res.params
     src = Path(p.source).name if p.source else "design case"
     now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
+    prov = prov or provenance(p, res.seconds, **study_times(res.tables.values()))
     parts = [f"<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>{_e(title)}</title>"
              f"<style>{CSS}</style></head><body>", f"<h1>{_e(title)}</h1>",
              f"<p>cryothermal {__version__}; parameter set <code>{_e(p.case.name)}</code> "
-             f"(<code>{_e(src)}</code>); computed {now} in {res.seconds:.1f} s{_e(_resumed(res))}.</p>"]
+             f"(<code>{_e(src)}</code>); computed {now}{_e(_resumed(res))}.</p>", _provenance_html(prov)]
     if res.interrupted:
         parts.append('<p class="warning" id="interrupted">The run was interrupted: the points not '
                      'computed are marked <code>interrupted</code> in the tables, and the claims and '
@@ -454,6 +467,7 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
     (:mod:`cryothermal.io`): an interruption leaves the old file or the new one.
     The figure files are in `fmt` (png, svg or pdf) at `dpi`.
     """
+    t_start = time.perf_counter()
     out = output_dir(out_dir)
     output_dir(out / "figures", "out_dir")
     columns: list[str] = []
@@ -468,8 +482,11 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
     rendered, fig_interrupted = render_figures(res, executor, fmt, dpi)
     figs.write_figures(rendered, out / "figures")
     title = title or f"cryothermal: stationary analysis of '{res.params.case.name}'"
+    prov = provenance(res.params, res.seconds + time.perf_counter() - t_start,
+                      **study_times(res.tables.values()))
+    write_provenance(out, res.params, prov["wall_time_s"], **study_times(res.tables.values()))
     path = out / "report.html"
-    atomic_write_text(path, _html(res, claims, rendered, title, fig_interrupted))
+    atomic_write_text(path, _html(res, claims, rendered, title, fig_interrupted, prov))
     return path
 
 
