@@ -1,23 +1,36 @@
-"""A small text progress bar (sweep points, simulated time), drawn on stderr when it is a terminal."""
+"""The progress bar of the studies (points) and of a run (simulated time), drawn by tqdm on stderr.
+
+:class:`ProgressBar` keeps the package's small interface (``update``, ``set``,
+``close``, the ``auto``/``always``/``never`` modes); tqdm draws it, with its
+rate smoothing and terminal handling.
+"""
 
 from __future__ import annotations
 
 import sys
-import time
+
+from tqdm import tqdm
 
 
-def _fmt_time(s: float) -> str:
-    s = max(0, int(round(s)))
-    return f"{s // 60:d}:{s % 60:02d}"
+class _Bar(tqdm):
+    """tqdm with the package's count text (``12/40  2 failed`` or a caller's detail) in its line."""
+
+    count_text = ""
+
+    @property
+    def format_dict(self):
+        d = super().format_dict
+        d["count"] = self.count_text
+        return d
 
 
 class ProgressBar:
-    """``label [#####.....] 12/40  2 failed  0:03 left``, redrawn in place.
+    """``label [#####.....] 12/40  2 failed  00:03 elapsed, 00:05 left``, redrawn in place.
 
     Parameters
     ----------
-    total : int
-        Number of points.
+    total : int or float
+        Number of points (or simulated seconds, with :meth:`set`).
     label : str
         Text before the bar.
     enabled : bool, str or None
@@ -29,7 +42,7 @@ class ProgressBar:
 
     width = 28
 
-    def __init__(self, total: int, label: str = "", enabled: bool | str | None = None, stream=None):
+    def __init__(self, total: float, label: str = "", enabled: bool | str | None = None, stream=None):
         self.total, self.label = total, label
         self.stream = sys.stderr if stream is None else stream
         self.check(enabled)
@@ -40,9 +53,15 @@ class ProgressBar:
             enabled = enabled == "always"
         self.enabled = bool(enabled)
         self.done = self.failed = 0
-        self.t0 = time.monotonic()
-        self._last = 0.0
-        self._drawn = False
+        self._detail = ""
+        self._bar = None
+        if self.enabled:
+            self._bar = _Bar(total=total, desc=label, file=self.stream, mininterval=0.1, leave=True,
+                             ascii=" #", dynamic_ncols=False,
+                             bar_format="{desc} [{bar:" + str(self.width) + "}] {count}  {elapsed} "
+                                        "elapsed, {remaining} left")
+            self._bar.count_text = self._count()
+            self._bar.refresh()
 
     @staticmethod
     def check(enabled) -> None:
@@ -52,44 +71,34 @@ class ProgressBar:
             raise StudyInputError("progress", f"progress must be 'auto', 'always' or 'never', "
                                               f"got {enabled!r}")
 
+    def _count(self) -> str:
+        fail = f"  {self.failed} failed" if self.failed else ""
+        return (self._detail or f"{self.done}/{self.total}") + fail
+
     def update(self, failed: bool = False) -> None:
         """One more point finished (`failed` if it did not solve)."""
         self.done += 1
         self.failed += bool(failed)
-        now = time.monotonic()
-        if self.enabled and (now - self._last > 0.1 or self.done >= self.total):
-            self._last = now
-            self._draw(now)
+        if self._bar is not None:
+            self._bar.count_text = self._count()
+            self._bar.update(1)
 
     def set(self, done: float, detail: str = "") -> None:
         """Move the bar to `done` (of `total`, any unit, e.g. simulated seconds); `detail`
         replaces the ``done/total`` count in the line."""
+        step = done - self.done
         self.done = done
         self._detail = detail
-        now = time.monotonic()
-        if self.enabled and (now - self._last > 0.1 or done >= self.total):
-            self._last = now
-            self._draw(now)
-
-    def _draw(self, now: float) -> None:
-        frac = min(max(self.done / self.total, 0.0), 1.0) if self.total else 1.0
-        k = int(round(frac * self.width))
-        el = now - self.t0
-        left = el / frac * (1.0 - frac) if frac > 0 else 0.0
-        fail = f"  {self.failed} failed" if self.failed else ""
-        count = getattr(self, "_detail", "") or f"{self.done}/{self.total}"
-        line = (f"{self.label} [{'#' * k}{'.' * (self.width - k)}] {count}"
-                f"{fail}  {_fmt_time(el)} elapsed, {_fmt_time(left)} left")
-        self.stream.write("\r" + line + "\x1b[K")
-        self.stream.flush()
-        self._drawn = True
+        if self._bar is not None:
+            self._bar.count_text = self._count()
+            self._bar.update(step)
 
     def close(self) -> None:
         """End the line of the bar."""
-        if self.enabled and self._drawn:
-            self.stream.write("\n")
-            self.stream.flush()
-            self._drawn = False
+        if self._bar is not None:
+            self._bar.count_text = self._count()
+            self._bar.close()
+            self._bar = None
 
     def __enter__(self):
         return self

@@ -308,7 +308,8 @@ def progress_args(p) -> None:
 
 def figure_args(p) -> None:
     """``--figure-format`` and ``--dpi`` of the commands that draw figures."""
-    from ..studies.figures import DPI, FORMATS
+    from ..studies.defaults import FIGURE_DPI as DPI
+    from ..studies.defaults import FIGURE_FORMATS as FORMATS
     p.add_argument("--figure-format", choices=FORMATS, default="png", type=str.lower,
                    help="file format of the figures (default png; svg and pdf are vector)")
     p.add_argument("--dpi", default=str(DPI), help=f"resolution of raster figures [dots per inch] "

@@ -9,6 +9,8 @@ from typing import NamedTuple
 F_MIN, F_MAX, F_COUNT = 1.05, 2.0, 20
 #: f values of the report's sweeps: the same grid as ``sweep-f``'s, so both tables agree
 REPORT_F_COUNT = F_COUNT
+#: the figures' file formats and the default resolution of raster figures [dots per inch]
+FIGURE_FORMATS, FIGURE_DPI = ("png", "svg", "pdf"), 200
 #: the design points of the f sweep
 SWEEP_POINTS = ("min_power", "max_power")
 #: operating map: `TORQUE_COUNT` torques from the lowest torque of the engine map (None: its

@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 
 from ..io import atomic_write_bytes, figure_png
 from ..nomenclature import SYMBOLS
+from .defaults import FIGURE_DPI, FIGURE_FORMATS
 from .tables import counts, display, ok
 
 
@@ -82,8 +83,7 @@ _FEW = ("tab:blue", "tab:red", "tab:green")
 
 
 #: the figures' formats and the default resolution of raster files [dots per inch]
-FORMATS = ("png", "svg", "pdf")
-DPI = 200
+FORMATS, DPI = FIGURE_FORMATS, FIGURE_DPI
 
 
 def _chem(text: str) -> str:
