@@ -292,7 +292,7 @@ def test_simulate_killed_keeps_its_chunks_and_resumes(tmp_path):
     assert resumed.status == "completed" and resumed.trajectory.stats["resumed_at"] > 0
     whole = simulate(sc)
     assert resumed.data.index[-1] == whole.data.index[-1] == 8.0
-    t_saved = saved["t"].to_numpy()
+    t_saved = saved["t"].drop_duplicates(keep="last").to_numpy()  # the parts keep both rows of a jump
     assert resumed.data.index[:len(t_saved)].tolist() == t_saved.tolist()  # the saved rows kept
     x_r, x_w = resumed.trajectory.y[-1, :12], whole.trajectory.y[-1, :12]
     scale = np.maximum(np.abs(x_w), 1e-3)

@@ -59,7 +59,7 @@ def test_fmu_torque_step_matches_simulate(fmu_step):
                   inputs={"n_set": Signal.constant(N), "C_r": Signal.from_changes(C0, steps=[(T_STEP, C1)])},
                   lox_valve="average", solver=SolverOptions(method="bdf", rtol=RTOL, output_interval=DT))
     data = simulate(sc).data
-    ref = data[~data.index.duplicated(keep="first")]       # the row before the step at t = 1 s
+    ref = data                                  # one row a time; the states are continuous at the step
     assert np.allclose(out["time"], ref.index.to_numpy())
     dn = N - out["n"].min()
     print(f"speed dip after the step: {dn:.2f} rpm")

@@ -46,9 +46,10 @@ def test_timeseries_round_trip(run, tmp_path):
     assert ds["T_e"].attrs["standard_name"] == "sea_water_temperature"
     assert all(ds[c].attrs["units"] == (unit_of(c) if unit_of(c) != "-" else "1")
                for c in ds.data_vars if unit_of(c))
-    # the step at t = 1 s gives two samples at that time, before and after
+    # the step at t = 1 s: one sample at that time, the one after it (the pair is in jumps.csv)
     t = ds["time"].to_numpy()
-    assert np.count_nonzero(t == 1.0) == 2 and ds["C_r"].to_numpy()[t == 1.0].tolist() == [30.0, 33.0]
+    assert np.count_nonzero(t == 1.0) == 1 and ds["C_r"].to_numpy()[t == 1.0].tolist() == [33.0]
+    assert (np.diff(t) > 0).all()
     again = tmp_path / "again.nc"
     write_netcdf(ds, again)
     back = read_netcdf(again)

@@ -101,3 +101,14 @@ def test_cli_figure_format_dpi_and_time_window(tmp_path, run):
             "--figure-format", "pdf")
     assert p.returncode == 0, p.stderr
     assert (tmp_path / "m" / "figures" / "fig14_p_sc.pdf").read_bytes().startswith(b"%PDF")
+
+
+def test_time_series_has_unique_increasing_times_and_the_jump_apart(step_run):
+    df = step_run.data
+    assert df.index.is_unique and df.index.is_monotonic_increasing
+    assert df.loc[1.0, "C_r"] == pytest.approx(33.0)          # the row after the step
+    j = step_run.jumps
+    at = j[j.index == 1.0]
+    assert list(at["side"]) == ["before", "after"]
+    assert at["C_r"].tolist() == pytest.approx([30.0, 33.0])
+    assert (at["n"].iloc[0] == at["n"].iloc[1])               # the state is continuous

@@ -1,9 +1,9 @@
 """Results as :class:`xarray.Dataset` and NetCDF files: time series and study tables.
 
 * :func:`timeseries_to_xarray` (``SimulationResult.to_xarray()``): dimension
-  ``time`` [s], one variable per column of the time series.  At an input step
-  or a valve switch two samples share one time (before and after), as in
-  ``timeseries.csv``; the coordinate is then not strictly increasing.
+  ``time`` [s], one variable per column of the time series, strictly
+  increasing: at an input step or a valve switch the sample after it, as in
+  ``timeseries.csv`` (both are in ``SimulationResult.jumps``).
 * :func:`table_to_xarray`: a study table on its grid.  The f sweep has the
   dimensions ``(point, f_set)`` (design point, requested flow coefficient; the
   column ``f`` is the value the solver reached); the operating map

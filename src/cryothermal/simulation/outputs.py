@@ -30,6 +30,10 @@ def write_results(res, out_dir: str | Path, plots: bool | dict | None = None) ->
         final inputs.
     ``events.csv``
         ``t, kind``: LOX valve switches and the stop, if any.
+    ``jumps.csv``
+        The rows before and after each discontinuity (an input step, a valve
+        switch; column ``side``), whose time ``timeseries.csv`` gives once,
+        with the row after it.
     ``summary.json``
         Status, message, counts, wall time, conservation checks.
     ``plots/*.png``
@@ -63,6 +67,10 @@ def write_results(res, out_dir: str | Path, plots: bool | dict | None = None) ->
     atomic_write_text(ev, pd.DataFrame([{"t": e.t, "kind": e.kind} for e in res.trajectory.events],
                                        columns=["t", "kind"]).to_csv(index=False, float_format="%.10g"))
     files.append(ev)
+    if res.jumps is not None:
+        jp = out / "jumps.csv"
+        write_table_csv(jp, res.jumps, index=True, index_label="t")
+        files.append(jp)
     sm = out / "summary.json"
     atomic_write_text(sm, json.dumps(tidy_numbers(res.summary()), indent=1, default=float))
     files.append(sm)

@@ -53,9 +53,10 @@ class SimulationResult:
     scenario : Scenario
         What was run.
     data : pandas.DataFrame
-        The time series, one row per output time (index ``t`` [s]; a
-        discontinuity gives two rows at one time), one column per symbol, SI
-        units (speeds in rpm): the 12 states, the auxiliaries, the inventories.
+        The time series, one row per output time (index ``t`` [s], unique and
+        increasing: at a discontinuity, an input step or a valve switch, the
+        row after it), one column per symbol, SI units (speeds in rpm): the
+        12 states, the auxiliaries, the inventories.
     start : StationaryResult
         The stationary state the run started from.
     end : StationaryResult or None
@@ -76,6 +77,9 @@ class SimulationResult:
     params : Parameters or None
         The parameter set of the run (overrides applied, environment and set
         points of the start).
+    jumps : pandas.DataFrame or None
+        The rows before and after each discontinuity (column ``side``:
+        ``before`` or ``after``; index ``t``), written to ``jumps.csv``.
     model : CryothermalModel or None
         The model the run used.
     """
@@ -94,6 +98,7 @@ class SimulationResult:
     model: CryothermalModel | None = None
     #: the files the run wrote (a run given an output folder)
     files: list = field(default_factory=list)
+    jumps: pd.DataFrame | None = None
 
     @property
     def units(self) -> dict[str, str]:
@@ -277,6 +282,36 @@ def frame_row(ode: PlantODE, params: Parameters, t: float, y, valve_code: float,
     for j, name in enumerate(QUAD_NAMES):
         row[name] = float(y[len(STATES) + j])
     return row
+
+
+def split_jumps(df: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The time series with unique times, and the rows at its discontinuities.
+
+    An input step or a valve switch gives the integrator two rows at one time,
+    the state before and after it.  The series keeps the last row of each time
+    (after the change), so that ``t`` is unique and increasing (``df.loc[t]``,
+    interpolation and xarray work); the rows of every repeated time, before
+    and after, go to the second frame with a column ``side``.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        Rows in time order, index ``t`` [s].
+
+    Returns
+    -------
+    (pandas.DataFrame, pandas.DataFrame)
+        The series with unique times; the rows of the repeated times.
+    """
+    t = df.index.to_numpy(float)
+    repeated = df.index.duplicated(keep=False)
+    last = ~df.index.duplicated(keep="last")
+    jumps = df[repeated].copy()
+    jumps.insert(0, "side", np.where(last[repeated], "after", "before"))
+    out = df[last]
+    if len(out) > 1 and not (np.diff(out.index.to_numpy(float)) > 0).all():
+        raise ValueError(f"time series not in time order between {t[0]:g} and {t[-1]:g} s")
+    return out, jumps
 
 
 def order_columns(df: pd.DataFrame) -> pd.DataFrame:

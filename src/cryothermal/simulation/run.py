@@ -36,7 +36,7 @@ from ..solvers.dynamic import PlantODE, integrate
 from ..solvers.integrators import FIXED_STEP
 from ..solvers.integrators.common import Event
 from ..solvers.stationary import solve_stationary, stationary_fixed_vent
-from .result import SimulationResult, frame_row, inventory_balances, order_columns
+from .result import SimulationResult, frame_row, inventory_balances, order_columns, split_jumps
 from .stream import SeriesStream, fingerprint, load_restart
 
 
@@ -181,9 +181,10 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | str | None = N
         data = pd.concat([saved, data.iloc[1:]])  # the first row again is the restart's
         traj.events[:0] = [Event(float(t), str(k)) for t, k in restart[0]["events"]]
         traj.stats["resumed_at"] = t0
+    data, jumps = split_jumps(data)
     end, note = _end_stationary(scenario, params, schedule, model, base, f, float(traj.t[-1]))
     res = SimulationResult(scenario, data, start, end, note, traj.status, traj.message, traj,
-                           params=p0, model=model)
+                           params=p0, model=model, jumps=jumps)
     res.balances = balances
     res.wall_time = time.perf_counter() - wall
     if out_dir is not None:
