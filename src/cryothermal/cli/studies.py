@@ -280,7 +280,8 @@ def _common(p, out_required: bool = False) -> None:
         p.add_argument("--out", required=True, help="output directory (created if needed)")
     else:
         p.add_argument("--out", default=None,
-                       help="directory for the table (CSV, units in its 2nd row) and the figures (PNG)")
+                       help="directory for the table (CSV, units in units.csv beside it), "
+                            "provenance.json and the figures")
     p.add_argument("--workers", default=None,
                    help="number of processes computing points (default: one per core; 1 = serial)")
     p.add_argument("--executor", choices=("process", "dask"), default=None,
@@ -334,7 +335,7 @@ def _check_format(args) -> None:
 
 def _format_arg(p) -> None:
     p.add_argument("--format", choices=("csv", "netcdf"), default="csv",
-                   help="file of the table in --out: CSV with a units row (default) or NetCDF-4 "
+                   help="file of the table in --out: CSV with units.csv beside it (default) or NetCDF-4 "
                         "(xarray dataset on the study's grid, units and meanings as attributes)")
 
 
