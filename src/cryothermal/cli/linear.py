@@ -34,20 +34,12 @@ def add_parser(subparsers) -> None:
 
 
 def cmd_linearize(args) -> int:
-    from .. import CryothermalModel, solve_stationary
     from ..analysis.loops import format_loops, loops
     from ..analysis.modes import format_modes, modes
     from ..analysis.outputs import as_json, write_files
-    from ..parameters import load_parameters
-    from ..studies.design_points import operating_range
+    from .point import solve_point
 
-    model = CryothermalModel(load_parameters(args.params))
-    n, C = args.speed, args.torque
-    if n is None or C is None:
-        d = operating_range(model.p)["max_power"]
-        n = d["n"] if n is None else n
-        C = d["C_r"] if C is None else C
-    point = solve_stationary(model, n, C, args.f)
+    model, point = solve_point(args)
     ls = loops(model, point)
     lin = ls.open if args.open_loop else ls.closed
     ms = modes(lin.sys)

@@ -36,7 +36,9 @@ def _warn_below_mission(params, v: dict) -> None:
               f"solved, but the plant is not meant to run there", file=sys.stderr)
 
 
-def cmd_point(args) -> int:
+def solve_point(args):
+    """The model and stationary point of ``--speed``, ``--torque``, ``--f`` and ``--params``
+    (speed and torque default to the maximum-power design point's)."""
     from .. import CryothermalModel, solve_stationary
     model = CryothermalModel(_params(args.params))
     n, C = args.speed, args.torque
@@ -45,7 +47,11 @@ def cmd_point(args) -> int:
         d = operating_range(model.p)["max_power"]
         n = d["n"] if n is None else n
         C = d["C_r"] if C is None else C
-    res = solve_stationary(model, n, C, args.f)
+    return model, solve_stationary(model, n, C, args.f)
+
+
+def cmd_point(args) -> int:
+    model, res = solve_point(args)
     _warn_below_mission(model.p, res.values)
     if args.json:
         out = {k: float(v) for k, v in res.values.items() if isinstance(v, (int, float))}
