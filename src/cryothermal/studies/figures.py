@@ -372,7 +372,9 @@ PLOTS = {
     ],
     "co2_vessel": [
         ("CO2 vessel pressure", [("p_sc", "p_sc"), ("p_sc_set", "set point"), ("p_pcd", "p_pcd")]),
-        ("CO2 vessel temperature", [("T_sc", "T_sc"), ("T_cs", "T_cs (OSH outlet)")]),
+        # apart: T_sc moves by tenths of a kelvin where T_cs moves by kelvins
+        ("CO2 vessel temperature", [("T_sc", "T_sc")]),
+        ("CO2 condensation in the OSH", [("T_cs", "T_cs (OSH hot outlet)")]),
         ("vent gas O2", [("g_iox", "g_iox"), ("g_deox", "g_deox")]),
         ("O2 temperature after the OSH", [("T_3", "T_3")]),
     ],
