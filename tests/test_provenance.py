@@ -52,3 +52,12 @@ def test_report_html_shows_provenance():
     html = _provenance_html(prov)
     assert "CoolProp " + CoolProp.__version__ in html and params_key(design_case()) in html
     assert "12.5 s of wall time" in html and "80.0 s of computing" in html and "3 reused" in html
+
+
+def test_robustness_writes_its_figures_in_the_format_asked_and_its_provenance(tmp_path, run):
+    argv = ["robustness", "--out", str(tmp_path / "r"), "--samples", "2", "--speeds", "3000",
+            "--f", "1.2,1.4", "--torque-count", "3", "--workers", "1", "--figure-format", "svg"]
+    p = run(*argv)
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "r" / "figures" / "robustness_claims.svg").read_bytes().lstrip().startswith(b"<?xml")
+    _check(json.loads((tmp_path / "r" / "provenance.json").read_text()), argv)

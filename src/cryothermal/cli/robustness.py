@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+import time
 
 from .studies import _common, _executor, _finish, _list, _options, _output, _params, _tell_checkpoint
 
@@ -15,6 +16,9 @@ def cmd_robustness(args) -> int:
     from ..studies.robustness import GRID, run_robustness
     from ..studies.robustness_report import write_robustness
     from ..studies.validate import count
+    from .studies import figure_options
+    fig = figure_options(args)
+    t0 = time.perf_counter()
     params = _params(args.params)
     grid = dict(GRID)
     if args.f is not None:
@@ -28,7 +32,9 @@ def cmd_robustness(args) -> int:
         res = run_robustness(params, args.samples, args.seed, grid=grid, executor=ex, progress=args.progress,
                              **cp)
     _tell_checkpoint(res.points)
-    path = write_robustness(out, res)
+    path = write_robustness(out, res, **fig)
+    from ..provenance import study_times, write_provenance
+    write_provenance(out, params, time.perf_counter() - t0, **study_times([res.points]))
     print(f"robustness of '{params.case.name}': {path}  ({len(res.samples)} samples, seed {res.seed}, "
           f"{res.seconds:.0f} s)")
     for r in res.claims.itertuples(index=False):
@@ -36,7 +42,7 @@ def cmd_robustness(args) -> int:
               f"{r.not_reproduced:.0%}, not evaluable {r.not_evaluable:.0%})")
     if res.interrupted:
         print("cryothermal: interrupted", file=sys.stderr)
-    return _finish(res.points, out, "robustness.html, the tables and figures/")
+    return _finish(res.points, out, "robustness.html, the tables, provenance.json and figures/")
 
 
 def add_parser(subparsers) -> None:

@@ -30,6 +30,8 @@ from ..io import atomic_write_bytes, atomic_write_text, figure_png, write_table_
 from .calibration import sampled
 from .claim_tools import VERDICTS
 from .claims import KINDS
+from .defaults import FIGURE_DPI
+from .figures import figure_bytes
 from .report import CSS
 from .robustness import CLAIM_IDS, OUTPUTS, RobustnessResult
 from .tables import write_table, write_units
@@ -46,7 +48,7 @@ def _display(name: str, v):
     return np.asarray(v, float), ""
 
 
-def fig_claims(res: RobustnessResult) -> bytes:
+def fig_claims(res: RobustnessResult) -> Figure:
     fig = Figure(figsize=(7.0, 3.6))
     fig.subplots_adjust(left=0.08, right=0.98, bottom=0.14, top=0.88)
     ax = fig.add_subplot()
@@ -63,10 +65,10 @@ def fig_claims(res: RobustnessResult) -> bytes:
     ax.set_yticks([0, 0.25, 0.5, 0.75, 1.0])
     ax.set_title(f"Verdict of each claim over {len(res.samples)} samples", fontsize=9)
     ax.legend(fontsize=7, ncol=4, loc="upper center", bbox_to_anchor=(0.5, 1.0))
-    return figure_png(fig, 100)
+    return fig
 
 
-def fig_rho(res: RobustnessResult) -> bytes:
+def fig_rho(res: RobustnessResult) -> Figure:
     paths = [u.path for u in sampled()]
     o = res.outputs.set_index("output")
     m = np.array([[o.loc[n].get(f"rho {p}", np.nan) for p in paths] for n, *_ in OUTPUTS], float)
@@ -83,10 +85,10 @@ def fig_rho(res: RobustnessResult) -> bytes:
                         color="white" if abs(m[i, j]) > 0.6 else "black")
     fig.colorbar(im, ax=ax, fraction=0.03)
     ax.set_title("Spearman rank correlation of each output with each parameter", fontsize=9)
-    return figure_png(fig, 100)
+    return fig
 
 
-def fig_spread(res: RobustnessResult) -> bytes:
+def fig_spread(res: RobustnessResult) -> Figure:
     fig = Figure(figsize=(9.0, 4.0))
     fig.subplots_adjust(left=0.05, right=0.99, bottom=0.08, top=0.86, wspace=0.6)
     for k, (name, _u, _d, _f, _m) in enumerate(OUTPUTS):
@@ -100,7 +102,7 @@ def fig_spread(res: RobustnessResult) -> bytes:
         ax.set_title(f"{name}\n[{disp}]", fontsize=7)
         ax.tick_params(labelsize=6)
     fig.suptitle("Spread of the key outputs over the samples", fontsize=9)
-    return figure_png(fig, 100)
+    return fig
 
 
 def _resumed(res: RobustnessResult) -> str:
@@ -147,12 +149,12 @@ def _claims_display(res: RobustnessResult) -> pd.DataFrame:
                                                                   "(# stands for the sample's values)"})
 
 
-def _html(res: RobustnessResult, figs: dict[str, bytes]) -> str:
+def _html(res: RobustnessResult, figs: dict[str, bytes], fmt: str = "png") -> str:
     g = res.grid
     ranges = pd.DataFrame([{"parameter": u.path, "low": f"{u.lo:g}", "high": f"{u.hi:g}", "unit": u.unit,
                             "source or reasoning": u.source} for u in sampled()])
     imgs = "".join(f'<figure id="{_e(k)}"><img src="data:image/png;base64,{base64.b64encode(b).decode()}" '
-                   f'alt="{_e(k)}"><figcaption><code>figures/{_e(k)}.png</code></figcaption></figure>'
+                   f'alt="{_e(k)}"><figcaption><code>figures/{_e(k)}.{_e(fmt)}</code></figcaption></figure>'
                    for k, b in figs.items())
     warn = ('<p class="warning">The run was interrupted: the verdicts use only the points computed; run '
             "the same command with <code>--resume</code>.</p>") if res.interrupted else ""
@@ -203,8 +205,12 @@ def _columns(res: RobustnessResult) -> dict[str, tuple[str, str]]:
     return cols
 
 
-def write_robustness(out_dir: str | Path, res: RobustnessResult) -> Path:
-    """Write the CSV tables (their units in ``units.csv``), the figures and ``robustness.html``."""
+def write_robustness(out_dir: str | Path, res: RobustnessResult, fmt: str = "png",
+                     dpi: int = FIGURE_DPI) -> Path:
+    """Write the CSV tables (their units in ``units.csv``), the figures and ``robustness.html``.
+
+    The figure files are in `fmt` (png, svg or pdf) at `dpi`; the report embeds them as PNG.
+    """
     out = output_dir(out_dir)
     output_dir(out / "figures", "out_dir")
     write_table_csv(out / "robustness_samples.csv", res.samples)
@@ -216,11 +222,12 @@ def write_robustness(out_dir: str | Path, res: RobustnessResult) -> Path:
     rng = pd.DataFrame([{"parameter": u.path, "lo": u.lo, "hi": u.hi, "unit": u.unit, "source": u.source}
                         for u in sampled()])
     atomic_write_text(out / "robustness_ranges.csv", rng.to_csv(index=False, lineterminator="\n"))
-    figs = {"robustness_claims": fig_claims(res), "robustness_rho": fig_rho(res),
-            "robustness_spread": fig_spread(res)}
-    for k, b in figs.items():
-        atomic_write_bytes(out / "figures" / f"{k}.png", b)
-    return atomic_write_text(out / "robustness.html", _html(res, figs))
+    drawn = {"robustness_claims": fig_claims(res), "robustness_rho": fig_rho(res),
+             "robustness_spread": fig_spread(res)}
+    for k, fig in drawn.items():
+        atomic_write_bytes(out / "figures" / f"{k}.{fmt}", figure_bytes(fig, fmt, dpi))
+    return atomic_write_text(out / "robustness.html",
+                             _html(res, {k: figure_png(f, dpi) for k, f in drawn.items()}, fmt))
 
 
 __all__ = ["write_robustness"]
