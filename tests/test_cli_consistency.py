@@ -60,3 +60,11 @@ def test_simulate_end_line_says_whether_the_difference_matters():
     assert settling_verdict(2e-4).startswith("settled")
     text = settling_verdict(5.2e-2)
     assert text.startswith("not settled") and "hours" in text and "CO2 vessel" in text
+
+
+def test_linear_report_builds_its_executor():
+    # it shares the studies' executor helper, which needs --executor and --scheduler to exist
+    from cryothermal.cli.studies import _executor
+    args = build_parser().parse_args(["linear-report", "--workers", "1"])
+    with _executor(args) as ex:
+        assert ex is not None

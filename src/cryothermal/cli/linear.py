@@ -78,7 +78,8 @@ def add_report_parser(subparsers) -> None:
     p.add_argument("--retry-failed", action="store_true", help="with --resume, recompute failed points")
     from .studies import progress_args
     progress_args(p)
-    p.set_defaults(func=cmd_linear_report)
+    # the local process pool only (the executor helper of the studies reads these two)
+    p.set_defaults(func=cmd_linear_report, executor=None, scheduler=None)
 
 
 def cmd_linear_report(args) -> int:
@@ -87,11 +88,17 @@ def cmd_linear_report(args) -> int:
 
 
 def _linear_report(args) -> int:
+    import time
+
     from ..parameters import load_parameters
+    from ..provenance import write_provenance
     from ..studies.linear_report import linear_report
     from .studies import _executor, _list
-    path = linear_report(args.out, load_parameters(args.params), speeds=_list(args.speeds),
+    t0 = time.perf_counter()
+    params = load_parameters(args.params)
+    path = linear_report(args.out, params, speeds=_list(args.speeds),
                          torque_count=args.torque_count, executor=_executor(args), resume=args.resume,
                          retry_failed=args.retry_failed, progress=args.progress)
-    print(f"cryothermal linear-report: wrote {path}")
+    write_provenance(path.parent, params, time.perf_counter() - t0)
+    print(f"cryothermal linear-report: wrote {path} (and provenance.json)")
     return 0
