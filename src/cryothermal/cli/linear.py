@@ -34,15 +34,12 @@ def add_parser(subparsers) -> None:
 
 
 def cmd_linearize(args) -> int:
-    from .. import CryothermalModel, solve_stationary
     from ..analysis.loops import format_loops, loops
     from ..analysis.modes import format_modes, modes
     from ..analysis.outputs import as_json, write_files
-    from ..parameters import load_parameters
-    from .point import speed_and_torque
+    from .point import solve_point
 
-    model = CryothermalModel(load_parameters(args.params))
-    point = solve_stationary(model, *speed_and_torque(args, model.p), args.f)
+    model, point = solve_point(args)
     ls = loops(model, point)
     lin = ls.open if args.open_loop else ls.closed
     ms = modes(lin.sys)
@@ -79,7 +76,10 @@ def add_report_parser(subparsers) -> None:
     p.add_argument("--workers", default=None, help="worker processes (default: one per core)")
     p.add_argument("--resume", action="store_true", help="reuse the map points of the checkpoint in --out")
     p.add_argument("--retry-failed", action="store_true", help="with --resume, recompute failed points")
-    p.set_defaults(func=cmd_linear_report)
+    from .studies import progress_args
+    progress_args(p)
+    # the local process pool only (the executor helper of the studies reads these two)
+    p.set_defaults(func=cmd_linear_report, executor=None, scheduler=None)
 
 
 def cmd_linear_report(args) -> int:
@@ -88,11 +88,17 @@ def cmd_linear_report(args) -> int:
 
 
 def _linear_report(args) -> int:
+    import time
+
     from ..parameters import load_parameters
+    from ..provenance import write_provenance
     from ..studies.linear_report import linear_report
     from .studies import _executor, _list
-    path = linear_report(args.out, load_parameters(args.params), speeds=_list(args.speeds),
+    t0 = time.perf_counter()
+    params = load_parameters(args.params)
+    path = linear_report(args.out, params, speeds=_list(args.speeds),
                          torque_count=args.torque_count, executor=_executor(args), resume=args.resume,
-                         retry_failed=args.retry_failed)
-    print(f"cryothermal linear-report: wrote {path}")
+                         retry_failed=args.retry_failed, progress=args.progress)
+    write_provenance(path.parent, params, time.perf_counter() - t0)
+    print(f"cryothermal linear-report: wrote {path} (and provenance.json)")
     return 0

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import json
+import sys
 
 from .._version import __version__
+from ..text import tidy_numbers
 
 
 def _params(path):
@@ -14,12 +16,8 @@ def _params(path):
 
 def format_point(values: dict) -> str:
     """A readable table of a stationary point in engineering units, grouped by block."""
-    from ..nomenclature import SYMBOLS
-    groups: dict[str, list] = {}
-    for name, sym in SYMBOLS.items():
-        if sym.group == "internal" or name not in values:
-            continue
-        groups.setdefault(sym.group, []).append(sym)
+    from ..result_views import grouped
+    groups = grouped(values)
     lines = []
     for g, syms in groups.items():
         lines.append(f"-- {g} " + "-" * max(0, 66 - len(g)))
@@ -29,26 +27,35 @@ def format_point(values: dict) -> str:
     return "\n".join(lines)
 
 
-def speed_and_torque(args, params) -> tuple[float, float]:
-    """The point a command asks for: ``--speed`` and ``--torque``, each by default the
-    maximum-power design point's (full load at rated speed)."""
+def _warn_below_mission(params, v: dict) -> None:
+    """A warning line if the point is below the mission's minimum continuous useful power."""
+    P_min = params.mission.P_useful_min
+    if v.get("P_useful", P_min) < P_min * (1 - 1e-9):
+        print(f"cryothermal: warning: P_useful = {v['P_useful'] / 1e3:.3g} kW is below the mission's "
+              f"minimum continuous power, {P_min / 1e3:g} kW useful (paper Table 1); the point is "
+              f"solved, but the plant is not meant to run there", file=sys.stderr)
+
+
+def solve_point(args):
+    """The model and stationary point of ``--speed``, ``--torque``, ``--f`` and ``--params``
+    (speed and torque default to the maximum-power design point's)."""
+    from .. import CryothermalModel, solve_stationary
+    model = CryothermalModel(_params(args.params))
     n, C = args.speed, args.torque
     if n is None or C is None:
         from ..studies.design_points import operating_range
-        d = operating_range(params)["max_power"]
+        d = operating_range(model.p)["max_power"]
         n = d["n"] if n is None else n
         C = d["C_r"] if C is None else C
-    return n, C
+    return model, solve_stationary(model, n, C, args.f)
 
 
 def cmd_point(args) -> int:
-    from .. import CryothermalModel, solve_stationary
-    model = CryothermalModel(_params(args.params))
-    n, C = speed_and_torque(args, model.p)
-    res = solve_stationary(model, n, C, args.f)
+    model, res = solve_point(args)
+    _warn_below_mission(model.p, res.values)
     if args.json:
         out = {k: float(v) for k, v in res.values.items() if isinstance(v, (int, float))}
-        print(json.dumps(out, indent=1, allow_nan=True))
+        print(json.dumps(tidy_numbers(out), indent=1, allow_nan=True))
     else:
         v = res.values
         print(f"cryothermal {__version__} - stationary point of '{model.p.case.name}': "
@@ -63,13 +70,14 @@ def cmd_engine(args) -> int:
     from ..studies.design_points import operating_range
     r = operating_range(_params(args.params))
     if args.json:
-        print(json.dumps(r, indent=1))
+        print(json.dumps(tidy_numbers(r), indent=1))
         return 0
     print(f"engine map {r['map']}: V_d = {r['V_d'] * 1e3:.3f} L, closed-cycle derate {r['derate']:g}")
     print(f"  {'n [rpm]':>8} {'C_min [N m]':>12} {'C_max [N m]':>12} {'P_max [kW]':>11}")
     for n, cmin, cmax, pm in zip(r["n"], r["C_min"], r["C_max"], r["P_max"]):
         print(f"  {n:8.0f} {cmin:12.2f} {cmax:12.2f} {pm / 1e3:11.2f}")
-    for key in ("rated", "max_power", "min_power", "average_power"):
+    # "rated" (full load at the highest speed) is the max_power point: printed once
+    for key in ("max_power", "min_power", "average_power"):
         d = r[key]
         print(f"  {key:<14} n = {d['n']:6.0f} rpm  C_r = {d['C_r']:6.2f} N m  "
               f"P_engine = {d['P_engine'] / 1e3:6.2f} kW")

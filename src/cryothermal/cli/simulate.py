@@ -54,16 +54,19 @@ def add_parser(subparsers) -> None:
                    help="time between rows of the time series [s]")
     p.add_argument("--lox-valve", choices=("on_off", "average"), default=None,
                    help="LOX valve: discrete on/off or its time average (default: the scenario's)")
-    p.add_argument("--no-plots", action="store_true", help="do not write the PNG plots")
+    p.add_argument("--no-plots", action="store_true", help="do not write the plots")
+    from .studies import figure_args
+    figure_args(p)
+    p.add_argument("--t-window", default=None, metavar="T0,T1",
+                   help="time window of the plots [s], e.g. 5,20 (default: the whole run)")
     p.add_argument("--resume", action="store_true",
                    help="go on from where an interrupted or killed run of the same scenario into the "
                         "same --out folder stopped (its saved chunks and state)")
     p.add_argument("--format", choices=("csv", "netcdf"), default="csv",
                    help="time series as timeseries.csv (default) or timeseries.nc (NetCDF-4, "
                         "xarray dataset with units and meanings as attributes)")
-    p.add_argument("--progress", dest="progress", action="store_true", default=None,
-                   help="draw a progress bar (default: only on a terminal)")
-    p.add_argument("--no-progress", dest="progress", action="store_false")
+    from .studies import progress_args
+    progress_args(p)
     p.set_defaults(func=cmd_simulate)
 
 
@@ -108,13 +111,14 @@ def cmd_simulate(args) -> int:
     for w in sc.late_changes():
         print(f"cryothermal: warning: {w}", file=sys.stderr)
     out = f"simulation-{_slug(sc.name)}" if args.out is None else args.out
+    plots = False if args.no_plots else _plot_options(args, sc.plots)
     if args.format == "netcdf":
         from .studies import _check_format
         _check_format(args)
     lock = take_folder(out)
     try:
         res = simulate(sc, progress=args.progress, out_dir=out, resume=args.resume,
-                       plots=False if args.no_plots else None)
+                       plots=plots)
     except KeyboardInterrupt:
         print(f"cryothermal: interrupted; the time series up to the last saved chunk is in "
               f"{out}/timeseries.parts; run the same command with --resume to go on from there",
@@ -144,7 +148,7 @@ def cmd_simulate(args) -> int:
         err = res.settling_error()
         worst = max(err, key=lambda k: abs(err[k]))
         print(f"  end state vs the stationary solution for the final inputs: largest relative "
-              f"difference {abs(err[worst]):.2e} ({worst})")
+              f"difference {abs(err[worst]):.2e} ({worst}); {settling_verdict(abs(err[worst]))}")
     else:
         print(f"  {res.end_note}")
     if st.get("method") == "milne" and st.get("milne_error_max", 0.0) > 1e-4:
@@ -166,6 +170,35 @@ def take_folder(out: str):
         return FolderLock(out)
     except InputError as exc:
         raise InputError(f"--out: {exc}") from None
+
+
+#: relative difference of the end state from the stationary solution below which a run has settled
+SETTLED = 1e-3
+
+
+def settling_verdict(worst: float) -> str:
+    """Whether the end state's difference from the final stationary state matters, in words."""
+    if worst <= SETTLED:
+        return f"settled (below {SETTLED:g})"
+    return (f"not settled yet (above {SETTLED:g}): expected for a short run, since the CO2 vessel's "
+            f"temperature is the plant's slowest mode, with a time constant of hours (about 30 h with "
+            f"the design vessel); simulate longer to reach the new stationary state")
+
+
+def _plot_options(args, scenario_plots: bool):
+    """The plots' options (format, dpi, time window), or False if the scenario writes none."""
+    from ..errors import InputError, as_number
+    from .studies import figure_options
+    opts = figure_options(args)
+    if args.t_window is not None:
+        parts = [t for t in args.t_window.replace(";", ",").split(",") if t.strip()]
+        if len(parts) != 2:
+            raise InputError(f"--t-window {args.t_window}: give two times T0,T1 [s]")
+        t0, t1 = (as_number("--t-window", t.strip()) for t in parts)
+        if not t1 > t0:
+            raise InputError(f"--t-window {args.t_window}: the end must be after the start")
+        opts["t_window"] = (t0, t1)
+    return opts if scenario_plots else False
 
 
 def _slug(name: str) -> str:

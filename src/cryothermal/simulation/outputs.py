@@ -9,10 +9,11 @@ import pandas as pd
 
 from ..errors import CryothermalError
 from ..io import atomic_write_text, write_table_csv
+from ..text import tidy_numbers
 from .result import meaning_of, unit_of
 
 
-def write_results(res, out_dir: str | Path, plots: bool | None = None) -> list[Path]:
+def write_results(res, out_dir: str | Path, plots: bool | dict | None = None) -> list[Path]:
     """Write the results into `out_dir` (created if needed).
 
     Files
@@ -29,10 +30,17 @@ def write_results(res, out_dir: str | Path, plots: bool | None = None) -> list[P
         final inputs.
     ``events.csv``
         ``t, kind``: LOX valve switches and the stop, if any.
+    ``jumps.csv``
+        The rows before and after each discontinuity (an input step, a valve
+        switch; column ``side``), whose time ``timeseries.csv`` gives once,
+        with the row after it.
     ``summary.json``
         Status, message, counts, wall time, conservation checks.
     ``plots/*.png``
-        Engine, gas loop, CO2 vessel, LOX vessel and inventories over time.
+        Engine, gas loop, CO2 vessel, LOX vessel and inventories over time
+        (`plots` may be a dict of options of
+        :func:`cryothermal.studies.figures.plot_run`: ``fmt``, ``dpi``,
+        ``t_window``).
 
     Returns
     -------
@@ -59,10 +67,14 @@ def write_results(res, out_dir: str | Path, plots: bool | None = None) -> list[P
     atomic_write_text(ev, pd.DataFrame([{"t": e.t, "kind": e.kind} for e in res.trajectory.events],
                                        columns=["t", "kind"]).to_csv(index=False, float_format="%.10g"))
     files.append(ev)
+    if res.jumps is not None:
+        jp = out / "jumps.csv"
+        write_table_csv(jp, res.jumps, index=True, index_label="t")
+        files.append(jp)
     sm = out / "summary.json"
-    atomic_write_text(sm, json.dumps(res.summary(), indent=1, default=float))
+    atomic_write_text(sm, json.dumps(tidy_numbers(res.summary()), indent=1, default=float))
     files.append(sm)
     if res.scenario.plots if plots is None else plots:
         from ..studies.figures import plot_run
-        files += plot_run(res, out / "plots")
+        files += plot_run(res, out / "plots", **(plots if isinstance(plots, dict) else {}))
     return files

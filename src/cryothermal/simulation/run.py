@@ -36,15 +36,15 @@ from ..solvers.dynamic import PlantODE, integrate
 from ..solvers.integrators import FIXED_STEP
 from ..solvers.integrators.common import Event
 from ..solvers.stationary import solve_stationary, stationary_fixed_vent
-from .result import SimulationResult, frame_row, inventory_balances, order_columns
+from .result import SimulationResult, frame_row, inventory_balances, order_columns, split_jumps
 from .stream import SeriesStream, fingerprint, load_restart
 
 
 class SimulationProgress(ProgressBar):
     """The progress bar over simulated time: ``bar(t)`` moves it to time `t` [s]."""
 
-    def __init__(self, t_end: float, enabled: bool | None = None, stream=None):
-        super().__init__(t_end, "simulate", None if enabled is None else bool(enabled), stream)
+    def __init__(self, t_end: float, enabled: bool | str | None = None, stream=None):
+        super().__init__(t_end, "simulate", enabled, stream)
 
     def __call__(self, t: float) -> None:
         self.set(t, f"t = {t:.5g} / {self.total:.5g} s")
@@ -91,17 +91,18 @@ def params_at(params: Parameters, schedule: ScenarioSchedule, t: float, left: bo
 
 
 
-def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
+def simulate(scenario: Scenario | str | Path, *, progress: bool | str | None = None,
              model: CryothermalModel | None = None, out_dir: str | Path | None = None,
-             resume: bool = False, plots: bool | None = None, **solver) -> SimulationResult:
+             resume: bool = False, plots: bool | dict | None = None, **solver) -> SimulationResult:
     """Run a scenario.
 
     Parameters
     ----------
     scenario : Scenario, str or Path
         The scenario, a TOML file, or the name of a shipped example.
-    progress : bool, optional
-        Draw a progress bar on standard error; by default only if it is a terminal.
+    progress : bool or str, optional
+        Draw a progress bar on standard error (``True``/``"always"``, ``False``/``"never"``);
+        by default (``None``/``"auto"``) only if it is a terminal.
     model : CryothermalModel, optional
         A model to reuse for its property backend (its parameters are not used:
         the scenario's are).
@@ -112,8 +113,9 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
     resume : bool
         With `out_dir`: go on from the last chunk an earlier, interrupted run
         of the same scenario and parameters left there (else start afresh).
-    plots : bool, optional
-        With `out_dir`: write the PNG plots (default: the scenario's choice).
+    plots : bool or dict, optional
+        With `out_dir`: write the plots (default: the scenario's choice); a
+        dict gives the options of :func:`cryothermal.studies.figures.plot_run`.
     **solver
         Overrides of the scenario's solver options (``method``, ``rtol``,
         ``max_step``, ``time_steps``, ``output_interval``).
@@ -179,9 +181,10 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | None = None,
         data = pd.concat([saved, data.iloc[1:]])  # the first row again is the restart's
         traj.events[:0] = [Event(float(t), str(k)) for t, k in restart[0]["events"]]
         traj.stats["resumed_at"] = t0
+    data, jumps = split_jumps(data)
     end, note = _end_stationary(scenario, params, schedule, model, base, f, float(traj.t[-1]))
     res = SimulationResult(scenario, data, start, end, note, traj.status, traj.message, traj,
-                           params=p0, model=model)
+                           params=p0, model=model, jumps=jumps)
     res.balances = balances
     res.wall_time = time.perf_counter() - wall
     if out_dir is not None:

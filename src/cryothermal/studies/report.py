@@ -34,6 +34,7 @@ computes only the points its checkpoint lacks.
 from __future__ import annotations
 
 import base64
+import functools
 import html
 import time
 from collections.abc import Mapping, Sequence
@@ -47,6 +48,7 @@ from .._version import __version__
 from ..errors import CryothermalError, InputError
 from ..io import atomic_write_text
 from ..parameters import Parameters, design_case
+from ..provenance import provenance, study_times, write_provenance
 from . import figures as figs
 from .calibration import calibration_table
 from .checkpoint import path_for as checkpoint_path
@@ -203,7 +205,7 @@ def _fig_html(f: figs.RenderedFigure) -> str:
     b64 = base64.b64encode(f.png).decode("ascii")
     return (f'<figure id="{_e(f.key)}"><img src="data:image/png;base64,{b64}" alt="{_e(f.title)}">'
             f'<figcaption><b>{_e(f.title)}</b> ({_e(f.case)}). {_e(f.caption)} '
-            f'File: <code>figures/{_e(f.key)}.png</code></figcaption></figure>')
+            f'File: <code>figures/{_e(f.key)}.{_e(f.fmt)}</code></figcaption></figure>')
 
 
 def _claims_html(claims: Sequence[Claim]) -> str:
@@ -328,15 +330,27 @@ def _resumed(res: StudyResults) -> str:
     return f" ({st['reused']} of {st['total']} points reused from the checkpoint of an earlier run)"
 
 
+def _provenance_html(prov: dict) -> str:
+    """The report's provenance line: versions, parameter fingerprint, command line, times."""
+    v = ", ".join(f"{k} {x}" for k, x in prov["versions"].items())
+    return (f'<p id="provenance" class="note">Provenance: {_e(v)}; parameter fingerprint '
+            f'<code>{_e(prov.get("params_key", ""))}</code>; command <code>{_e(prov["command"])}</code>; '
+            f'this run took {prov["wall_time_s"]:.1f} s of wall time, its points '
+            f'{prov["points_seconds"]:.1f} s of computing in all '
+            f'({prov["points_reused"]} reused from the checkpoint of an earlier run); also in '
+            f'<code>provenance.json</code>.</p>')
+
+
 def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.RenderedFigure],
-          title: str, figures_interrupted: bool = False) -> str:
+          title: str, figures_interrupted: bool = False, prov: dict | None = None) -> str:
     p = res.params
     src = Path(p.source).name if p.source else "design case"
     now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
+    prov = prov or provenance(p, res.seconds, **study_times(res.tables.values()))
     parts = [f"<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>{_e(title)}</title>"
              f"<style>{CSS}</style></head><body>", f"<h1>{_e(title)}</h1>",
              f"<p>cryothermal {__version__}; parameter set <code>{_e(p.case.name)}</code> "
-             f"(<code>{_e(src)}</code>); computed {now} in {res.seconds:.1f} s{_e(_resumed(res))}.</p>"]
+             f"(<code>{_e(src)}</code>); computed {now}{_e(_resumed(res))}.</p>", _provenance_html(prov)]
     if res.interrupted:
         parts.append('<p class="warning" id="interrupted">The run was interrupted: the points not '
                      'computed are marked <code>interrupted</code> in the tables, and the claims and '
@@ -417,10 +431,11 @@ def figure_items(res: StudyResults) -> list[tuple]:
     return items
 
 
-def render_figures(res: StudyResults, executor: Executor | str | int | None = "serial"
-                   ) -> tuple[list[figs.RenderedFigure], bool]:
+def render_figures(res: StudyResults, executor: Executor | str | int | None = "serial",
+                   fmt: str = "png", dpi: int = figs.DPI) -> tuple[list[figs.RenderedFigure], bool]:
     """Every figure of the report, in report order; (figures, interrupted).
 
+    Each is rendered to PNG (embedded in the report) and to `fmt` at `dpi`.
     An interrupt keeps the figures drawn so far.
     """
     items = figure_items(res)
@@ -429,7 +444,7 @@ def render_figures(res: StudyResults, executor: Executor | str | int | None = "s
     ex = make_executor(executor)
     interrupted = False
     try:
-        for c in ex.imap_unordered(figs.render_item, items):
+        for c in ex.imap_unordered(functools.partial(figs.render_item, fmt=fmt, dpi=dpi), items):
             if c.error is not None:
                 raise c.error
             got[c.index] = c.result
@@ -442,14 +457,17 @@ def render_figures(res: StudyResults, executor: Executor | str | int | None = "s
 
 
 def write_report(out_dir: str | Path, res: StudyResults, title: str | None = None,
-                 executor: Executor | str | int | None = "serial") -> Path:
+                 executor: Executor | str | int | None = "serial", fmt: str = "png",
+                 dpi: int = figs.DPI) -> Path:
     """Write the report, the tables, the claims and the figures into `out_dir`; returns report.html.
 
     The tables are written first, then the figures are drawn (on `executor`,
     serially by default); an interrupt while drawing still writes the report
     with the figures drawn so far.  Every file is written atomically
     (:mod:`cryothermal.io`): an interruption leaves the old file or the new one.
+    The figure files are in `fmt` (png, svg or pdf) at `dpi`.
     """
+    t_start = time.perf_counter()
     out = output_dir(out_dir)
     output_dir(out / "figures", "out_dir")
     columns: list[str] = []
@@ -461,11 +479,14 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
     atomic_write_text(out / "claims.csv", claims_frame(claims).to_csv(index=False, lineterminator="\n"))
     atomic_write_text(out / "calibration.csv",
                       calibration_table(res.params).to_csv(index=False, lineterminator="\n"))
-    rendered, fig_interrupted = render_figures(res, executor)
+    rendered, fig_interrupted = render_figures(res, executor, fmt, dpi)
     figs.write_figures(rendered, out / "figures")
     title = title or f"cryothermal: stationary analysis of '{res.params.case.name}'"
+    prov = provenance(res.params, res.seconds + time.perf_counter() - t_start,
+                      **study_times(res.tables.values()))
+    write_provenance(out, res.params, prov["wall_time_s"], **study_times(res.tables.values()))
     path = out / "report.html"
-    atomic_write_text(path, _html(res, claims, rendered, title, fig_interrupted))
+    atomic_write_text(path, _html(res, claims, rendered, title, fig_interrupted, prov))
     return path
 
 
