@@ -29,7 +29,12 @@ CASES = {
                       "the O2 control valve OCV saturated at t ="),
     "co2_freeze": ({"co2_vessel": {"M_l": 1.0, "C_wall": 1000.0}},
                    {"n_set": 1500.0, "C_r": 17.3, "T_e": {"initial": 288.15, "steps": [[10.0, 278.15]]}},
-                   {"f": 1.10}, 2000.0, "the CO2 vessel reached the CO2 triple point at t ="),
+                   {"f": 1.10}, 2000.0, "the CO2 vessel reached the CO2 triple point at t =",
+                   {"coil_frost": "warn"}),
+    # the coil's wall, 1-2 K below T_sc, reaches the triple point before the vessel does
+    "coil_frost": ({"co2_vessel": {"M_l": 1.0, "C_wall": 1000.0}},
+                   {"n_set": 1500.0, "C_r": 17.3, "T_e": {"initial": 288.15, "steps": [[10.0, 273.15]]}},
+                   {"f": 1.13}, 200.0, "the LOX evaporator coil's outer wall reached the CO2 triple point"),
 }
 
 
@@ -44,8 +49,8 @@ def _scenario(over, inputs, control, duration, limits=None):
 
 @pytest.mark.parametrize("kind", list(CASES))
 def test_limit_stops_the_run_and_the_data_end_there(tmp_path, kind):
-    over, inputs, control, duration, needle = CASES[kind]
-    res = ct.simulate(_scenario(over, inputs, control, duration), progress=False)
+    over, inputs, control, duration, needle, *limits = CASES[kind]
+    res = ct.simulate(_scenario(over, inputs, control, duration, *limits), progress=False)
     assert res.status == "stopped"
     assert needle in res.message
     ev = [e for e in res.trajectory.events if e.kind == kind]
@@ -60,12 +65,15 @@ def test_limit_stops_the_run_and_the_data_end_there(tmp_path, kind):
         assert last["n_c"] == pytest.approx(2300.0, rel=1e-6)
     if kind == "co2_freeze":
         assert last["T_sc"] == pytest.approx(default_fluids().T_triple["CO2"], abs=1e-3)
+    if kind == "coil_frost":
+        assert last["T_wall_coil"] == pytest.approx(default_fluids().T_triple["CO2"], abs=1e-3)
+        assert last["T_sc"] > last["T_wall_coil"]
     if kind == "ocv_saturated":
         assert last["x_OCV"] == pytest.approx(1.0, abs=1e-6)
 
 
 def test_a_warned_limit_is_reported_and_the_run_goes_on():
-    over, inputs, control, _, needle = CASES["compressor_limit"]
+    over, inputs, control, _, needle, *_ = CASES["compressor_limit"]
     res = ct.simulate(_scenario(over, inputs, control, 6.0, {"compressor_limit": "warn"}),
                       progress=False)
     assert res.status == "completed" and res.data.index[-1] == pytest.approx(6.0)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 from .plant import engine
+from .properties import mixtures as mx
 from .states import EQUATION_OF
 
 
@@ -28,12 +29,17 @@ def record(model, x, u, eng, sep, m_r, ce, gas, cp, ox, vent, g_r, fl: dict) -> 
     m_ox, m_de, m_fuel, g_deox = ox["m_ox"], cp["m_de"], eng.m_fuel, sep.g_deox
     P_engine, P_comp = eng.P_engine, cp["P_comp"]
     m_de_min = fu.Bf * m_ox / (1.0 - g_deox)
+    # the filter dries the gas at T_ws: its partial pressure p_c - p_w becomes p_c (enthalpy change
+    # of the real gas, given to the cooling water); the drained water leaves as liquid at T_ws
+    Q_dh = m_de * (ws.h_e1 - mx.gas(model.fl, sep.T_ws, p_c, mx.dry(g_deox), "recirculation").h)
+    h_H2O = model.fl.liquid("H2O", sep.T_ws, p_c, "water separator").h
     return dict(
         n=n, n_set=u.n_set, C_r=u.C_r, C_m=eng.C_m, g_r=g_r, P_engine=P_engine, m_fuel=m_fuel,
         p_b=p_b, T_b=T_b, g_sox=g_sox, m_s=eng.m_s, h_s=eng.st_b.h, lambda_ox=ex.lambda_ox,
         m_e=ex.m_e, T_ex=ex.T_ex, g_eox=ex.g_eox, Q_cool=ex.Q_cool,
         p_c=p_c, T_ws=sep.T_ws, g_deox=g_deox, m_e1=fl["m_e1"], m_H2O=ws.m_H2O,
-        m_H2O_dh=ws.m_H2O_dh, Q_wc=ws.Q_wc, m_r=m_r, h_r=ws.h_e1, m_de=m_de, m_de_min=m_de_min,
+        m_H2O_dh=ws.m_H2O_dh, Q_wc=ws.Q_wc, Q_dh=Q_dh, h_H2O=h_H2O,
+        m_r=m_r, h_r=ws.h_e1, m_de=m_de, m_de_min=m_de_min,
         f=m_de / m_de_min if m_de_min > 0 else math.nan,
         n_c=n_c, V_c=cp["V_c"], C_mc=cp["C_mc"], C_rc=cp["C_rc"], P_shaft_comp=cp["P_shaft"],
         P_comp=P_comp, CLF=P_comp / P_engine if P_engine > 0 else math.nan, eta_vol=comp.eta_vol,
@@ -49,6 +55,8 @@ def record(model, x, u, eng, sep, m_r, ce, gas, cp, ox, vent, g_r, fl: dict) -> 
         p_sc_set=vent["p_sc_set"], y_iox_set=vent["y_set"], x0_VI=vent["x0_vi"],
         ox_slope=ox["slope"],
         m_lcd=fl["m_lcd"], Q_ev=fl["Q_ev"], Q_ev_open=ce.Q_ev_open, vlox=fl["vlox"],
+        T_wall_coil=ce.coil.T_wo, T_wall_coil_in=ce.coil.T_wi, h_coil_cond=ce.coil.h_o,
+        h_coil_boil=ce.coil.h_i, n_range=ce.coil.n_range + sh.n_range,
         p_so=p_so, T_so=so.T_so, h_v_so=so.h_v, h_l_so=so.h_l, h_fg_so=so.h_fg,
         m_ox_evap=fl["m_ox_evap"], Q_ox_s=ce.Q_ox_s, Q_cd_s=ce.Q_cd_s, T_e=u.T_e,
         z_ox=z_ox, z_f=z_f, z_n=z_n,

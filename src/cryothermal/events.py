@@ -17,7 +17,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from .plant import engine
+from .plant import engine, evaporator
 from .states import N_STATES, index
 
 #: quadratures integrated with the states: (symbol, auxiliary integrated, unit, meaning, gross
@@ -104,6 +104,20 @@ def _overspeed_message(ode, t: float, y) -> str:
             f"(load torque C_r = {u.C_r:.4g} N m, set speed {u.n_set:g} rpm)")
 
 
+def coil_wall(ode, y) -> float:
+    """Outer wall temperature of the open LOX evaporator coil [K] at state `y`."""
+    model = ode.model
+    p_so = y[I_PSO]
+    T_so = model.fl.T_sat("O2", p_so, "evaporator")
+    return evaporator.coil(model.fl, model.p.evaporator, y[I_TSC], p_so, T_so).T_wo
+
+
+def _frost_message(ode, t: float, y) -> str:
+    return (f"the LOX evaporator coil's outer wall reached the CO2 triple point at t = {t:.6g} s: "
+            f"T_wall_coil = {coil_wall(ode, y) - 273.15:.2f} degC with T_sc = {y[I_TSC] - 273.15:.2f} "
+            f"degC; CO2 would freeze on the coil (a longer coil or a thicker wall, [evaporator])")
+
+
 #: every limit, in the order they are watched
 LIMIT_TABLE: tuple[Limit, ...] = (
     Limit("stall", lambda o, y, t: o.n_stall - y[I_N], _stall_message, "rpm", physical=False),
@@ -119,6 +133,7 @@ LIMIT_TABLE: tuple[Limit, ...] = (
     Limit("co2_freeze", lambda o, y, t: o.model.T_triple_CO2 - y[I_TSC],
           lambda o, t, y: (f"the CO2 vessel reached the CO2 triple point at t = {t:.6g} s: T_sc = "
                            f"{y[I_TSC] - 273.15:.2f} degC; CO2 would freeze on the evaporator coil"), "K"),
+    Limit("coil_frost", lambda o, y, t: o.model.T_triple_CO2 - coil_wall(o, y), _frost_message, "K"),
     Limit("compressor_limit", lambda o, y, t: y[I_NC] - o.model.p.compressor.n_c_max,
           lambda o, t, y: (f"the compressor reached its speed limit at t = {t:.6g} s: n_c = "
                            f"{y[I_NC]:.0f} rpm ([compressor] n_c_max = "

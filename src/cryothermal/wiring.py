@@ -96,6 +96,7 @@ class ColdEnd:
     Q_ox_s: float  # heat leak into the LOX vessel [W]
     Q_cd_s: float  # heat leak into the CO2 vessel [W]
     Q_ev_open: float  # evaporator duty with the LOX valve open [W]
+    coil: object  # the open coil (evaporator.coil result: wall temperatures, films)
 
 
 def cold_end(model, p_so: float, T_sc: float) -> ColdEnd:
@@ -104,8 +105,8 @@ def cold_end(model, p_so: float, T_sc: float) -> ColdEnd:
     so = lox_vessel.saturation(model.fl, p_so)
     Q_ox_s = heat_leaks.heat_leak(P.lox_vessel.UA_leak, P.environment.T_amb, so.T_so)
     Q_cd_s = heat_leaks.heat_leak(P.co2_vessel.UA_leak, P.environment.T_amb, T_sc)
-    Q_ev_open = evaporator.duty(P.evaporator.UA, T_sc, so.T_so)
-    return ColdEnd(so, Q_ox_s, Q_cd_s, Q_ev_open)
+    coil = evaporator.coil(model.fl, P.evaporator, T_sc, p_so, so.T_so)
+    return ColdEnd(so, Q_ox_s, Q_cd_s, coil.Q, coil)
 
 
 def vessel_gas(model, T_sc: float, p_sc: float):

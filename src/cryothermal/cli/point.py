@@ -54,6 +54,9 @@ def cmd_point(args) -> int:
         print(f"cryothermal {__version__} - stationary point of '{model.p.case.name}': "
               f"n = {v['n']:g} rpm, C_r = {v['C_r']:.4g} N m, f = {v['f']:.4g}")
         print(format_point(v))
+        if v.get("n_range", 0) > 0:
+            print(f"warning: {v['n_range']:.0f} heat-transfer correlation value(s) used outside "
+                  f"their range at this point (n_range; coil and OSH)")
         worst = max(abs(b) for b in res.balances.values())
         print(f"largest scaled balance residual of the 12-state model: {worst:.1e}")
     return 0

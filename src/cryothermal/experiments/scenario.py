@@ -37,6 +37,7 @@ A scenario file (see the examples in ``cryothermal/experiments/examples``)::
     lox_exhausted = "stop"        # [lox_vessel] M_lox0 evaporated
     co2_full = "stop"             # [co2_vessel] M_max of liquid CO2 stored
     co2_freeze = "stop"           # T_sc at the CO2 triple point
+    coil_frost = "stop"           # the evaporator coil's outer wall at the CO2 triple point
     compressor_limit = "warn"     # n_c at [compressor] n_c_max
     ocv_saturated = "stop"        # the O2 control valve asked for more than fully open
 

@@ -138,7 +138,10 @@ class OSH:
 
 @dataclass(frozen=True)
 class Evaporator:
-    UA: float = _f(unit="W/K")
+    D_i: float = _f(unit="m")
+    D_o: float = _f(unit="m")
+    L: float = _f(unit="m")
+    k_wall: float = _f(unit="W/(m K)")
 
 
 @dataclass(frozen=True)

@@ -15,8 +15,9 @@ Equations, for the exchanger computed in sections along the hot stream:
 * hot side: gas above the CO2 dew point ``T_dew`` (CO2 partial pressure =
   saturation pressure); below it the gas is in equilibrium with the
   condensate (:func:`cryothermal.properties.mixtures.condensing_stream`).
-* coefficients: Gnielinski blended with the laminar limit on both sides
-  (:func:`_nu`), real transport properties along the exchanger.  With laminar
+* coefficients: Gnielinski's (2013) laminar-turbulent interpolation on both
+  sides (:func:`_nu`), with the circular-tube laminar value inside and the
+  annulus value (:func:`nu_annulus`) outside, real transport properties along the exchanger.  With laminar
   O2 flow the coefficient does not grow with flow, so the exchanger's NTU
   falls as 1/m_ox and its effectiveness drops at high load (the paper's
   explanation of Figs 10, 11 and 13).  In the condensing sections the Silver-Bell-Ghaly method
@@ -74,6 +75,8 @@ class OSHResult:
         Lowest hot-side wall temperature [K] (where CO2 frost would form first).
     UA : float
         Conductance achieved [W/K].
+    n_range : int
+        Nodes of both streams where a coefficient was used outside its range.
     """
 
     Q: float
@@ -88,21 +91,59 @@ class OSHResult:
     dT_min: float
     T_wall_min: float
     UA: float
+    n_range: int = 0
 
 
-def _nu(Re: np.ndarray, Pr: np.ndarray) -> np.ndarray:
-    """Nusselt number of fully developed pipe flow, laminar to turbulent.
+#: Gnielinski's laminar-turbulent interpolation range of the Reynolds number [-]
+RE_LAM, RE_TURB = 2300.0, 1.0e4
+#: Prandtl-number range of the turbulent correlation (Gnielinski 2013) [-]
+PR_RANGE = (0.1, 1000.0)
 
-    Gnielinski's correlation (turbulent and transitional, valid 2300 < Re < 5e6)
-    blended with the laminar constant-wall-temperature value 3.66 by the
-    Churchill-Usagi form ``Nu = (Nu_lam^10 + Nu_t^10)^(1/10)``, which is smooth
-    across the transition and tends to each limit away from it.
+
+def _nu_turb(Re: np.ndarray, Pr: np.ndarray) -> np.ndarray:
+    """Gnielinski's turbulent Nusselt number, fully developed (1e4 < Re < 1e6, 0.1 < Pr < 1000)."""
+    f = (1.8 * np.log10(Re) - 1.5) ** -2
+    return (f / 8.0) * Re * Pr / (1.0 + 12.7 * np.sqrt(f / 8.0) * (Pr ** (2.0 / 3.0) - 1.0))
+
+
+def _nu(Re: np.ndarray, Pr: np.ndarray, Nu_lam: float = 3.66) -> np.ndarray:
+    """Nusselt number of fully developed flow, laminar, transitional and turbulent.
+
+    V. Gnielinski, "On heat transfer in tubes", Int. J. Heat Mass Transfer 63
+    (2013) 134-140: laminar ``Nu_lam`` below Re = 2300, the turbulent
+    correlation (:func:`_nu_turb`) above Re = 1e4 and, between them, the linear
+    interpolation ``Nu = (1 - gamma) Nu_lam(2300) + gamma Nu_turb(1e4)`` with
+    ``gamma = (Re - 2300) / (1e4 - 2300)`` (his eqs 11-12).  `Nu_lam` is the
+    laminar value of the channel: 3.66 for a circular tube with constant wall
+    temperature, :func:`nu_annulus` for the annulus.  Range: Re up to 1e6,
+    0.1 < Pr < 1000 (:func:`out_of_range` counts the nodes outside it).
     """
     Re = np.asarray(Re, float)
-    f = (0.79 * np.log(np.maximum(Re, 1100.0)) - 1.64) ** -2
-    Nu_t = (f / 8.0) * np.maximum(Re - 1000.0, 0.0) * Pr / (
-        1.0 + 12.7 * np.sqrt(f / 8.0) * (Pr ** (2.0 / 3.0) - 1.0))
-    return (3.66**10 + Nu_t**10) ** 0.1
+    Pr = np.asarray(Pr, float)
+    gamma = np.clip((Re - RE_LAM) / (RE_TURB - RE_LAM), 0.0, 1.0)
+    Nu_t = _nu_turb(np.maximum(Re, RE_TURB), Pr)
+    Nu_10 = _nu_turb(np.full_like(Re, RE_TURB), Pr)
+    return np.where(Re < RE_TURB, (1.0 - gamma) * Nu_lam + gamma * Nu_10, Nu_t)
+
+
+def nu_annulus(D_ratio: float) -> float:
+    """Fully developed laminar Nusselt number of an annulus, inner wall heated, outer insulated.
+
+    VDI Heat Atlas, 2nd ed. (2010), G2 section 3.1 eq. 26 (after Shah & London,
+    *Laminar Flow Forced Convection in Ducts*, 1978, table 79):
+    ``Nu_i = 3.66 + 1.2 (D_i/D_o)^-0.8`` with the hydraulic diameter
+    ``D_o - D_i``; valid 0 < D_i/D_o <= 1 (Shah & London's exact values to
+    about 2 %).  About 5.3 at the OSH's 4/6 mm annulus.
+    """
+    if not 0.0 < D_ratio <= 1.0:
+        raise ValueError(f"annulus diameter ratio {D_ratio:g} outside (0, 1]")
+    return 3.66 + 1.2 * D_ratio**-0.8
+
+
+def out_of_range(Re: np.ndarray, Pr: np.ndarray) -> int:
+    """Nodes whose (Re, Pr) lie outside the range of :func:`_nu` (Re > 1e6 or Pr outside 0.1-1000)."""
+    Re, Pr = np.asarray(Re, float), np.asarray(Pr, float)
+    return int(np.count_nonzero((Re > 1.0e6) | (Pr < PR_RANGE[0]) | (Pr > PR_RANGE[1])))
 
 
 def _subset(n: int, step: int = 3) -> np.ndarray:
@@ -188,7 +229,8 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     Dh_c = geo.D_s - geo.D_o
     Re_c = m_c / geo.n_tubes * Dh_c / (A_c * mu_c)
     # htc_mult scales both sides' film coefficients: the correlations' uncertainty (default 1)
-    h_cold = geo.htc_mult * _nu(Re_c, cp_c * mu_c / k_c) * k_c / Dh_c
+    Pr_c = cp_c * mu_c / k_c
+    h_cold = geo.htc_mult * _nu(Re_c, Pr_c, nu_annulus(geo.D_o / geo.D_s)) * k_c / Dh_c
     R_wall = geo.D_i * math.log(geo.D_o / geo.D_i) / (2.0 * geo.k_wall)
     area = geo.n_tubes * math.pi * geo.D_i * geo.L
     A_i = math.pi / 4.0 * geo.D_i**2
@@ -210,15 +252,16 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
         mu_h = np.interp(Th, Th[sub], mu_s)
         k_h = np.interp(Th, Th[sub], k_s)
         Re_h = m_h / geo.n_tubes * m_gas * geo.D_i / (A_i * mu_h)
-        h_gas = _nu(Re_h, cp_g * mu_h / k_h) * k_h / geo.D_i
+        Pr_h = cp_g * mu_h / k_h
+        h_gas = _nu(Re_h, Pr_h) * k_h / geo.D_i
         dHdT = np.gradient(H, Th)
         Z = np.clip(m_gas * cp_g / dHdT, 0.0, 1.0)
         h_hot = geo.htc_mult * np.where(Th < T_dew, 1.0 / (1.0 / geo.h_film + Z / h_gas), h_gas)
-        return Th, H, h_hot
+        return Th, H, h_hot, out_of_range(Re_h, Pr_h)
 
     def profile(T_out: float, grid):
         """Hot/cold temperature profile and required area for a hot outlet T_out."""
-        Th, H, h_hot = grid
+        Th, H, h_hot, _ = grid
         Th_s, Tc_s, A_req, q = _profile(T_out, Th, H, h_hot, hc, Tc_grid, h_cold, m_h, m_c,
                                         h_c_in, R_wall, geo.D_i / geo.D_o)
         return Th_s, (Tc_s if len(Tc_s) else None), A_req, q
@@ -241,7 +284,7 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
         T_a, fine = T_lo, coarse
     T_cs = brentq(resid, T_a, T_hi, args=(fine,), xtol=1e-10, rtol=1e-12)
     Th_s, Tc_s, A_req, q = profile(T_cs, fine)
-    Th, H, h_hot = fine
+    Th, H, h_hot, n_hot = fine
     # exact outlet states
     out = mx.condensing_stream(fl, T_cs, p_1, g_ox, T_dew, BLOCK)
     H_in = mx.condensing_stream(fl, T_1, p_1, g_ox, T_dew, BLOCK).h
@@ -256,7 +299,7 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     U = 1.0 / (1.0 / hh_s + R_wall + geo.D_i / (geo.D_o * hcold_s))
     T_wall = Th_s - U * dT / hh_s
     return OSHResult(Q, T_3, h_3, T_cs, out.h, out.x_liq, T_dew, Th_s, Tc_s, float(dT.min()),
-                     float(T_wall.min()), Q / _lmtd_like(dT, q))
+                     float(T_wall.min()), Q / _lmtd_like(dT, q), n_hot + out_of_range(Re_c, Pr_c))
 
 
 @njit(cache=True)

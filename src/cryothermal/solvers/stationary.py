@@ -308,7 +308,8 @@ def _assemble(model: CryothermalModel, u, n: float, C_r: float, f: float) -> Sta
     if not 0.0 <= duty <= 1.0:
         raise OperatingPointError(
             f"the LOX evaporator would need a duty cycle of {duty:.3f} (allowed [0, 1]) to hold "
-            f"p_so at {sp.p_so / 1e5:.3g} bar: its UA = {P.evaporator.UA:g} W/K is too "
+            f"p_so at {sp.p_so / 1e5:.3g} bar: its open duty {d['Q_ev_open']:.4g} W "
+            f"(coil of {P.evaporator.L:g} m) is too "
             f"{'small' if duty > 1 else 'large for the heat leak'}")
     comp, mo = d["comp"], P.motor
     if d["V_c"] > mo.V_max:

@@ -51,6 +51,11 @@ def claim_R1(map_df: pd.DataFrame) -> Claim:
         notes.append(f"beyond the claim: the lowest OSH hot-side wall temperature is {w.min() - T0:.1f} "
                      f"degC, below the triple point (frost risk) at {int((w < T_TRIPLE_CO2).sum())} of "
                      f"{len(g)} points")
+    if "T_wall_coil" in g.columns:
+        w = g["T_wall_coil"].to_numpy(float)
+        notes.append(f"beyond the claim: the LOX evaporator coil's outer wall is at {span(w, 3, 1, -T0)} "
+                     f"degC, below the triple point (frost) at {int((w < T_TRIPLE_CO2).sum())} of "
+                     f"{len(g)} points")
     return _claim("R1", value, parts, notes, map_df)
 
 

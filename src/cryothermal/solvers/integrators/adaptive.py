@@ -129,6 +129,8 @@ class AdaptiveStepper(Stepper):
 
     def limit_root(self, step, kind, g0, g1):
         d, ode = step.dense(), self.ode
+        if ode.stop_events(d(step.t_old), step.t_old)[kind] > 0.0:
+            return step.t_old  # beyond the limit already where the step starts (e.g. at t = 0)
         return brentq(lambda s: ode.stop_events(d(s), s)[kind], step.t_old, step.t_new,
                       xtol=1e-10 * max(1.0, abs(step.t_new)))
 
