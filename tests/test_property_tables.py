@@ -141,6 +141,8 @@ def _same(a: dict, b: dict, where: str):
             # a specific enthalpy's zero is arbitrary (ideal gas at 25 degC), so near it a
             # relative difference means nothing: there the limit is the properties' 0.1 J/kg
             floor = DH if k in SYMBOLS and SYMBOLS[k].unit == "J/kg" else 1e-12
+            if k == "Q_dh":  # m_de times a difference of two enthalpies a few J/kg apart
+                floor = DH * a["m_de"]
             assert b[k] == pytest.approx(v, rel=OUT_REL, abs=floor), f"{where}: {k}"
 
 
