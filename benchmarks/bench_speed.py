@@ -101,7 +101,7 @@ def mission(hours: float) -> Scenario:
             if 0.0 < t < hours * 3600.0 - 60.0:
                 n_ramps.append((t, t + 60.0, n))
                 C_ramps.append((t, t + 60.0, C))
-    limits = dict.fromkeys(("lox_exhausted", "co2_full", "co2_freeze", "compressor_limit",
+    limits = dict.fromkeys(("lox_exhausted", "co2_full", "co2_freeze", "coil_frost", "compressor_limit",
                             "ocv_saturated"), "warn")
     return Scenario(name="mission", duration=hours * 3600.0,
                     inputs={"n_set": Signal.from_changes(1500.0, ramps=n_ramps),
