@@ -237,10 +237,16 @@ def test_every_design_point_of_the_map_solves(omap):
     assert len(bad) == 0, "; ".join(f"{r.n:g} rpm, {r.C_r:.3g} N m: {r.error}" for r in bad.itertuples())
 
 
-def test_R1_T_sc_about_minus_45_and_above_the_triple_point(omap):
+def test_R1_T_sc_about_minus_45_and_above_the_triple_point(omap, max_point):
+    # the calibrated part: about -45 degC at the maximum-power point (osh.L)
+    assert max_point["T_sc"] - T0 == pytest.approx(-45.0, abs=1.5)
     T = solved(omap)["T_sc"] - T0
-    assert T.between(-50.0, -40.0).all(), f"T_sc from {T.min():.1f} to {T.max():.1f} degC"
     assert (T > cl.T_TRIPLE_CO2 - T0).all()
+    # the spread over the map is emergent: with the OSH's laminar hot side (Gnielinski 2013) a
+    # few 1500 rpm points fall just below -50 degC, and the claim's verdict says so
+    within = T.between(-50.0, -40.0)
+    assert within.mean() > 0.85, f"T_sc from {T.min():.1f} to {T.max():.1f} degC"
+    assert cl.claim_R1(omap).holds == bool(within.all())
 
 
 def test_R3_clf_falls_with_torque_and_is_lowest_at_full_load(omap):
