@@ -168,3 +168,13 @@ def test_stopped_plant_boils_off_its_lox(one_leg):
     assert res.t_end == pytest.approx(600.0 + 86400.0 + 600.0)
     # both runs' useful energy, none while stopped
     assert f["E_useful"] == pytest.approx(res.mission.E_useful, rel=1e-5)
+
+
+def test_mission_command_writes_its_report(run, tmp_path):
+    """The shipped short mission through the command line: its report with every figure embedded."""
+    out = tmp_path / "m"
+    r = run("mission", "short", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    page = (out / "report.html").read_text()
+    assert page.count("data:image/png;base64,") >= 4
+    assert "R12" in page

@@ -6,7 +6,7 @@ import html
 
 import numpy as np
 
-from ..studies.figures import RenderedFigure, _new, _png
+from ..studies.figures import DPI, RenderedFigure, _new, _rendered
 from ..studies.report import _fig_html
 from .claim import ALTERNATIVES, E_ATMOSPHERE, E_DEPTH
 
@@ -18,7 +18,7 @@ def _fig(key: str, title: str, caption: str, draw, left: float | None = None) ->
     draw(ax)
     ax.grid(True, alpha=0.3)
     ax.set_title(title, fontsize=10)
-    return RenderedFigure(key, title, caption, _png(fig), "mission")
+    return _rendered(fig, key, title, caption, "mission", "png", DPI)
 
 
 def _comparison(ax, ev: dict) -> None:
