@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .plant import co2_vessel, engine, evaporator, heat_leaks, lox_vessel, osh, post_cooler, separator
+from .plant import evaporator_kernel
 from .properties import mixtures as mx
 from .units import RPM
 
@@ -99,14 +100,33 @@ class ColdEnd:
     coil: object  # the open coil (evaporator.coil result: wall temperatures, films)
 
 
-def cold_end(model, p_so: float, T_sc: float) -> ColdEnd:
-    """The vessels' thermal boundary at LOX pressure `p_so` [Pa] and CO2 temperature `T_sc` [K]."""
-    P = model.p
-    so = lox_vessel.saturation(model.fl, p_so)
+def cold_end(model, p_so: float, T_sc: float, compiled: bool = True) -> ColdEnd:
+    """The vessels' thermal boundary at LOX pressure `p_so` [Pa] and CO2 temperature `T_sc` [K].
+
+    On the tables (a backend with ``buffers``) and with `compiled`, the whole step is one
+    compiled kernel (:func:`.plant.evaporator_kernel.cold_end`, the same operations); the
+    blocks' Python below is the reference and the path of the exact properties and of
+    states outside the tables.
+    """
+    P, fl = model.p, model.fl
+    b = getattr(fl, "buffers", None) if compiled else None
+    if b is not None:
+        geo = P.evaporator
+        (T_so, h_v, h_l, h_fg, drho, Q_ox_s, Q_cd_s, Q, T_wo, T_wi, h_o, h_i, n_range,
+         st) = evaporator_kernel.cold_end(b["O2"], b["CO2"], evaporator.coil_parameters(fl, geo),
+                                          float(p_so), float(T_sc), P.lox_vessel.UA_leak,
+                                          P.co2_vessel.UA_leak, P.environment.ambient())
+        if st == evaporator_kernel.OK:
+            coil = evaporator.coil_record(Q, T_wo, T_wi, h_o, h_i, n_range)
+            so = lox_vessel.state_record(T_so, h_v, h_l, h_fg, drho)
+            ce = object.__new__(ColdEnd)  # the frozen record without its field-by-field __init__
+            ce.__dict__.update(so=so, Q_ox_s=Q_ox_s, Q_cd_s=Q_cd_s, Q_ev_open=Q, coil=coil)
+            return ce
+    so = lox_vessel.saturation(fl, p_so, compiled=False)
     T_amb = P.environment.ambient()
     Q_ox_s = heat_leaks.heat_leak(P.lox_vessel.UA_leak, T_amb, so.T_so)
     Q_cd_s = heat_leaks.heat_leak(P.co2_vessel.UA_leak, T_amb, T_sc)
-    coil = evaporator.coil(model.fl, P.evaporator, T_sc, p_so, so.T_so)
+    coil = evaporator.coil(fl, P.evaporator, T_sc, p_so, so.T_so, compiled=False)
     return ColdEnd(so, Q_ox_s, Q_cd_s, coil.Q, coil)
 
 

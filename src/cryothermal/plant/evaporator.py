@@ -47,6 +47,8 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import brentq
 
+from . import evaporator_kernel as kernel
+
 G = 9.80665  # standard gravity [m/s2]
 #: laminar-film limit of Nusselt's analysis, film Reynolds number [-]
 RE_FILM_MAX = 1800.0
@@ -145,7 +147,41 @@ def critical_heat_flux(h_fg: float, rho_l: float, rho_v: float, sigma: float) ->
     return 0.131 * h_fg * rho_v**0.5 * (sigma * G * (rho_l - rho_v)) ** 0.25
 
 
-def coil(fl, geo, T_sc: float, p_so: float, T_so: float) -> CoilResult:
+def coil_parameters(fl, geo) -> np.ndarray:
+    """The coil's parameter array of the compiled kernels (layout: :data:`.evaporator_kernel.HEAD`).
+
+    Geometry `geo` (parameters.Evaporator), O2's critical pressure and molar mass from `fl`
+    and the two transport tables (:func:`_co2_liquid_table`, :func:`_o2_sigma_table`);
+    packed once per geometry and kept (the last few).
+    """
+    key = (id(geo), fl.p_crit["O2"], fl.M["O2"])
+    hit = _PACKED.get(key)
+    if hit is not None and hit[0] is geo:
+        return hit[1]
+    T_t, mu_t, k_t = _co2_liquid_table()
+    T_s, sig_s = _o2_sigma_table()
+    head = [geo.D_i, geo.D_o, geo.L, geo.k_wall, fl.p_crit["O2"], fl.M["O2"], len(T_t), len(T_s)]
+    par = np.concatenate([np.array(head, float), T_t, mu_t, k_t, T_s, sig_s])
+    if len(_PACKED) >= 16:
+        _PACKED.clear()
+    _PACKED[key] = (geo, par)
+    return par
+
+
+#: packed coil parameters by (id of the geometry, p_crit, M of O2): (geometry, array)
+_PACKED: dict = {}
+_new = object.__new__
+
+
+def coil_record(Q: float, T_wo: float, T_wi: float, h_o: float, h_i: float,
+                n_range: int) -> CoilResult:
+    """A :class:`CoilResult` built without the frozen dataclass's field-by-field ``__init__``."""
+    r = _new(CoilResult)
+    r.__dict__.update(Q=Q, T_wo=T_wo, T_wi=T_wi, h_o=h_o, h_i=h_i, n_range=n_range)
+    return r
+
+
+def coil(fl, geo, T_sc: float, p_so: float, T_so: float, compiled: bool = True) -> CoilResult:
     """The open coil's duty and wall temperatures: two films and a wall in series.
 
     Parameters
@@ -168,6 +204,12 @@ def coil(fl, geo, T_sc: float, p_so: float, T_so: float) -> CoilResult:
     """
     if T_sc <= T_so:
         return CoilResult(0.0, T_sc, T_sc, math.nan, math.nan, 0)
+    if compiled and getattr(fl, "buffers", None) is not None:
+        b = fl.buffers
+        *r, st = kernel.coil(b["O2"], b["CO2"], coil_parameters(fl, geo), float(T_sc), float(p_so),
+                             float(T_so))
+        if st == kernel.OK:
+            return coil_record(*r)
     liq = fl.saturation_T("CO2", T_sc, "liquid", "evaporator")
     vap = fl.saturation_T("CO2", T_sc, "vapour", "evaporator")
     A_o, A_i = math.pi * geo.D_o * geo.L, math.pi * geo.D_i * geo.L

@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..properties import Fluids
+from . import evaporator_kernel as kernel
 
 BLOCK = "LOX vessel"
 
@@ -44,8 +45,27 @@ class LOXState:
     drho_v_dp: float
 
 
-def saturation(fl: Fluids, p_so: float) -> LOXState:
-    """LOX vessel state at pressure `p_so` [Pa]."""
+_new = object.__new__
+
+
+def state_record(T_so: float, h_v: float, h_l: float, h_fg: float, drho_v_dp: float) -> LOXState:
+    """A :class:`LOXState` built without the frozen dataclass's field-by-field ``__init__``."""
+    r = _new(LOXState)
+    r.__dict__.update(T_so=T_so, h_v=h_v, h_l=h_l, h_fg=h_fg, drho_v_dp=drho_v_dp)
+    return r
+
+
+def saturation(fl: Fluids, p_so: float, compiled: bool = True) -> LOXState:
+    """LOX vessel state at pressure `p_so` [Pa].
+
+    On the tables (`fl` with ``buffers``) and with `compiled`, from the compiled
+    :func:`.evaporator_kernel.lox_saturation` (the same operations); the Python below
+    is the reference, and the path for the exact properties and states outside the tables.
+    """
+    if compiled and getattr(fl, "buffers", None) is not None:
+        T_so, h_v, h_l, h_fg, drho, _, _, st = kernel.lox_saturation(fl.buffers["O2"], float(p_so))
+        if st == kernel.OK:
+            return state_record(T_so, h_v, h_l, h_fg, drho)
     v = fl.saturation_p("O2", p_so, "vapour", BLOCK)
     l_ = fl.saturation_p("O2", p_so, "liquid", BLOCK)
     dp = 1e-4 * p_so  # central difference
