@@ -21,7 +21,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .plant import co2_vessel, engine, evaporator, heat_leaks, lox_vessel, osh, post_cooler, separator
-from .plant import evaporator_kernel
 from .properties import mixtures as mx
 from .units import RPM
 
@@ -113,10 +112,10 @@ def cold_end(model, p_so: float, T_sc: float, compiled: bool = True) -> ColdEnd:
     if b is not None:
         geo = P.evaporator
         (T_so, h_v, h_l, h_fg, drho, Q_ox_s, Q_cd_s, Q, T_wo, T_wi, h_o, h_i, n_range,
-         st) = evaporator_kernel.cold_end(b["O2"], b["CO2"], evaporator.coil_parameters(fl, geo),
+         st) = evaporator.kernel.cold_end(b["O2"], b["CO2"], evaporator.coil_parameters(fl, geo),
                                           float(p_so), float(T_sc), P.lox_vessel.UA_leak,
                                           P.co2_vessel.UA_leak, P.environment.ambient())
-        if st == evaporator_kernel.OK:
+        if st == evaporator.kernel.OK:
             coil = evaporator.coil_record(Q, T_wo, T_wi, h_o, h_i, n_range)
             so = lox_vessel.state_record(T_so, h_v, h_l, h_fg, drho)
             ce = object.__new__(ColdEnd)  # the frozen record without its field-by-field __init__
