@@ -36,6 +36,10 @@ the coil's length ``L``:
 Vapour produced in the LOX vessel system: ``m_ox_evap = (d Q_ev + Q_ox_s) / h_fg(p_so)``
 (the coil returns saturated vapour; the hydrostatic subcooling of the coil's
 inlet liquid is neglected, below 0.1 K for a 0.3 m head).
+
+On the property tables :func:`coil` runs as its compiled twin
+(:mod:`cryothermal.plant.evaporator_kernel`: the same operations and root search,
+the same numbers); the Python here is the reference and the exact-property path.
 """
 
 from __future__ import annotations
@@ -47,6 +51,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import brentq
 
+from ..properties import Fluids
 from . import evaporator_kernel as kernel
 
 G = 9.80665  # standard gravity [m/s2]
@@ -147,7 +152,7 @@ def critical_heat_flux(h_fg: float, rho_l: float, rho_v: float, sigma: float) ->
     return 0.131 * h_fg * rho_v**0.5 * (sigma * G * (rho_l - rho_v)) ** 0.25
 
 
-def coil_parameters(fl, geo) -> np.ndarray:
+def coil_parameters(fl: Fluids, geo) -> np.ndarray:
     """The coil's parameter array of the compiled kernels (layout: :data:`.evaporator_kernel.HEAD`).
 
     Geometry `geo` (parameters.Evaporator), O2's critical pressure and molar mass from `fl`
