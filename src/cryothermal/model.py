@@ -220,19 +220,29 @@ class CryothermalModel:
                                  e_n, g_r, sat_n, rack_clipped)
 
     def _compressor(self, n_c: float, p_c: float, p_sc: float, sep, u: Inputs, act: dict,
-                    warm: dict | None = None) -> dict:
+                    warm: dict | None = None, compiled: bool = True) -> dict:
         """Compressor, motor and post-cooler at shaft speed `n_c` [rpm] (eqs. 4-8).
 
         The delivered flow and the OSH hot-side pressure drop depend on each
         other (weakly: a contraction factor of order 1e-5): fixed point on the
         delivery pressure to 1e-12 relative, started from the drop of `warm`
-        (one or two iterations then) or from no drop.
+        (one or two iterations then) or from no drop.  On the property tables
+        (`compiled`) the step runs in :mod:`cryothermal.plant.compressor_kernel`
+        (the same operations); the Python below is the reference.
         """
         P, fl = self.p, self.fl
         g_deox, T_ws = sep.g_deox, sep.T_ws
+        dp_w = warm.get("dp_osh_hot") if warm is not None else None
+        if compiled and getattr(fl, "mixture_args", None) is not None:
+            pk = self.__dict__.get("_compressor_pack")
+            if pk is None or pk[0] is not P:  # packed once per parameter set
+                pk = self._compressor_pack = (P, *compressor.pack(P, M_DE_MIN))
+            cp = compressor.step_compiled(fl, pk[1], pk[2], n_c, p_c, p_sc, g_deox, T_ws, u.T_e,
+                                          u.p_c_set, act.get("V_c"), dp_w)
+            if cp is not None:
+                return cp
         T_1 = wiring.post_cooler_outlet(self, u.T_e)
         n_c_run = max(n_c, 0.0)
-        dp_w = warm.get("dp_osh_hot") if warm is not None else None
         p_out = p_sc + P.post_cooler.dp + (dp_w if dp_w is not None and math.isfinite(dp_w) else 0.0)
         for _ in range(20):
             m_de = compressor.delivered_flow(fl, P.compressor, n_c_run, p_c, T_ws, p_out, g_deox,
@@ -249,7 +259,7 @@ class CryothermalModel:
         # work per revolution: the load torque does not depend on the speed
         m_ref = max(m_de, M_DE_MIN)
         comp = compressor.compress(fl, P.compressor, m_ref, p_c, T_ws, p_out, g_deox, u.T_e,
-                                   cmap=P.compressor_map)
+                                   cmap=P.compressor_map, compiled=compiled)
         omega_c = n_c_run * RPM
         c = P.controllers
         if "V_c" in act:

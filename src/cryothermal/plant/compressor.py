@@ -21,6 +21,12 @@ paper's "two stage electric compressor"; its data are not in the paper):
 * intercooler to ``T_e + dT_ic``; the post-cooler is its own block.
 * shaft: ``P_shaft = m_de (w_1 + w_2) / eta_mech``, ``C_rc = P_shaft / omega_c``;
   dynamics (7.1) ``dn_c/dt = 60/(2 pi J_c) (C_mc - C_rc)``.
+
+On the property tables the model's compressor step (delivered flow, OSH
+hot-side drop, compression, motor, post-cooler) runs compiled
+(:mod:`cryothermal.plant.compressor_kernel`, through :func:`step_compiled`);
+the Python here is the reference and the exact-property path, and the two
+agree to rounding.
 """
 
 from __future__ import annotations
@@ -36,6 +42,7 @@ from ..parameters.maps import CompressorMap
 from ..properties import Fluids
 from ..properties import mixtures as mx
 from ..units import rpm_to_rad_s, shaft_rate
+from . import compressor_kernel as kernel
 
 BLOCK = "compressor"
 
@@ -95,6 +102,18 @@ def _splines(cmap: CompressorMap) -> tuple[RectBivariateSpline, RectBivariateSpl
     return hit[1], hit[2]
 
 
+_PACKED: dict[int, tuple[CompressorMap, np.ndarray]] = {}
+
+
+def _packed_map(cmap: CompressorMap) -> np.ndarray:
+    """The map's splines packed for the kernels (:func:`.compressor_kernel.pack_map`), once per map."""
+    hit = _PACKED.get(id(cmap))
+    if hit is None or hit[0] is not cmap:
+        hit = (cmap, kernel.pack_map(cmap, *_splines(cmap)))
+        _PACKED[id(cmap)] = hit
+    return hit[1]
+
+
 def efficiencies(cmap: CompressorMap, n_c: float, r: float, eta_is_scale: float = 1.0
                  ) -> tuple[float, float]:
     """Isentropic and volumetric efficiency [-] at speed `n_c` [rpm] and overall ratio `r` [-].
@@ -139,11 +158,21 @@ def speed_for(cmap: CompressorMap, m_de: float, rho_in: float, V_sw: float, r: f
 
 
 def compress(fl: Fluids, par, m_de: float, p_in: float, T_in: float, p_out: float,
-             g_deox: float, T_e: float, *, cmap: CompressorMap) -> CompressorResult:
+             g_deox: float, T_e: float, *, cmap: CompressorMap, compiled: bool = True
+             ) -> CompressorResult:
     """Operating state of the compressor delivering `m_de` [kg/s] from `p_in` to `p_out`.
 
-    `par` is the ``[compressor]`` section, `cmap` its efficiency map.
+    `par` is the ``[compressor]`` section, `cmap` its efficiency map.  On the property
+    tables (`compiled`) it runs in :func:`.compressor_kernel.compress` (the same numbers);
+    False runs the Python below (the reference; always so on the exact path).
     """
+    a = getattr(fl, "mixture_args", None)
+    if compiled and a is not None:
+        *v, st = kernel.compress(*a, _packed_map(cmap), float(par.V_sw), float(par.eta_is_scale),
+                                 float(par.dT_ic), float(par.eta_mech), float(m_de), float(p_in),
+                                 float(T_in), float(p_out), float(g_deox), float(T_e))
+        if st == 0:
+            return CompressorResult(*v)
     w = mx.dry(g_deox)
     p_mid = math.sqrt(p_in * p_out)
     r = p_out / p_in
@@ -172,3 +201,67 @@ def delivered_flow(fl: Fluids, par, n_c: float, p_in: float, T_in: float, p_out:
 def shaft_derivative(J_c: float, C_mc: float, C_rc: float) -> float:
     """dn_c/dt [rpm/s], eq. 7.1."""
     return shaft_rate(J_c, C_mc - C_rc)
+
+
+def pack(P, m_de_min: float) -> tuple[np.ndarray, np.ndarray]:
+    """The packed parameters and efficiency map of :func:`step_compiled` (build once per set).
+
+    Parameters
+    ----------
+    P : Parameters
+        The parameter set.
+    m_de_min : float
+        Smallest flow of the load torque's work per revolution [kg/s] (``wiring.M_DE_MIN``).
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        :func:`.compressor_kernel.pack_parameters` and :func:`.compressor_kernel.pack_map`.
+    """
+    return kernel.pack_parameters(P, m_de_min), _packed_map(P.compressor_map)
+
+
+def step_compiled(fl, par: np.ndarray, mp: np.ndarray, n_c: float, p_c: float, p_sc: float,
+                  g_deox: float, T_ws: float, T_e: float, p_c_set: float, V_c: float | None,
+                  dp_warm: float | None) -> dict | None:
+    """The model's compressor step (eqs. 4-8) in the compiled kernel on the tables `fl`.
+
+    Parameters
+    ----------
+    fl : TableFluids
+        Property tables (their ``mixture_args``).
+    par, mp : ndarray
+        :func:`pack` of the parameter set.
+    n_c, p_c, p_sc : float
+        Compressor speed [rpm], separator and CO2-vessel pressures [Pa].
+    g_deox, T_ws : float
+        O2 mass fraction of the dry gas [-], separator temperature [K].
+    T_e, p_c_set : float
+        Sea-water temperature [K], separator pressure set point [Pa].
+    V_c : float or None
+        Motor voltage given [V] (open loop), None for the P law.
+    dp_warm : float or None
+        The OSH hot-side drop of a previous evaluation [Pa] (start of the fixed point).
+
+    Returns
+    -------
+    dict or None
+        The keys of ``CryothermalModel._compressor`` (``comp`` a :class:`CompressorResult`),
+        or None when the kernel leaves the state to the Python reference (outside the
+        tables, or a case the reference raises on).
+    """
+    if V_c is None:
+        V_c = math.nan
+    elif not math.isfinite(V_c):
+        return None
+    v, st = kernel.step(*fl.mixture_args, par, mp, float(n_c), float(p_c), float(p_sc),
+                        float(g_deox), float(T_ws), float(T_e), float(p_c_set), float(V_c),
+                        math.nan if dp_warm is None else float(dp_warm))
+    if st != 0:
+        return None
+    (T_1, m_de, dp_hot, p_1, m_ref, n, eta_vol, p_mid, T_2, T_ic, T_out, h_out, P_sh, C_rc, Q_ic,
+     w_iso, eta_is, P_shaft, V_c, C_mc, P_comp, h_1, Q_pc) = v.tolist()
+    comp = CompressorResult(n, eta_vol, p_mid, T_2, T_ic, T_out, h_out, P_sh, C_rc, Q_ic, w_iso,
+                            eta_is)
+    return dict(T_1=T_1, m_de=m_de, dp_hot=dp_hot, p_1=p_1, m_ref=m_ref, comp=comp, C_rc=C_rc,
+                P_shaft=P_shaft, V_c=V_c, C_mc=C_mc, P_comp=P_comp, h_1=h_1, Q_pc=Q_pc)
