@@ -165,6 +165,7 @@ def test_compiled_step_gives_the_reference_numbers(model, points):
             continue
         assert not isinstance(fast, Exception), (args, fast)
         assert fast.keys() == ref.keys()
+        assert type(fast["comp"]) is compressor.CompressorResult
         a, b = _flat(fast), _flat(ref)
         assert a.keys() == b.keys()
         for k in b:

@@ -32,7 +32,7 @@ agree to rounding.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 from scipy.interpolate import RectBivariateSpline
@@ -87,6 +87,18 @@ class CompressorResult:
     Q_ic: float
     w_iso: float
     eta_is: float
+
+
+_FIELDS = tuple(f.name for f in fields(CompressorResult))
+
+
+def _result(values) -> CompressorResult:
+    """The :class:`CompressorResult` of the field values in their order, built without the
+    frozen dataclass's ``__init__`` (one ``object.__setattr__`` a field): the same object at
+    half the cost, for the compiled path."""
+    res = object.__new__(CompressorResult)
+    res.__dict__.update(zip(_FIELDS, values))
+    return res
 
 
 _SPLINES: dict[int, tuple[CompressorMap, RectBivariateSpline, RectBivariateSpline]] = {}
@@ -172,7 +184,7 @@ def compress(fl: Fluids, par, m_de: float, p_in: float, T_in: float, p_out: floa
                                  float(par.dT_ic), float(par.eta_mech), float(m_de), float(p_in),
                                  float(T_in), float(p_out), float(g_deox), float(T_e))
         if st == 0:
-            return CompressorResult(*v)
+            return _result(v)
     w = mx.dry(g_deox)
     p_mid = math.sqrt(p_in * p_out)
     r = p_out / p_in
@@ -259,9 +271,9 @@ def step_compiled(fl, par: np.ndarray, mp: np.ndarray, n_c: float, p_c: float, p
                         math.nan if dp_warm is None else float(dp_warm))
     if st != 0:
         return None
-    (T_1, m_de, dp_hot, p_1, m_ref, n, eta_vol, p_mid, T_2, T_ic, T_out, h_out, P_sh, C_rc, Q_ic,
-     w_iso, eta_is, P_shaft, V_c, C_mc, P_comp, h_1, Q_pc) = v.tolist()
-    comp = CompressorResult(n, eta_vol, p_mid, T_2, T_ic, T_out, h_out, P_sh, C_rc, Q_ic, w_iso,
-                            eta_is)
-    return dict(T_1=T_1, m_de=m_de, dp_hot=dp_hot, p_1=p_1, m_ref=m_ref, comp=comp, C_rc=C_rc,
+    v = v.tolist()
+    T_1, m_de, dp_hot, p_1, m_ref = v[:kernel.S_N_C]
+    P_shaft, V_c, C_mc, P_comp, h_1, Q_pc = v[kernel.S_P_SHAFT:]
+    comp = _result(v[kernel.S_N_C:kernel.S_P_SHAFT])
+    return dict(T_1=T_1, m_de=m_de, dp_hot=dp_hot, p_1=p_1, m_ref=m_ref, comp=comp, C_rc=comp.C_rc,
                 P_shaft=P_shaft, V_c=V_c, C_mc=C_mc, P_comp=P_comp, h_1=h_1, Q_pc=Q_pc)
