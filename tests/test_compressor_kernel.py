@@ -200,3 +200,12 @@ def test_packed_once_per_parameter_set(model, points):
     pk = model._compressor_pack
     model._compressor(**args)
     assert model._compressor_pack is pk and pk[0] is model.p
+
+
+def test_exact_path_runs_the_python(params, points):
+    """On the exact properties the step is the Python (nothing packed, the same result)."""
+    exact = ct.CryothermalModel(params, "exact")
+    args = _args(points[0])
+    a, b = exact._compressor(**args), exact._compressor(**args, compiled=False)
+    assert "_compressor_pack" not in exact.__dict__
+    assert _flat(a) == _flat(b)
