@@ -275,8 +275,18 @@ class CryothermalModel:
         return ox
 
     def _vent(self, p_sc, p_b, T_sc, gas, m_de, g_deox, u: Inputs, act: dict) -> dict:
-        """Vent loop VI: set point law, bias and valve flow (see the module docstring)."""
+        """Vent loop VI: set point law, bias and valve flow (see the module docstring).
+
+        With a vapour space from the compiled path on the property tables, in the
+        compiled kernel (:func:`cryothermal.plant.co2_vessel.vent_compiled`, the same numbers).
+        """
         P, fl = self.p, self.fl
+        if gas.k is not None:
+            r = co2_vessel.vent_compiled(fl, gas, p_sc, p_b, T_sc, m_de, g_deox, u.f_set,
+                                         u.y_iox_set, u.x0_VI, act.get("x_VI"), P.valves.A_VI,
+                                         P.controllers.Kp_sc)
+            if r is not None:
+                return r
         if u.f_set is None:
             y_set, x0_vi = u.y_iox_set, u.x0_VI
         else:

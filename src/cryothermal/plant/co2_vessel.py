@@ -45,17 +45,27 @@ The O2 the plant takes from the LOX is then the O2 burnt plus ``m_O2l``.  The
 liquid level rise (vapour space shrinking by the stored volume) is not
 modelled, as in the paper: it would add about 2 % to the stored CO2 rate
 through condensation of the displaced vapour.
+
+Compiled path.  On the property tables (a backend with ``buffers``,
+:class:`~cryothermal.properties.tables.TableFluids`) :func:`vapour_space`,
+:func:`derivatives` and :func:`set_pressure` run the compiled copies of their
+equations in :mod:`cryothermal.plant.co2_vessel_kernel` (same operations, same
+numbers); the Python here stays the reference and the exact-property path, and
+answers whenever a kernel reports a state outside a table or a case it leaves
+to the Python (so fall-backs and error messages are the Python's).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import InputError
 from ..properties import Fluids, vle
 from ..properties import mixtures as mx
+from . import co2_vessel_kernel as kernel
 
 BLOCK = "CO2 vessel"
 #: the equilibrium descriptions of parameter ``co2_vle``
@@ -82,6 +92,9 @@ class VesselGas:
         O2 mole and mass fraction of the liquid [-] (0 in ideal mode).
     eq : VLEState or None
         The mixture equilibrium with its slopes (real mode).
+    k : numpy.ndarray or None
+        The same numbers as the compiled kernels' vapour-space array
+        (:mod:`~cryothermal.plant.co2_vessel_kernel`; None on the Python path).
     """
 
     p_pcd: float
@@ -94,6 +107,7 @@ class VesselGas:
     x_l: float = 0.0
     w_l: float = 0.0
     eq: object = None
+    k: object = field(default=None, compare=False, repr=False)
 
 
 def check_mode(mode: str) -> str:
@@ -103,9 +117,19 @@ def check_mode(mode: str) -> str:
     return mode
 
 
-def vapour_space(fl: Fluids, T_sc: float, p_sc: float, mode: str = "ideal") -> VesselGas:
-    """State of the vapour space at temperature `T_sc` [K] and total pressure `p_sc` [Pa]."""
-    if check_mode(mode) == "real":
+def vapour_space(fl: Fluids, T_sc: float, p_sc: float, mode: str = "ideal",
+                 compiled: bool = True) -> VesselGas:
+    """State of the vapour space at temperature `T_sc` [K] and total pressure `p_sc` [Pa].
+
+    With `compiled` on the property tables, from the compiled kernel (the same
+    numbers, the record with its kernel array ``k``); False runs the Python (the reference).
+    """
+    real = check_mode(mode) == "real"
+    if compiled and getattr(fl, "buffers", None) is not None:
+        gas = _vapour_space_compiled(fl, T_sc, p_sc, real)
+        if gas is not None:
+            return gas
+    if real:
         return _vapour_space_real(fl, T_sc, p_sc)
     sat_v = fl.saturation_T("CO2", T_sc, "vapour", BLOCK)
     sat_l = fl.saturation_T("CO2", T_sc, "liquid", BLOCK)
@@ -135,6 +159,23 @@ def _vapour_space_real(fl: Fluids, T_sc: float, p_sc: float) -> VesselGas:
     cp = v["cp_v"]
     return VesselGas((1.0 - y) * p_sc, y, g_iox, v["h_v"], v["h_l"], R, cp / (cp - R), x,
                      vle.mass_fraction(x), eq)
+
+
+def _vapour_space_compiled(fl, T_sc: float, p_sc: float, real: bool) -> VesselGas | None:
+    """:func:`vapour_space` from the kernel on the table buffers of `fl`; None when the kernel
+    leaves the state to the Python (outside a table, or a case the Python raises on)."""
+    b, a = fl.buffers, fl.mixture_args
+    g, status = kernel.vapour_space(b["O2"], b["CO2"], a[3], a[4], a[5], vle.default_table().buffer,
+                                    float(T_sc), float(p_sc), real)
+    if status != kernel.OK:
+        return None
+    v = g.tolist()
+    eq = None
+    if real:
+        e = v[kernel.G_EQ:]
+        eq = vle.VLEState(T_sc, p_sc, v[kernel.G_PSAT], dict(zip(vle.QUANTITIES, e[0::3])),
+                          dict(zip(vle.QUANTITIES, e[1::3])), dict(zip(vle.QUANTITIES, e[2::3])))
+    return VesselGas(*v[:kernel.G_PSAT], eq, g)
 
 
 def dissolved_O2(gas: VesselGas, m_lcd: float) -> float:
@@ -200,6 +241,10 @@ def total_pressure(fl: Fluids, T_sc: float, g_iox: float) -> float:
 def set_pressure(gas: VesselGas, T_sc: float, y_set: float) -> float:
     """Total pressure [Pa] at which the vapour at `T_sc` [K] has O2 mole fraction `y_set`
     (the vent loop's set-point law; `gas` the vapour space now)."""
+    if gas.k is not None:  # the compiled Newton steps (the same numbers); else the Python's
+        p, status = kernel.set_pressure(vle.default_table().buffer, gas.k, float(T_sc), float(y_set))
+        if status == kernel.OK:
+            return p
     if gas.eq is None:
         return gas.p_pcd / (1.0 - y_set)
     tab, p = vle.default_table(), gas.eq.p
@@ -212,6 +257,38 @@ def set_pressure(gas: VesselGas, T_sc: float, y_set: float) -> float:
         if abs(step) <= 1e-14 * p:
             return p
     return tab.pressure(T_sc, lambda st: st.v["y"] - y_set, BLOCK)
+
+
+def vent_compiled(fl: Fluids, gas: VesselGas, p_sc: float, p_b: float, T_sc: float, m_de: float,
+                  g_deox: float, f_set: float | None, y_iox_set: float, x0_VI: float,
+                  x_VI: float | None, A_VI: float, Kp_sc: float) -> dict | None:
+    """The vent loop VI of :meth:`cryothermal.model.CryothermalModel._vent` in the compiled kernel.
+
+    `gas` from the compiled path (``gas.k``), the O2 and CO2 molar masses of `fl`'s
+    tables; `f_set` the scheduled separation factor (None: the set point `y_iox_set` [-]
+    and bias `x0_VI` [-] as given), `x_VI` the opening given (None: the P loop's).
+    Returns the method's record (``y_set, x0_vi, p_sc_set, x_vi, m_i``), or None when
+    the Python is to answer (no tables, a NaN input, or a status from the kernel).
+    """
+    a = getattr(fl, "mixture_args", None)
+    if gas.k is None or a is None:
+        return None
+    nan = math.nan
+    if f_set is None:
+        f, y_set, x0 = nan, float(y_iox_set), float(x0_VI)
+    else:
+        f, y_set, x0 = float(f_set), nan, nan
+        if f != f:
+            return None
+    x_given = nan if x_VI is None else float(x_VI)
+    if x_VI is not None and x_given != x_given:
+        return None
+    *r, status = kernel.vent(vle.default_table().buffer, a[3], a[4], gas.k, float(p_sc), float(p_b),
+                             float(T_sc), float(m_de), float(g_deox), f, y_set, x0, x_given,
+                             float(A_VI), float(Kp_sc))
+    if status != kernel.OK:
+        return None
+    return dict(zip(("y_set", "x0_vi", "p_sc_set", "x_vi", "m_i"), r))
 
 
 def inventory(fl: Fluids, par, T_sc: float, p_sc: float, mode: str = "ideal") -> tuple[float, float]:
@@ -234,7 +311,17 @@ def derivatives(fl: Fluids, par, T_sc: float, p_sc: float, gas: VesselGas, E: fl
         ``H_in - m_i h_4 - Q_ev + Q_cd_s`` [W].
     A_CO2, A_O2 : float
         Net CO2 and O2 inflows (in - vent) [kg/s].
+
+    A vapour space from the compiled path (``gas.k``) on the property tables is
+    continued in the compiled kernel (the same numbers).
     """
+    if gas.k is not None and getattr(fl, "buffers", None) is not None:
+        b = fl.buffers
+        r = kernel.derivatives(b["O2"], b["CO2"], float(par.V_g), float(par.M_l),
+                               float(par.C_wall), float(T_sc),
+                               float(p_sc), gas.k, float(E), float(A_CO2), float(A_O2))
+        if r[3] == kernel.OK:
+            return r[0], r[1], r[2]
     if gas.eq is not None:
         return _derivatives_real(fl, par, T_sc, gas, E, A_CO2, A_O2)
     V = par.V_g

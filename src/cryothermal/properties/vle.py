@@ -37,13 +37,19 @@ interpolated by bicubic interpolating splines (continuous second derivatives),
 ``ln p_sat(T)`` by a cubic spline.  Loading the table needs NumPy and SciPy,
 not CoolProp.  Outside its range a call raises
 :class:`~cryothermal.errors.PropertyDomainError`: it never extrapolates.
+
+:meth:`VLETable.state` evaluates the splines with SciPy (the reference);
+:attr:`VLETable.buffer` holds them for the compiled look-up of
+:mod:`cryothermal.properties.vle_kernel` (the same numbers), which the CO2
+vessel's kernels (:mod:`cryothermal.plant.co2_vessel_kernel`) use on the
+property tables.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, cached_property
 from importlib import resources
 
 import numpy as np
@@ -115,6 +121,12 @@ class VLETable:
         self._dlnps = self._lnps.derivative()
         self._spl = {q: RectBivariateSpline(self.T_nodes, self.s_nodes, np.asarray(data[q], float),
                                             kx=3, ky=3, s=0) for q in QUANTITIES}
+
+    @cached_property
+    def buffer(self) -> np.ndarray:
+        """The splines as one flat buffer for :mod:`cryothermal.properties.vle_kernel`."""
+        from . import vle_kernel
+        return vle_kernel.pack(self)
 
     def p_sat(self, T: float) -> float:
         """Saturation pressure of pure CO2 [Pa] at `T` [K] (the table's own)."""
