@@ -27,6 +27,7 @@ REL = 1e-12
 FL = TableFluids(strict=True)          # strict: a state outside the tables raises, it does not fall back
 TABLE = vle.default_table()
 MODES = ("real", "ideal")
+PAR = ct.design_case().co2_vessel
 
 
 def close(a, b, what=""):
@@ -95,6 +96,34 @@ def test_compiled_table_is_scipy_s_to_the_bit():
         assert np.array_equal(got, want)
 
 
+def test_table_methods_compiled_give_the_same_numbers():
+    """VLETable.state, .y, .p_sat and .pressure with ``compiled=True``: SciPy's numbers, its errors."""
+    rng = np.random.default_rng(8)
+    for T, p in states(9, 600):
+        qs = tuple(rng.choice(vle.QUANTITIES, size=rng.integers(1, 4), replace=False))
+        ref, fast = outcome(TABLE.state, T, p, "t", qs), outcome(TABLE.state, T, p, "t", qs, True)
+        if isinstance(ref, Exception):
+            same_error(fast, ref)
+            same_error(outcome(TABLE.y, T, p, "t", True), ref)
+            continue
+        assert (fast.T, fast.p, fast.p_sat) == (ref.T, ref.p, ref.p_sat)
+        for d in ("v", "dT", "dp"):
+            assert list(getattr(fast, d)) == list(qs)
+            close(list(getattr(fast, d).values()), list(getattr(ref, d).values()), d)
+        close(TABLE.y(T, p, "t", True), TABLE.y(T, p, "t"))
+        close(TABLE.p_sat(T, True), TABLE.p_sat(T))
+    for T in rng.uniform(TABLE.T_min - 2.0, TABLE.T_max + 2.0, 40):
+        for y_set in (0.05, 0.3, 0.6, 0.99):
+            def residual(st, y_set=y_set):
+                return st.v["y"] - y_set
+            ref = outcome(TABLE.pressure, T, residual, "t")
+            fast = outcome(TABLE.pressure, T, residual, "t", True)
+            if isinstance(ref, Exception):
+                same_error(fast, ref)
+            else:
+                close(fast, ref)
+
+
 # -- the vapour space, the balances, the set point ------------------------------------------------
 def _fields(a, b):
     for f in dataclasses.fields(b):
@@ -124,6 +153,8 @@ def test_compiled_vessel_gives_the_reference_numbers(mode):
         assert fast.k is not None and ref.k is None
         _fields(fast, ref)
         counts["ok"] += 1
+        close(co2_vessel.inventory(FL, par, T, p, mode), co2_vessel.inventory(FL, par, T, p, mode,
+                                                                             compiled=False))
         # the balances with random net inflows
         E, A_CO2, A_O2 = rng.normal() * 1e4, rng.normal() * 0.05, rng.normal() * 0.01
         d_fast = outcome(co2_vessel.derivatives, FL, par, T, p, fast, E, A_CO2, A_O2)
@@ -154,6 +185,11 @@ def test_compiled_vapour_space_fails_where_the_python_does(mode):
         _, status = kernel.vapour_space(b["O2"], b["CO2"], a[3], a[4], a[5], TABLE.buffer, T, p,
                                         mode == "real")
         assert (status != kernel.OK) == isinstance(ref, Exception), (T, p, ref)
+        inv = outcome(co2_vessel.inventory, FL, PAR, T, p, mode, compiled=False)
+        *_, status = kernel.inventory(b["O2"], b["CO2"], TABLE.buffer, PAR.V_g, T, p, mode == "real")
+        assert (status != kernel.OK) == isinstance(inv, Exception), (T, p, inv)
+        if isinstance(inv, Exception):
+            same_error(outcome(co2_vessel.inventory, FL, PAR, T, p, mode), inv)
 
 
 def test_compiled_vessel_matrix_is_the_reference_s():

@@ -48,11 +48,15 @@ through condensation of the displaced vapour.
 
 Compiled path.  On the property tables (a backend with ``buffers``,
 :class:`~cryothermal.properties.tables.TableFluids`) :func:`vapour_space`,
-:func:`derivatives` and :func:`set_pressure` run the compiled copies of their
-equations in :mod:`cryothermal.plant.co2_vessel_kernel` (same operations, same
-numbers); the Python here stays the reference and the exact-property path, and
-answers whenever a kernel reports a state outside a table or a case it leaves
-to the Python (so fall-backs and error messages are the Python's).
+:func:`derivatives`, :func:`set_pressure`, :func:`inventory` and the vent loop
+(:func:`vent_compiled`) run the compiled copies of their equations in
+:mod:`cryothermal.plant.co2_vessel_kernel` (same operations, same numbers); the
+Python here stays the reference and the exact-property path, and answers
+whenever a kernel reports a state outside a table or a case it leaves to the
+Python (so fall-backs and error messages are the Python's).  The small
+formulas (:func:`dissolved_O2`, :func:`stationary_vent`, the valve's) stay
+Python here, where a compiled call would cost more than it saves; their
+compiled twins serve the compiled vent loop and later compiled callers.
 """
 
 from __future__ import annotations
@@ -227,8 +231,9 @@ def stationary_pressure(fl: Fluids, T_sc: float, f: float, g_deox: float,
         g, w = vle.mass_fraction(st.v["y"]), vle.mass_fraction(st.v["x"])
         return g / (1.0 - g) - (D - w / (1.0 - w)) / (f - 1.0)
 
-    p_sc = vle.default_table().pressure(T_sc, residual, BLOCK)
-    return p_sc, vle.mass_fraction(vle.default_table().y(T_sc, p_sc, BLOCK))
+    compiled = getattr(fl, "buffers", None) is not None  # the table look-ups compiled (same numbers)
+    p_sc = vle.default_table().pressure(T_sc, residual, BLOCK, compiled)
+    return p_sc, vle.mass_fraction(vle.default_table().y(T_sc, p_sc, BLOCK, compiled))
 
 
 def total_pressure(fl: Fluids, T_sc: float, g_iox: float) -> float:
@@ -256,7 +261,7 @@ def set_pressure(gas: VesselGas, T_sc: float, y_set: float) -> float:
         p += step
         if abs(step) <= 1e-14 * p:
             return p
-    return tab.pressure(T_sc, lambda st: st.v["y"] - y_set, BLOCK)
+    return tab.pressure(T_sc, lambda st: st.v["y"] - y_set, BLOCK, gas.k is not None)
 
 
 def vent_compiled(fl: Fluids, gas: VesselGas, p_sc: float, p_b: float, T_sc: float, m_de: float,
@@ -291,9 +296,18 @@ def vent_compiled(fl: Fluids, gas: VesselGas, p_sc: float, p_b: float, T_sc: flo
     return dict(zip(("y_set", "x0_vi", "p_sc_set", "x_vi", "m_i"), r))
 
 
-def inventory(fl: Fluids, par, T_sc: float, p_sc: float, mode: str = "ideal") -> tuple[float, float]:
-    """O2 and CO2 [kg] in the vapour space at `T_sc` [K], `p_sc` [Pa]."""
-    if check_mode(mode) == "real":
+def inventory(fl: Fluids, par, T_sc: float, p_sc: float, mode: str = "ideal",
+              compiled: bool = True) -> tuple[float, float]:
+    """O2 and CO2 [kg] in the vapour space at `T_sc` [K], `p_sc` [Pa] (with `compiled`, on the
+    property tables, from the compiled kernel: the same numbers)."""
+    real = check_mode(mode) == "real"
+    if compiled and getattr(fl, "buffers", None) is not None:
+        b = fl.buffers
+        M_O2, M_CO2, status = kernel.inventory(b["O2"], b["CO2"], vle.default_table().buffer,
+                                               float(par.V_g), float(T_sc), float(p_sc), real)
+        if status == kernel.OK:
+            return M_O2, M_CO2
+    if real:
         v = vle.default_table().state(T_sc, p_sc, BLOCK, ("y", "rho_v")).v
         g = vle.mass_fraction(v["y"])
         return g * v["rho_v"] * par.V_g, (1.0 - g) * v["rho_v"] * par.V_g

@@ -1,8 +1,8 @@
 """The CO2 vessel in compiled kernels on the property tables (the fast path of :mod:`.co2_vessel`).
 
 The same equations as the readable Python of :mod:`cryothermal.plant.co2_vessel`
-(vapour space, the balances' derivatives, the dissolved O2, the steady vent and
-the vent loop's set point), of :mod:`cryothermal.plant.valves` (the orifice) and
+(vapour space and its inventory, the balances' derivatives, the dissolved O2,
+the steady vent and the vent loop's set point), of :mod:`cryothermal.plant.valves` (the orifice) and
 of the vent loop of :meth:`cryothermal.model.CryothermalModel._vent`, written as
 ``numba.njit(cache=True)`` functions of the species' table buffers
 (:mod:`cryothermal.properties.kernels`), the equilibrium table's buffer
@@ -123,6 +123,27 @@ def vapour_space(bO, bC, MO, MC, MW, vb, T_sc, p_sc, real):
     g[G_PPCD], g[G_Y], g[G_G], g[G_H4], g[G_HL] = p_pcd, y_iox, g_iox, h_4, h_l
     g[G_R], g[G_GAMMA], g[G_PSAT] = R, cp / (cp - R), p_pcd
     return g, OK
+
+
+@njit(cache=True)
+def inventory(bO, bC, vb, V, T_sc, p_sc, real):
+    """O2 and CO2 [kg] in the vapour space of volume `V` [m3] at `T_sc` [K], `p_sc` [Pa], and
+    the status (:func:`.co2_vessel.inventory`; `real` the ``co2_vle`` mode)."""
+    if real:
+        out = np.empty(VK.PER_Q * (Q_RHO_V + 1))
+        _, st = VK.state(vb, T_sc, p_sc, Q_RHO_V + 1, out)
+        if st != 0:
+            return 0.0, 0.0, OUTSIDE
+        g = mass_fraction(out[VK.PER_Q * Q_Y])
+        rho = out[VK.PER_Q * Q_RHO_V]
+        return g * rho * V, (1.0 - g) * rho * V, OK
+    lp_v, _, rho_v, _, st = K.saturation(bC, K.H_SATT, T_sc, False)
+    if st != 0:
+        return 0.0, 0.0, OUTSIDE
+    _, _, rho_o, _, st = K.gas(bO, T_sc, p_sc - math.exp(lp_v))
+    if st != 0:
+        return 0.0, 0.0, OUTSIDE
+    return rho_o * V, rho_v * V, OK
 
 
 # -- the balances (co2_vessel.derivatives, vessel_matrix) --------------------------------------

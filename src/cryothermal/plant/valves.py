@@ -14,6 +14,10 @@ the gas compressibility factor is 0.90-0.95, which the calibrated ``A_max``
 absorbs; at steady state the openings are outputs, so results do not depend
 on it.  VLOX is an on/off liquid valve; its effect is the evaporator duty
 (:mod:`cryothermal.plant.evaporator`).
+
+:func:`mass_flux` and :func:`flow` have compiled twins with the same operations
+(:func:`cryothermal.plant.co2_vessel_kernel.mass_flux`, ``.flow``), which the
+compiled vent loop uses; these stay the reference.
 """
 
 from __future__ import annotations

@@ -62,6 +62,8 @@ TABLE_FILE = "co2_o2_vle.npz"
 QUANTITIES = ("y", "x", "rho_v", "rho_l", "h_v", "h_l", "cp_v")
 #: molar masses of CO2 and O2 [kg/mol] (CoolProp's, as the pure-fluid backends)
 M_CO2, M_O2 = 0.0440098, 0.0319988
+#: position of each quantity in QUANTITIES
+_INDEX = {q: i for i, q in enumerate(QUANTITIES)}
 FLUID = "CO2&O2"
 
 
@@ -128,8 +130,12 @@ class VLETable:
         from . import vle_kernel
         return vle_kernel.pack(self)
 
-    def p_sat(self, T: float) -> float:
-        """Saturation pressure of pure CO2 [Pa] at `T` [K] (the table's own)."""
+    def p_sat(self, T: float, compiled: bool = False) -> float:
+        """Saturation pressure of pure CO2 [Pa] at `T` [K] (the table's own; `compiled`: from
+        :mod:`.vle_kernel` inside the table's T range, the same number)."""
+        if compiled and self.T_min <= T <= self.T_max:
+            from . import vle_kernel
+            return math.exp(vle_kernel.ln_p_sat(self.buffer, float(T))[0])
         return math.exp(float(self._lnps(T)))
 
     def _coordinate(self, T: float, p: float, block: str) -> tuple[float, float, float, float]:
@@ -147,8 +153,22 @@ class VLETable:
         return s, -float(self._dlnps(T)) * (1.0 - s) / (Lm - L), 1.0 / (p * (Lm - L)), math.exp(L)
 
     def state(self, T: float, p: float, block: str = "CO2 vessel",
-              quantities: tuple[str, ...] = QUANTITIES) -> VLEState:
-        """Equilibrium at `T` [K], `p` [Pa] with derivatives (the asked `quantities`)."""
+              quantities: tuple[str, ...] = QUANTITIES, compiled: bool = False) -> VLEState:
+        """Equilibrium at `T` [K], `p` [Pa] with derivatives (the asked `quantities`).
+
+        With `compiled`, from :mod:`.vle_kernel` (the same numbers; outside the
+        table this method's own error).
+        """
+        if compiled:
+            from . import vle_kernel
+            nq = max(_INDEX[q] for q in quantities) + 1
+            out = np.empty(vle_kernel.PER_Q * nq)
+            ps, status = vle_kernel.state(self.buffer, float(T), float(p), nq, out)
+            if status == vle_kernel.OK:
+                o = out.tolist()
+                return VLEState(T, p, ps, {q: o[3 * _INDEX[q]] for q in quantities},
+                                {q: o[3 * _INDEX[q] + 1] for q in quantities},
+                                {q: o[3 * _INDEX[q] + 2] for q in quantities})
         s, s_T, s_p, ps = self._coordinate(T, p, block)
         v, dT, dp = {}, {}, {}
         for q in quantities:
@@ -159,24 +179,30 @@ class VLETable:
             dp[q] = f_s * s_p
         return VLEState(T, p, ps, v, dT, dp)
 
-    def y(self, T: float, p: float, block: str = "CO2 vessel") -> float:
-        """Vapour O2 mole fraction [-] at `T` [K], `p` [Pa]."""
+    def y(self, T: float, p: float, block: str = "CO2 vessel", compiled: bool = False) -> float:
+        """Vapour O2 mole fraction [-] at `T` [K], `p` [Pa] (`compiled`: as :meth:`state`)."""
+        if compiled:
+            from . import vle_kernel
+            y, status = vle_kernel.y(self.buffer, float(T), float(p))
+            if status == vle_kernel.OK:
+                return y
         s = self._coordinate(T, p, block)[0]
         return float(self._spl["y"].ev(T, s))
 
-    def pressure(self, T: float, residual, block: str = "CO2 vessel") -> float:
+    def pressure(self, T: float, residual, block: str = "CO2 vessel", compiled: bool = False) -> float:
         """Pressure [Pa] in (p_sat(T), p_max] where ``residual(state)`` changes sign (increasing).
 
         ``residual`` takes a :class:`VLEState` with ``y`` and ``x`` and must grow
         with p; raises :class:`PropertyDomainError` if it has no zero in the table.
+        `compiled`: the states as :meth:`state` with `compiled` (the same root).
         """
         from scipy.optimize import brentq
         if not (self.T_min <= T <= self.T_max):
             self._coordinate(T, self.p_max, block)
-        lo, hi = self.p_sat(T), self.p_max
+        lo, hi = self.p_sat(T, compiled), self.p_max
 
         def g(p):
-            return residual(self.state(T, p, block, ("y", "x")))
+            return residual(self.state(T, p, block, ("y", "x"), compiled))
 
         g_lo, g_hi = g(lo), g(hi)
         if g_lo > 0.0 or g_hi < 0.0:
