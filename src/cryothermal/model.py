@@ -114,6 +114,7 @@ from .plant import (
     compressor,
     controllers,
     engine,
+    engine_kernel,
     lox_vessel,
     motor,
     omm,
@@ -350,34 +351,28 @@ class CryothermalModel:
 
     def _separator_pressure_rate(self, p_c: float, sep, dMws: float, dg_deox: float,
                                  dT_e_dt: float) -> tuple[float, float]:
-        """dp_c/dt [Pa/s] from the dry-gas mass balance, and that mass M_ws [kg] (eq. 3.1)."""
-        fl, V_ws = self.fl, self.p.separator.V_ws
-        T_ws, g_deox, p_w = sep.T_ws, sep.g_deox, sep.ws.p_w
-        Mws0 = separator.inventory(fl, p_c, T_ws, g_deox, p_w, V_ws)
-        Mws1 = separator.inventory(fl, p_c * (1 + 1e-5), T_ws, g_deox, p_w, V_ws)
-        dMws_dp = (Mws1 - Mws0) / (1e-5 * p_c)
-        rate_other = 0.0
-        if dg_deox != 0.0:
-            dgs = 1e-6
-            Mg = separator.inventory(fl, p_c, T_ws, g_deox + dgs, p_w, V_ws)
-            rate_other += (Mg - Mws0) / dgs * dg_deox
-        if dT_e_dt != 0.0:
-            dTs = 1e-3
-            p_w1 = fl.p_sat("H2O", T_ws + dTs, separator.BLOCK)
-            MT = separator.inventory(fl, p_c, T_ws + dTs, g_deox, p_w1, V_ws)
-            rate_other += (MT - Mws0) / dTs * dT_e_dt
-        return (dMws - rate_other) / dMws_dp, Mws0
+        """dp_c/dt [Pa/s] from the dry-gas mass balance, and that mass M_ws [kg] (eq. 3.1):
+        :func:`.plant.separator.pressure_rate` (compiled on the tables)."""
+        return separator.pressure_rate(self.fl, p_c, sep.T_ws, sep.g_deox, sep.ws.p_w,
+                                       self.p.separator.V_ws, dMws, dg_deox, dT_e_dt)
 
     def _g_deox_rate(self, n: float, g_r: float, dg_r: float, m_s: float, g_sox: float,
-                     m_fuel: float, dn: float, drho_rel: float, dg_sox: float) -> float:
+                     m_fuel: float, dn: float, drho_rel: float, dg_sox: float,
+                     compiled: bool = True) -> float:
         """Time derivative of the O2 mass fraction of the dry exhaust g_deox [1/s].
 
         ``g_deox = (g_sox m_s - a_O2 m_fuel) / (m_s + (1 - c_H2O) m_fuel)``
         differentiated along the state derivatives: the intake flow changes
         with the manifold density (``drho_rel = d ln rho_b / dt``, exact from the
         OMM mass balance) and the speed, the fuel flow with speed and rack
-        (rack rate `dg_r`).
+        (rack rate `dg_r`).  On the tables the compiled twin
+        (:func:`.plant.engine_kernel.g_deox_rate`) runs; `compiled` False runs this Python.
         """
+        if compiled and getattr(self.fl, "mixture_args", None) is not None:
+            r, st = engine_kernel.g_deox_rate(wiring.engine_buffer(self), n, g_r, dg_r, m_s, g_sox,
+                                              m_fuel, dn, drho_rel, dg_sox)
+            if st == 0:
+                return r
         fu, em = self.fuel, self.p.engine_map
         den = m_s + (1.0 - fu.c_H2O) * m_fuel
         g = (g_sox * m_s - fu.a_O2 * m_fuel) / den
@@ -391,7 +386,8 @@ class CryothermalModel:
             if dn != 0.0:
                 m1 = engine.intake_flow(em, n + eps * dn, 1.0)
                 dm_s += m_s * (m1 / engine.intake_flow(em, n, 1.0) - 1.0) / eps
-            dm_f = (self._engine_fuel(n + eps * dn, g_r + eps * dg_r) - m_fuel) / eps
+            dm_f = (wiring.engine_fuel(self, n + eps * dn, g_r + eps * dg_r, compiled=compiled)
+                    - m_fuel) / eps
         return ((g_sox - g) * dm_s + m_s * dg_sox - (fu.a_O2 + g * (1.0 - fu.c_H2O)) * dm_f) / den
 
     def inventories(self, x, aux: dict) -> dict:

@@ -16,12 +16,25 @@ evaluation (see CONTRIBUTING.md).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .plant import co2_vessel, engine, evaporator, heat_leaks, lox_vessel, osh, post_cooler, separator
+from .plant import (
+    co2_vessel,
+    engine,
+    engine_kernel,
+    evaporator,
+    heat_leaks,
+    lox_vessel,
+    osh,
+    post_cooler,
+    separator,
+    separator_kernel,
+)
 from .properties import mixtures as mx
+from .properties.fluids import GasState
 from .units import RPM
 
 #: smallest compressor flow the OSH is computed with as a two-stream exchanger [kg/s]
@@ -41,8 +54,35 @@ class EngineStep:
     ex: object  # exhaust (engine.exhaust result)
 
 
-def engine_fuel(model, n: float, g_r: float) -> float:
-    """Fuel flow [kg/s] at speed `n` [rpm] and rack `g_r`, map held at its speed ends."""
+def _record(cls, values: dict):
+    """A frozen record of class `cls` with the field values `values` (without the cost of the
+    frozen dataclass's ``__init__``; the same object: fields, equality, immutability)."""
+    r = object.__new__(cls)
+    r.__dict__.update(values)
+    return r
+
+
+def engine_buffer(model) -> np.ndarray:
+    """The engine kernel's parameter buffer of `model` (:func:`.plant.engine_kernel.pack`),
+    packed once per parameter set and fuel."""
+    c = model.__dict__.get("_engine_kernel_buffer")
+    P = model.p
+    if c is None or c[0] is not P or c[1] is not model.fuel:
+        c = (P, model.fuel, engine_kernel.pack(P.engine_map, model.fuel, P.engine.lambda_min,
+                                               P.separator.dp_ex))
+        model._engine_kernel_buffer = c
+    return c[2]
+
+
+def engine_fuel(model, n: float, g_r: float, compiled: bool = True) -> float:
+    """Fuel flow [kg/s] at speed `n` [rpm] and rack `g_r`, map held at its speed ends.
+
+    On the tables the compiled twin (:func:`.plant.engine_kernel.engine_fuel`) runs;
+    `compiled` False runs the Python reference.
+    """
+    if compiled and getattr(model.fl, "mixture_args", None) is not None \
+            and math.isfinite(n) and math.isfinite(g_r):
+        return engine_kernel.engine_fuel(engine_buffer(model), float(n), float(g_r))
     em = model.p.engine_map
     if g_r <= 0.0 or n <= 0.0:
         return 0.0
@@ -51,17 +91,37 @@ def engine_fuel(model, n: float, g_r: float) -> float:
     return engine.fuel_flow(em, n_map, g_r * engine.C_max(em, n_map)) * (n / n_map)
 
 
+_ENGINE_STEP = ("n_map", "C_m", "P_engine", "m_fuel", "st_b", "m_s", "ex")
+
+
 def engine_step(model, n: float, g_r: float, p_b: float, T_b: float, g_sox: float,
-                p_c: float) -> EngineStep:
+                p_c: float, compiled: bool = True) -> EngineStep:
     """The engine at speed `n` [rpm] and rack `g_r` [-], drawing from the OMM at
-    (`p_b` [Pa], `T_b` [K], `g_sox` [-]) into the separator at `p_c` [Pa]."""
+    (`p_b` [Pa], `T_b` [K], `g_sox` [-]) into the separator at `p_c` [Pa].
+
+    On the tables the compiled twin (:func:`.plant.engine_kernel.step`) runs; `compiled`
+    False (or a state the kernel leaves to Python) runs the Python reference.
+    """
     P, fl = model.p, model.fl
+    a = getattr(fl, "mixture_args", None)
+    if compiled and a is not None:
+        v, st = engine_kernel.step(engine_buffer(model), *a, float(n), float(g_r), float(p_b),
+                                   float(T_b), float(g_sox), float(p_c))
+        if st == 0:
+            (n_map, C_m, P_engine, m_fuel, h_s, s_s, rho_s, cp_s, m_s, m_e, wO, wC, wW, T_ex, h_ex,
+             Q_cool, lam) = v.tolist()
+            st_b = _record(GasState, {"h": h_s, "s": s_s, "rho": rho_s, "cp": cp_s})
+            ex = _record(engine.Exhaust, {"m_e": m_e, "w": {"O2": wO, "CO2": wC, "H2O": wW},
+                                          "g_eox": wO, "T_ex": T_ex, "h_ex": h_ex,
+                                          "Q_cool": Q_cool, "lambda_ox": lam})
+            return _record(EngineStep, {"n_map": n_map, "C_m": C_m, "P_engine": P_engine,
+                                        "m_fuel": m_fuel, "st_b": st_b, "m_s": m_s, "ex": ex})
     em = P.engine_map
     n_lo, n_hi = engine.speed_range(em)
     n_map = min(max(n, n_lo), n_hi)
     C_m = engine.torque(em, n_map, g_r)
     P_engine = C_m * n * RPM
-    m_fuel = engine_fuel(model, n, g_r)
+    m_fuel = engine_fuel(model, n, g_r, compiled=False)
     st_b = mx.gas(fl, T_b, p_b, mx.dry(g_sox), "OMM")
     m_s = engine.intake_flow(em, n, st_b.rho)
     ex = engine.exhaust(fl, em, model.fuel, m_s, g_sox, st_b.h, m_fuel, P_engine,
@@ -79,11 +139,26 @@ class SeparatorStep:
     rho_r: float  # density of the recirculated gas [kg/m3]
 
 
-def separator_step(model, ex, p_c: float, T_e: float) -> SeparatorStep:
-    """The separator at `p_c` [Pa] cooled by sea water at `T_e` [K], fed by exhaust `ex`."""
+def separator_step(model, ex, p_c: float, T_e: float, compiled: bool = True) -> SeparatorStep:
+    """The separator at `p_c` [Pa] cooled by sea water at `T_e` [K], fed by exhaust `ex`.
+
+    On the tables the compiled twin (:func:`.plant.separator_kernel.step`) runs; `compiled`
+    False (or a state the kernel leaves to Python) runs the Python reference.
+    """
     P, fl = model.p, model.fl
     T_ws = T_e + P.separator.dT_ws
-    ws = separator.separate(fl, ex.m_e, ex.w, ex.h_ex, p_c, T_ws)
+    a = getattr(fl, "mixture_args", None)
+    if compiled and a is not None:
+        w = ex.w
+        g, m_e1, m_H2O, m_dh, h_e1, Q_wc, p_w, rho_r, st = separator_kernel.step(
+            *a, float(ex.m_e), float(w["O2"]), float(w["H2O"]), float(ex.h_ex), float(p_c),
+            float(T_ws))
+        if st == 0:
+            ws = _record(separator.SeparatorResult, {
+                "T_ws": T_ws, "g_deox": g, "m_e1": m_e1, "m_H2O": m_H2O, "m_H2O_dh": m_dh,
+                "h_e1": h_e1, "Q_wc": Q_wc, "p_w": p_w})
+            return _record(SeparatorStep, {"T_ws": T_ws, "ws": ws, "g_deox": g, "rho_r": rho_r})
+    ws = separator.separate(fl, ex.m_e, ex.w, ex.h_ex, p_c, T_ws, compiled=False)
     rho_r = mx.gas(fl, T_ws, p_c, mx.dry(ws.g_deox), "recirculation").rho
     return SeparatorStep(T_ws, ws, ws.g_deox, rho_r)
 

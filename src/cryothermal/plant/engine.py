@@ -15,6 +15,10 @@ Equations (paper appendix, block 1):
   to coolant, oil and surroundings as a function of the relative load, from
   the map's ``[heat_rejection]`` table (``x_cool`` at full load times the
   table's ratio, interpolated linearly in load and held at the table's ends).
+
+The compiled twin of these functions (and of the engine step of
+:mod:`cryothermal.wiring`) is :mod:`.engine_kernel`, which the step runs on the
+tables; the Python here is the reference and the exact-property path.
 """
 
 from __future__ import annotations

@@ -11,7 +11,14 @@ g_sox, h_s).  Balances (paper eqs. 2.1-2.3):
 with ``M_b = rho(p_b, T_b, g_sox) V_b``, ``U_b = M_b (h - p/rho)`` (Dalton
 mixture, real gases) and ``M_ox = g_sox M_b``.  The three time derivatives of
 (p_b, T_b, g_sox) follow from these through the 3x3 Jacobian of
-(M_b, U_b, M_ox) with respect to (p_b, T_b, g_sox).
+(M_b, U_b, M_ox) with respect to (p_b, T_b, g_sox): analytic, from the
+property slopes of the two species (:func:`dry_gas_slopes`).  The O2 row is
+``g_sox`` times the mass row plus ``M_b`` in its ``g_sox`` column, so the
+system is solved written out: ``dg_sox/dt`` first, then a 2x2 by Cramer's rule.
+
+On the tables (:class:`~cryothermal.properties.tables.TableFluids`) the
+functions call their compiled twins in :mod:`.omm_kernel` (the same operations);
+the Python here is the reference and the exact-property path.
 """
 
 from __future__ import annotations
@@ -20,6 +27,7 @@ import numpy as np
 
 from ..properties import Fluids
 from ..properties import mixtures as mx
+from . import omm_kernel as kernel
 
 BLOCK = "OMM"
 
@@ -34,6 +42,62 @@ def balances(m_ox: float, h_3: float, m_i: float, g_iox: float, h_4: float,
     return dM, dU, dMox
 
 
+def dry_gas_slopes(fl: Fluids, T: float, p: float, g: float, where: str = BLOCK) -> tuple:
+    """A dry O2/CO2 gas of O2 mass fraction `g` [-] (0 < g < 1) at `T` [K], `p` [Pa] and its slopes.
+
+    Dalton's rule on the species' states at their partial pressures ``y_i p``
+    (as :func:`cryothermal.properties.mixtures.gas`), differentiated with the
+    species' analytic slopes (``Fluids.gas_slopes``).
+
+    Returns
+    -------
+    tuple
+        rho [kg/m3], h [J/kg], drho/dp [kg/(m3 Pa)], drho/dT [kg/(m3 K)], drho/dg [kg/m3],
+        dh/dp [J/(kg Pa)], dh/dT [J/(kg K)], dh/dg [J/kg] (``d/dg`` moves the mole
+        fractions, so the partial pressures, with the mass fractions).
+    """
+    MO, MC = fl.M["O2"], fl.M["CO2"]
+    wO, wC = g, 1.0 - g
+    nO = wO / MO
+    nC = wC / MC
+    tot = nO + nC
+    yO, yC = nO / tot, nC / tot
+    dy = (nC / MO + nO / MC) / (tot * tot)       # d y_O2 / dg = - d y_CO2 / dg
+    sO, hTO, hpO, rTO, rpO = fl.gas_slopes("O2", T, yO * p, where)
+    sC, hTC, hpC, rTC, rpC = fl.gas_slopes("CO2", T, yC * p, where)
+    hO, hC = sO.h, sC.h
+    h = 0.0 + wO * hO + wC * hC
+    rho = 0.0 + sO.rho + sC.rho
+    rho_p = yO * rpO + yC * rpC
+    rho_T = rTO + rTC
+    rho_g = p * dy * (rpO - rpC)
+    h_p = wO * yO * hpO + wC * yC * hpC
+    h_T = wO * hTO + wC * hTC
+    h_g = hO - hC + p * dy * (wO * hpO - wC * hpC)
+    return rho, h, rho_p, rho_T, rho_g, h_p, h_T, h_g
+
+
+def solve_rates(g: float, V: float, rho: float, h: float, rho_p: float, rho_T: float,
+                rho_g: float, h_p: float, h_T: float, h_g: float, dM: float, dU: float,
+                dMox: float) -> tuple[float, float, float]:
+    """dp/dt [Pa/s], dT/dt [K/s], dg/dt [1/s] of a volume `V` [m3] of dry gas from its mass,
+    energy and O2 balances, given its state and slopes (:func:`dry_gas_slopes`).
+
+    ``M = rho V``, ``U = V (rho h - p)``, ``M_ox = g M``: ``dg/dt = (dM_ox/dt - g dM/dt) / M``,
+    then (dp/dt, dT/dt) from the mass and energy rows by Cramer's rule.
+    """
+    M = rho * V
+    a11, a12, a13 = V * rho_p, V * rho_T, V * rho_g
+    a21 = V * (rho_p * h + rho * h_p - 1.0)
+    a22 = V * (rho_T * h + rho * h_T)
+    a23 = V * (rho_g * h + rho * h_g)
+    dg = (dMox - g * dM) / M
+    r1 = dM - a13 * dg
+    r2 = dU - a23 * dg
+    det = a11 * a22 - a12 * a21
+    return (r1 * a22 - a12 * r2) / det, (a11 * r2 - a21 * r1) / det, dg
+
+
 def _inventory(fl: Fluids, p: float, T: float, g: float, V: float) -> np.ndarray:
     st = mx.gas(fl, T, p, mx.dry(g), BLOCK)
     M = st.rho * V
@@ -41,8 +105,22 @@ def _inventory(fl: Fluids, p: float, T: float, g: float, V: float) -> np.ndarray
 
 
 def state_derivatives(fl: Fluids, p_b: float, T_b: float, g_sox: float, V_b: float,
-                      dM: float, dU: float, dMox: float) -> tuple[float, float, float]:
-    """dp_b/dt [Pa/s], dT_b/dt [K/s], dg_sox/dt [1/s] from the balances."""
+                      dM: float, dU: float, dMox: float, compiled: bool = True) -> tuple[float, float, float]:
+    """dp_b/dt [Pa/s], dT_b/dt [K/s], dg_sox/dt [1/s] from the balances.
+
+    `compiled` False runs the Python reference on the tables too.  A pure gas
+    (``g_sox`` not strictly between 0 and 1, where one species' slopes are not
+    defined) takes central differences of the inventories.
+    """
+    a = getattr(fl, "mixture_args", None)
+    if compiled and a is not None:
+        dp, dT, dg, st = kernel.state_derivatives(a[0], a[1], a[3], a[4], p_b, T_b, g_sox, V_b,
+                                                  dM, dU, dMox)
+        if st == 0:
+            return dp, dT, dg
+    if 0.0 < g_sox < 1.0:
+        s = dry_gas_slopes(fl, T_b, p_b, g_sox, BLOCK)
+        return solve_rates(g_sox, V_b, *s, dM, dU, dMox)
     x0 = np.array([p_b, T_b, g_sox])
     steps = np.array([1e-4 * p_b, 1e-4 * T_b, 1e-6])
     Jm = np.empty((3, 3))
@@ -51,4 +129,4 @@ def state_derivatives(fl: Fluids, p_b: float, T_b: float, g_sox: float, V_b: flo
         hi[k] += steps[k]
         lo[k] -= steps[k]
         Jm[:, k] = (_inventory(fl, *hi, V_b) - _inventory(fl, *lo, V_b)) / (2.0 * steps[k])
-    return tuple(np.linalg.solve(Jm, np.array([dM, dU, dMox])))
+    return tuple(float(v) for v in np.linalg.solve(Jm, np.array([dM, dU, dMox])))
