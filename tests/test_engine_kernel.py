@@ -44,7 +44,8 @@ def _states(model, rng, n):
     lo, hi = engine.speed_range(model.p.engine_map)
     for _ in range(n):
         yield dict(
-            n=float(rng.choice([rng.uniform(0.5 * lo, 1.3 * hi), lo, hi, rng.uniform(lo, hi)])),
+            n=float(rng.choice([rng.uniform(0.5 * lo, 1.3 * hi), lo, hi, rng.uniform(lo, hi),
+                                rng.uniform(lo, hi), rng.uniform(lo, hi), 0.0, -0.1 * lo])),
             g_r=float(rng.choice([rng.uniform(-0.1, 1.2), rng.uniform(0.0, 1.0), 0.0, 1.0])),
             p_b=float(rng.uniform(0.9e5, 1.3e5)), T_b=float(rng.uniform(285.0, 330.0)),
             g_sox=float(rng.uniform(0.15, 0.4)), p_c=float(rng.uniform(1.0e5, 1.3e5)),
