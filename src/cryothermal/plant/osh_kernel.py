@@ -204,15 +204,17 @@ def _signbit(x):
 
 
 @njit(cache=True)
-def brentq(xa, xb, xtol, rtol, grid, ex, num):
+def brentq(xa, xb, xtol, rtol, grid, ex, num, fa=math.nan, fb=math.nan):
     """Root of :func:`resid` in [xa, xb]: SciPy's brentq (C. Harris's C code, maxiter 100).
 
-    Returns (root, status): 0 converged, 1 no sign change, 2 not converged, 3 NaN.
+    `fa`, `fb` the residuals at the ends when the caller has them already (NaN: computed
+    here; the same numbers either way, one profile fewer per end).  Returns (root,
+    status): 0 converged, 1 no sign change, 2 not converged, 3 NaN.
     """
     xpre, xcur = xa, xb
     xblk = fblk = spre = scur = 0.0
-    fpre = resid(xpre, grid, ex, num)
-    fcur = resid(xcur, grid, ex, num)
+    fpre = resid(xpre, grid, ex, num) if fa != fa else fa
+    fcur = resid(xcur, grid, ex, num) if fb != fb else fb
     if fpre != fpre or fcur != fcur:
         return xcur, 3
     if fpre == 0.0:
@@ -301,7 +303,7 @@ def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_fl
         return OUTSIDE, out, 0, e, e, e, e
     if r_lo <= 0.0:
         return FREEZE, out, 0, e, e, e, e
-    T_est, st = brentq(T_lo, T_hi, 1e-6, RTOL_DEFAULT, coarse, ex, num)
+    T_est, st = brentq(T_lo, T_hi, 1e-6, RTOL_DEFAULT, coarse, ex, num, r_lo)
     if st != 0:
         return OUTSIDE, out, 0, e, e, e, e
     T_a = max(T_lo, T_est - 0.5)
@@ -310,12 +312,17 @@ def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_fl
     fine = (Th, H, hg, gm, cpg)
     if st != 0:
         return OUTSIDE, out, 0, e, e, e, e
-    if T_a > T_lo and resid(T_a, fine, ex, num) <= 0.0:
-        T_a, fine, n_f = T_lo, coarse, n_h
+    r_a = r_b = math.nan    # the residuals at the bracket's ends, where computed
+    if T_a > T_lo:
+        r_a = resid(T_a, fine, ex, num)
+        if r_a <= 0.0:
+            T_a, fine, n_f, r_a = T_lo, coarse, n_h, r_lo
     T_b = min(T_hi, T_est + 0.5)
-    if T_b < T_hi and resid(T_b, fine, ex, num) > 0.0:
-        T_b = T_hi
-    T_cs, st = brentq(T_a, T_b, 1e-10, 1e-12, fine, ex, num)
+    if T_b < T_hi:
+        r_b = resid(T_b, fine, ex, num)
+        if r_b > 0.0:
+            T_b, r_b = T_hi, math.nan
+    T_cs, st = brentq(T_a, T_b, 1e-10, 1e-12, fine, ex, num, r_a, r_b)
     H_out, x_liq, _, _, _, _, s1 = MK.condensing_stream(bO, bC, M_O, M_C, T_cs, p_1, g, T_dew)
     H_in, _, _, _, _, _, s2 = MK.condensing_stream(bO, bC, M_O, M_C, T_1, p_1, g, T_dew)
     Q = m_h * (H_in - H_out)
