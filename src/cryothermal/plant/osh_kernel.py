@@ -178,7 +178,8 @@ def saturation_grid(bC, T_floor, T_dew):
 def resid(T_out, grid, ex, num):
     """Required area less the OSH's, relative (osh._Exchanger.resid); NaN where undefined.
 
-    `grid` (Th, H, h_gas, g_m, cp_gas), `ex` (hc, Tc, cp_c, h_cold, T_sat, ln_p, h_fg),
+    `grid` (Th, H, h_gas, g_m, cp_gas, work: :func:`.osh_wall.work_array`), `ex` (hc, Tc,
+    cp_c, h_cold, T_sat, ln_p, h_fg),
     `num` (T_dew, m_h, m_c, h_c_in, R_wall, Di_Do, p_1, p_dry, h_film, M_v, area).
     """
     A = profile(T_out, math.nan, grid, ex, num)[4]
@@ -190,12 +191,14 @@ def resid(T_out, grid, ex, num):
 
 @njit(cache=True)
 def profile(T_out, H_out, grid, ex, num):
-    """:func:`cryothermal.plant.osh_wall.profile` with the kernel's packed arguments."""
-    Th, H, h_gas, g_m, cp_g = grid
+    """:func:`cryothermal.plant.osh_wall.profile_from` with the kernel's packed arguments (the
+    grid's work array carried from one trial outlet to the next)."""
+    Th, H, h_gas, g_m, cp_g, work = grid
     hc, Tc, cp_c, h_cold, T_sat, ln_p, h_fg = ex
     T_dew, m_h, m_c, h_c_in, R_wall, Di_Do, p_1, p_dry, h_film, M_v, _ = num
-    return wall.profile(T_out, H_out, Th, H, T_dew, h_gas, g_m, cp_g, hc, Tc, cp_c, h_cold, m_h,
-                        m_c, h_c_in, R_wall, Di_Do, p_1, p_dry, h_film, M_v, T_sat, ln_p, h_fg)
+    return wall.profile_from(T_out, H_out, Th, H, T_dew, h_gas, g_m, cp_g, hc, Tc, cp_c, h_cold,
+                             m_h, m_c, h_c_in, R_wall, Di_Do, p_1, p_dry, h_film, M_v, T_sat, ln_p,
+                             h_fg, work)
 
 
 @njit(cache=True)
@@ -297,7 +300,7 @@ def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_fl
     T_hi = T_1 - 1e-6 * T_1
     Th, H, hg, gm, cpg, n_h, st = hot_grid(bO, bC, T_lo, max(4, N // 2), T_1, T_dew, p_1, g, m_h,
                                            n_tubes, D_i, htc, M_O, M_C)
-    coarse = (Th, H, hg, gm, cpg)
+    coarse = (Th, H, hg, gm, cpg, wall.work_array(Th.shape[0]))
     r_lo = resid(T_lo, coarse, ex, num)
     if st != 0 or r_lo != r_lo:
         return OUTSIDE, out, 0, e, e, e, e
@@ -309,7 +312,7 @@ def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_fl
     T_a = max(T_lo, T_est - 0.5)
     Th, H, hg, gm, cpg, n_f, st = hot_grid(bO, bC, T_a, N, T_1, T_dew, p_1, g, m_h, n_tubes, D_i,
                                            htc, M_O, M_C)
-    fine = (Th, H, hg, gm, cpg)
+    fine = (Th, H, hg, gm, cpg, wall.work_array(Th.shape[0]))
     if st != 0:
         return OUTSIDE, out, 0, e, e, e, e
     r_a = r_b = math.nan    # the residuals at the bracket's ends, where computed

@@ -123,24 +123,36 @@ def _ackermann(a):
 
 
 @njit(cache=True)
-def _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_pb, cp_v, R_wc, h_film, M_v, T_sat, ln_p, h_fg):
+def _psat_hfg(T, T_sat, ln_p, h_fg):
+    """:func:`ln_psat` and its slope with h_fg [J/kg] (linear in T, constant beyond the nodes)
+    and its slope at `T` [K], from one search of the nodes (the same cell for both)."""
+    n = T_sat.shape[0]
+    j = min(max(np.searchsorted(T_sat, T) - 1, 0), n - 2)
+    dhfg = (h_fg[j + 1] - h_fg[j]) / (T_sat[j + 1] - T_sat[j])
+    hfg = h_fg[j] + dhfg * (min(max(T, T_sat[0]), T_sat[n - 1]) - T_sat[j])
+    if T < T_sat[0] or T > T_sat[n - 1]:
+        dhfg = 0.0
+    if T >= T_sat[n - 1]:
+        return ln_p[n - 1], 0.0, hfg, dhfg
+    # below T_sat[n - 1] the cell j is ln_psat's (0 up to T_sat[1], searchsorted - 1 above)
+    xa, xb = -1.0 / T_sat[j], -1.0 / T_sat[j + 1]
+    k = (ln_p[j + 1] - ln_p[j]) / (xb - xa)
+    return ln_p[j] + k * (-1.0 / T - xa), k / (T * T), hfg, dhfg
+
+
+@njit(cache=True)
+def _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_dp_b, cp_v, R_wc, h_film, M_v, T_sat, ln_p, h_fg):
     """Residual of the heat balance at interface `T_i` [W/m2], its slope d/dT_i and the
-    latent flux q_lat [W/m2] (module docstring)."""
-    lp, dlp = ln_psat(T_i, T_sat, ln_p)
+    latent flux q_lat [W/m2] (module docstring); `ln_dp_b` is ``ln(p - p_b)``."""
+    lp, dlp, hfg, dhfg = _psat_hfg(T_i, T_sat, ln_p, h_fg)
     p_i = math.exp(lp)
     if p_i >= p:
         x, dx = -1.0, 0.0
     else:
-        x = math.log(p - p_i) - math.log(p - math.exp(ln_pb))
+        x = math.log(p - p_i) - ln_dp_b
         dx = -p_i * dlp / (p - p_i)
     r, dr = _ramp(x)
     m, dm = M_v * g_m * r, M_v * g_m * dr * dx
-    n = T_sat.shape[0]
-    j = min(max(np.searchsorted(T_sat, T_i) - 1, 0), n - 2)
-    dhfg = (h_fg[j + 1] - h_fg[j]) / (T_sat[j + 1] - T_sat[j])
-    hfg = h_fg[j] + dhfg * (min(max(T_i, T_sat[0]), T_sat[n - 1]) - T_sat[j])
-    if T_i < T_sat[0] or T_i > T_sat[n - 1]:
-        dhfg = 0.0
     q_lat, dq_lat = hfg * m, hfg * dm + dhfg * m
     phi, dphi = _ackermann(m * cp_v / h_g)
     f = phi * h_g * (T_h - T_i) + q_lat - (T_i - q_lat / h_film - T_c) / R_wc
@@ -162,41 +174,60 @@ def wall_node(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, ln_p, 
     h_fg [J/kg].  The interface temperature by Newton's method kept inside the
     bracket [dry wall, T_h] (bisection when a step leaves it), to 1e-10 K.
     """
+    q, T_w, q_lat, _ = wall_node_from(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat,
+                                      ln_p, h_fg, math.nan)
+    return q, T_w, q_lat
+
+
+@njit(cache=True)
+def wall_node_from(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, ln_p, h_fg, T_guess):
+    """:func:`wall_node` with Newton's method started from `T_guess` [K] where that lies
+    inside the bracket (NaN: the first guess of the linearised latent flux); returns also the
+    interface temperature [K] (NaN where the wall is dry).  The root is the same to the
+    iteration's tolerance (1e-10 K) from any start: the residual is monotonic in ``T_i``."""
     q = (T_h - T_c) / (1.0 / h_g + R_wc)
     T_w = T_h - q / h_g
     ln_pb = math.log(p_b)
     if ln_psat(T_w, T_sat, ln_p)[0] >= ln_pb:
-        return q, T_w, 0.0
+        return q, T_w, 0.0, math.nan
     a, b = T_w, T_h          # residual > 0 at the dry wall, < 0 at the bulk temperature
-    # first guess: the latent flux linearised about the local dew point T_dp
-    T_dp = T_dew_of(ln_pb, T_sat, ln_p)
-    K = 0.0
-    if math.exp(ln_pb) < p:
-        lp, dlp = ln_psat(T_dp, T_sat, ln_p)
-        K = (np.interp(T_dp, T_sat, h_fg) * M_v * g_m * math.exp(lp) * dlp / (p - math.exp(lp))
-             * (1.0 + 1.0 / (h_film * R_wc)))
-    T_i = (h_g * T_h + K * min(T_dp, T_h) + T_c / R_wc) / (h_g + K + 1.0 / R_wc)
-    T_i = min(max(T_i, a), b)
-    q_lat = 0.0
+    ln_dp_b = math.log(p - math.exp(ln_pb))
+    if a < T_guess < b:
+        T_i = T_guess
+    else:
+        # first guess: the latent flux linearised about the local dew point T_dp
+        T_dp = T_dew_of(ln_pb, T_sat, ln_p)
+        K = 0.0
+        if math.exp(ln_pb) < p:
+            lp, dlp = ln_psat(T_dp, T_sat, ln_p)
+            K = (np.interp(T_dp, T_sat, h_fg) * M_v * g_m * math.exp(lp) * dlp / (p - math.exp(lp))
+                 * (1.0 + 1.0 / (h_film * R_wc)))
+        T_i = (h_g * T_h + K * min(T_dp, T_h) + T_c / R_wc) / (h_g + K + 1.0 / R_wc)
+        T_i = min(max(T_i, a), b)
     for _ in range(100):
-        f, df, q_lat = _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_pb, cp_v, R_wc, h_film, M_v,
-                                 T_sat, ln_p, h_fg)
+        f, df, _ = _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_dp_b, cp_v, R_wc, h_film, M_v,
+                             T_sat, ln_p, h_fg)
         if f > 0.0:
             a = T_i
         else:
             b = T_i
         step = -f / df if df < 0.0 else math.inf
         T_new = T_i + step
+        if abs(step) < 1e-10:
+            # converged: at the root the step may round onto T_i, the end of the bracket that
+            # f's sign has just moved there, which is no reason to bisect away from it
+            T_i = T_new
+            break
         if not (a < T_new < b):
             T_new = 0.5 * (a + b)
         if abs(T_new - T_i) < 1e-10 or b - a < 1e-10:
             T_i = T_new
             break
         T_i = T_new
-    q_lat = _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_pb, cp_v, R_wc, h_film, M_v, T_sat, ln_p,
+    q_lat = _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_dp_b, cp_v, R_wc, h_film, M_v, T_sat, ln_p,
                       h_fg)[2]
     T_w = T_i - q_lat / h_film
-    return (T_w - T_c) / R_wc, T_w, q_lat
+    return (T_w - T_c) / R_wc, T_w, q_lat, T_i
 
 
 @njit(cache=True)
@@ -241,6 +272,28 @@ def profile(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, h_col
     ``T_cold`` empty when the O2 would have to leave above the hot inlet, inf when
     the streams would cross.
     """
+    return profile_from(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, h_cold, m_h,
+                        m_c, h_c_in, R_wall, Di_Do, p, p_dry, h_film, M_v, T_sat, ln_p, h_fg,
+                        work_array(Th.shape[0]))
+
+
+@njit(cache=True)
+def work_array(n):
+    """A fresh work array of :func:`profile_from` for a hot grid of `n` nodes (all NaN)."""
+    return np.full((2, n + 1), math.nan)
+
+
+@njit(cache=True)
+def profile_from(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, h_cold, m_h, m_c,
+                 h_c_in, R_wall, Di_Do, p, p_dry, h_film, M_v, T_sat, ln_p, h_fg, work):
+    """:func:`profile` for the root search's sequence of trial outlets on one hot grid.
+
+    `work` (2, len(Th) + 1), from :func:`work_array` for each grid, carries from one call
+    to the next the interface temperature of each wet node (Newton's start in
+    :func:`wall_node_from`: the nodes move little between trial outlets; column
+    ``len(Th)`` is the outlet's node) and the bulk CO2 partial pressure at each grid node.
+    The same numbers as :func:`profile` to the interface iteration's tolerance (1e-10 K).
+    """
     sel = Th > T_out
     n = np.count_nonzero(sel) + 1
     Th_s = np.empty(n)
@@ -259,16 +312,27 @@ def profile(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, h_col
         Tc_s[j] = hermite_T(h_cold_node[j], hc, Tc_grid, cp_c)
     if np.any(Th_s - Tc_s <= 0.0):
         return Th_s, Tc_s, T_w, T_w, math.inf, q
-    hg_s = np.interp(Th_s, Th, h_g)
-    gm_s = np.interp(Th_s, Th, g_m)
-    cp_s = np.interp(Th_s, Th, cp_v)
     hcold_s = np.interp(Tc_s, Tc_grid, h_cold)
     flux = np.empty(n)
+    n_g = Th.shape[0]
+    k0 = n_g - n + 1        # node j > 0 is the grid's node k0 + j - 1 (the nodes above T_out)
     for j in range(n):
-        p_b = min(p_dry, math.exp(ln_psat(Th_s[j], T_sat, ln_p)[0]))
+        if j == 0:
+            k = n_g
+            hg_j, gm_j = np.interp(T_out, Th, h_g), np.interp(T_out, Th, g_m)
+            cp_j = np.interp(T_out, Th, cp_v)
+            p_b = min(p_dry, math.exp(ln_psat(T_out, T_sat, ln_p)[0]))
+        else:
+            k = k0 + j - 1  # np.interp at a node is the node's value
+            hg_j, gm_j, cp_j = h_g[k], g_m[k], cp_v[k]
+            p_b = work[1, k]
+            if p_b != p_b:
+                p_b = min(p_dry, math.exp(ln_psat(Th_s[j], T_sat, ln_p)[0]))
+                work[1, k] = p_b
         R_wc = R_wall + Di_Do / hcold_s[j]
-        flux[j], T_w[j], _ = wall_node(Th_s[j], Tc_s[j], hg_s[j], gm_s[j], p, p_b, cp_s[j], R_wc,
-                                    h_film, M_v, T_sat, ln_p, h_fg)
+        flux[j], T_w[j], _, T_i = wall_node_from(Th_s[j], Tc_s[j], hg_j, gm_j, p, p_b, cp_j, R_wc,
+                                                 h_film, M_v, T_sat, ln_p, h_fg, work[0, k])
+        work[0, k] = T_i
     inv = 1.0 / flux
     A_req = np.sum(0.5 * (inv[1:] + inv[:-1]) * (q[1:] - q[:-1]))
     return Th_s, Tc_s, T_w, flux, A_req, q
