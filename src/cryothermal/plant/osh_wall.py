@@ -142,8 +142,9 @@ def _psat_hfg(T, T_sat, ln_p, h_fg):
 
 @njit(cache=True)
 def _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_dp_b, cp_v, R_wc, h_film, M_v, T_sat, ln_p, h_fg):
-    """Residual of the heat balance at interface `T_i` [W/m2], its slope d/dT_i and the
-    latent flux q_lat [W/m2] (module docstring); `ln_dp_b` is ``ln(p - p_b)``."""
+    """Residual of the heat balance at interface `T_i` [W/m2], its slope d/dT_i, the
+    latent flux q_lat [W/m2] and its slope [W/(m2 K)] (module docstring); `ln_dp_b` is
+    ``ln(p - p_b)``."""
     lp, dlp, hfg, dhfg = _psat_hfg(T_i, T_sat, ln_p, h_fg)
     p_i = math.exp(lp)
     if p_i >= p:
@@ -158,7 +159,7 @@ def _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_dp_b, cp_v, R_wc, h_film, M_v, T_sa
     f = phi * h_g * (T_h - T_i) + q_lat - (T_i - q_lat / h_film - T_c) / R_wc
     df = (dphi * dm * cp_v * (T_h - T_i) - phi * h_g + dq_lat * (1.0 + 1.0 / (h_film * R_wc))
           - 1.0 / R_wc)
-    return f, df, q_lat
+    return f, df, q_lat, dq_lat
 
 
 @njit(cache=True)
@@ -200,13 +201,14 @@ def wall_node_from(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, l
         K = 0.0
         if math.exp(ln_pb) < p:
             lp, dlp = ln_psat(T_dp, T_sat, ln_p)
-            K = (np.interp(T_dp, T_sat, h_fg) * M_v * g_m * math.exp(lp) * dlp / (p - math.exp(lp))
+            K = (interp1(T_dp, T_sat, h_fg) * M_v * g_m * math.exp(lp) * dlp / (p - math.exp(lp))
                  * (1.0 + 1.0 / (h_film * R_wc)))
         T_i = (h_g * T_h + K * min(T_dp, T_h) + T_c / R_wc) / (h_g + K + 1.0 / R_wc)
         T_i = min(max(T_i, a), b)
+    q_lat = math.nan
     for _ in range(100):
-        f, df, _ = _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_dp_b, cp_v, R_wc, h_film, M_v,
-                             T_sat, ln_p, h_fg)
+        f, df, q_i, dq_i = _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_dp_b, cp_v, R_wc, h_film, M_v,
+                                     T_sat, ln_p, h_fg)
         if f > 0.0:
             a = T_i
         else:
@@ -215,8 +217,10 @@ def wall_node_from(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, l
         T_new = T_i + step
         if abs(step) < 1e-10:
             # converged: at the root the step may round onto T_i, the end of the bracket that
-            # f's sign has just moved there, which is no reason to bisect away from it
+            # f's sign has just moved there, which is no reason to bisect away from it; the
+            # latent flux at T_new to rounding from its slope (the step's square is below 1e-20)
             T_i = T_new
+            q_lat = q_i + dq_i * step
             break
         if not (a < T_new < b):
             T_new = 0.5 * (a + b)
@@ -224,8 +228,9 @@ def wall_node_from(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, l
             T_i = T_new
             break
         T_i = T_new
-    q_lat = _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_dp_b, cp_v, R_wc, h_film, M_v, T_sat, ln_p,
-                      h_fg)[2]
+    if q_lat != q_lat:
+        q_lat = _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_dp_b, cp_v, R_wc, h_film, M_v, T_sat,
+                          ln_p, h_fg)[2]
     T_w = T_i - q_lat / h_film
     return (T_w - T_c) / R_wc, T_w, q_lat, T_i
 
@@ -280,7 +285,30 @@ def profile(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, h_col
 @njit(cache=True)
 def work_array(n):
     """A fresh work array of :func:`profile_from` for a hot grid of `n` nodes (all NaN)."""
-    return np.full((2, n + 1), math.nan)
+    return np.full((3, n + 1), math.nan)
+
+
+@njit(cache=True)
+def interp1(x, xp, fp):
+    """``numpy.interp(x, xp, fp)`` at one point `x` (the same arithmetic as NumPy's and numba's,
+    without the array the latter allocates for a scalar); `xp` increasing, at least 2 long."""
+    n = xp.shape[0]
+    if x != x:
+        return x
+    j = np.searchsorted(xp, x, side="right") - 1     # xp[j] <= x < xp[j + 1]
+    if j < 0:
+        return fp[0]
+    if j >= n - 1:
+        return fp[n - 1]
+    if xp[j] == x:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    r = slope * (x - xp[j]) + fp[j]
+    if r != r:      # NaN from one side: try the other (as NumPy)
+        r = slope * (x - xp[j + 1]) + fp[j + 1]
+        if r != r and fp[j] == fp[j + 1]:
+            r = fp[j]
+    return r
 
 
 @njit(cache=True)
@@ -288,39 +316,47 @@ def profile_from(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, 
                  h_c_in, R_wall, Di_Do, p, p_dry, h_film, M_v, T_sat, ln_p, h_fg, work):
     """:func:`profile` for the root search's sequence of trial outlets on one hot grid.
 
-    `work` (2, len(Th) + 1), from :func:`work_array` for each grid, carries from one call
+    `work` (3, len(Th) + 1), from :func:`work_array` for each grid, carries from one call
     to the next the interface temperature of each wet node (Newton's start in
     :func:`wall_node_from`: the nodes move little between trial outlets; column
-    ``len(Th)`` is the outlet's node) and the bulk CO2 partial pressure at each grid node.
-    The same numbers as :func:`profile` to the interface iteration's tolerance (1e-10 K).
+    ``len(Th)`` is the outlet's node), the bulk CO2 partial pressure at each grid node and
+    the O2 temperature at each node (the start of :func:`hermite_T_from`).  The same
+    numbers as :func:`profile` to the iterations' tolerances (1e-10 K at the interface).
     """
-    sel = Th > T_out
-    n = np.count_nonzero(sel) + 1
+    n_g = Th.shape[0]
+    k0 = n_g              # the nodes above T_out: k0, ..., n_g - 1 (Th increasing)
+    while k0 > 0 and Th[k0 - 1] > T_out:
+        k0 -= 1
+    n = n_g - k0 + 1
     Th_s = np.empty(n)
-    Th_s[0] = T_out
-    Th_s[1:] = Th[sel]
     H_s = np.empty(n)
+    Th_s[0] = T_out
     H_s[0] = h_at(T_out, Th, H, T_dew) if math.isnan(H_out) else H_out
-    H_s[1:] = H[sel]
-    q = m_h * (H_s - H_s[0])  # heat released between outlet and each node [W]
-    h_cold_node = h_c_in + q / m_c
+    for j in range(1, n):
+        Th_s[j] = Th[k0 + j - 1]
+        H_s[j] = H[k0 + j - 1]
+    q = np.empty(n)
+    for j in range(n):
+        q[j] = m_h * (H_s[j] - H_s[0])  # heat released between outlet and each node [W]
     T_w = np.empty(n)
-    if h_cold_node[-1] > hc[-1]:
+    if h_c_in + q[n - 1] / m_c > hc[-1]:
         return Th_s, np.empty(0), T_w, T_w, math.inf, q
     Tc_s = np.empty(n)
+    crossed = False
     for j in range(n):
-        Tc_s[j] = hermite_T(h_cold_node[j], hc, Tc_grid, cp_c)
-    if np.any(Th_s - Tc_s <= 0.0):
+        k = n_g if j == 0 else k0 + j - 1
+        Tc_s[j] = hermite_T_from(h_c_in + q[j] / m_c, hc, Tc_grid, cp_c, work[2, k])
+        work[2, k] = Tc_s[j]
+        crossed = crossed or Th_s[j] - Tc_s[j] <= 0.0
+    if crossed:
         return Th_s, Tc_s, T_w, T_w, math.inf, q
-    hcold_s = np.interp(Tc_s, Tc_grid, h_cold)
     flux = np.empty(n)
-    n_g = Th.shape[0]
-    k0 = n_g - n + 1        # node j > 0 is the grid's node k0 + j - 1 (the nodes above T_out)
+    A_req = 0.0
     for j in range(n):
         if j == 0:
             k = n_g
-            hg_j, gm_j = np.interp(T_out, Th, h_g), np.interp(T_out, Th, g_m)
-            cp_j = np.interp(T_out, Th, cp_v)
+            hg_j, gm_j = interp1(T_out, Th, h_g), interp1(T_out, Th, g_m)
+            cp_j = interp1(T_out, Th, cp_v)
             p_b = min(p_dry, math.exp(ln_psat(T_out, T_sat, ln_p)[0]))
         else:
             k = k0 + j - 1  # np.interp at a node is the node's value
@@ -329,13 +365,45 @@ def profile_from(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, 
             if p_b != p_b:
                 p_b = min(p_dry, math.exp(ln_psat(Th_s[j], T_sat, ln_p)[0]))
                 work[1, k] = p_b
-        R_wc = R_wall + Di_Do / hcold_s[j]
+        R_wc = R_wall + Di_Do / interp1(Tc_s[j], Tc_grid, h_cold)
         flux[j], T_w[j], _, T_i = wall_node_from(Th_s[j], Tc_s[j], hg_j, gm_j, p, p_b, cp_j, R_wc,
                                                  h_film, M_v, T_sat, ln_p, h_fg, work[0, k])
         work[0, k] = T_i
-    inv = 1.0 / flux
-    A_req = np.sum(0.5 * (inv[1:] + inv[:-1]) * (q[1:] - q[:-1]))
+        if j > 0:        # trapezoidal rule, summed in order as numpy.sum
+            A_req += 0.5 * (1.0 / flux[j] + 1.0 / flux[j - 1]) * (q[j] - q[j - 1])
     return Th_s, Tc_s, T_w, flux, A_req, q
+
+
+@njit(cache=True)
+def hermite_T_from(h, hc, Tc, cp, T_guess):
+    """:func:`hermite_T` with Newton's method started from `T_guess` [K] where that lies in
+    the cell of `h` (NaN: from the chord); the same root to rounding (quadratic convergence
+    to steps below 1e-12 of the cell)."""
+    n = hc.shape[0]
+    if h <= hc[0]:
+        return Tc[0]
+    if h >= hc[n - 1]:
+        return Tc[n - 1]
+    i = np.searchsorted(hc, h) - 1
+    w = Tc[i + 1] - Tc[i]
+    d0, d1 = cp[i] * w, cp[i + 1] * w
+    dh = hc[i + 1] - hc[i]
+    if Tc[i] <= T_guess <= Tc[i + 1]:
+        t = (T_guess - Tc[i]) / w
+    else:
+        t = (h - hc[i]) / dh
+    for _ in range(30):
+        t2 = t * t
+        t3 = t2 * t
+        f = ((2 * t3 - 3 * t2 + 1) * hc[i] + (t3 - 2 * t2 + t) * d0 + (3 * t2 - 2 * t3) * hc[i + 1]
+             + (t3 - t2) * d1 - h)
+        df = (6 * t2 - 6 * t) * hc[i] + (3 * t2 - 4 * t + 1) * d0 + (6 * t - 6 * t2) * hc[i + 1] \
+            + (3 * t2 - 2 * t) * d1
+        step = f / df
+        t = min(max(t - step, 0.0), 1.0)
+        if abs(step) < 1e-12:      # quadratic convergence: t is then exact to rounding
+            break
+    return Tc[i] + t * w
 
 
 @njit(cache=True)
