@@ -175,8 +175,8 @@ def wall_node(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, ln_p, 
     h_fg [J/kg].  The interface temperature by Newton's method kept inside the
     bracket [dry wall, T_h] (bisection when a step leaves it), to 1e-10 K.
     """
-    q, T_w, q_lat, _ = wall_node_from(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat,
-                                      ln_p, h_fg, math.nan)
+    q, T_w, q_lat, _, _ = wall_node_from(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v,
+                                         T_sat, ln_p, h_fg, math.nan)
     return q, T_w, q_lat
 
 
@@ -184,13 +184,14 @@ def wall_node(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, ln_p, 
 def wall_node_from(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, ln_p, h_fg, T_guess):
     """:func:`wall_node` with Newton's method started from `T_guess` [K] where that lies
     inside the bracket (NaN: the first guess of the linearised latent flux); returns also the
-    interface temperature [K] (NaN where the wall is dry).  The root is the same to the
+    interface temperature [K] and the heat balance's slope there [W/(m2 K2)] (NaN where the
+    wall is dry).  The root is the same to the
     iteration's tolerance (1e-10 K) from any start: the residual is monotonic in ``T_i``."""
     q = (T_h - T_c) / (1.0 / h_g + R_wc)
     T_w = T_h - q / h_g
     ln_pb = math.log(p_b)
     if ln_psat(T_w, T_sat, ln_p)[0] >= ln_pb:
-        return q, T_w, 0.0, math.nan
+        return q, T_w, 0.0, math.nan, math.nan
     a, b = T_w, T_h          # residual > 0 at the dry wall, < 0 at the bulk temperature
     ln_dp_b = math.log(p - math.exp(ln_pb))
     if a < T_guess < b:
@@ -205,7 +206,7 @@ def wall_node_from(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, l
                  * (1.0 + 1.0 / (h_film * R_wc)))
         T_i = (h_g * T_h + K * min(T_dp, T_h) + T_c / R_wc) / (h_g + K + 1.0 / R_wc)
         T_i = min(max(T_i, a), b)
-    q_lat = math.nan
+    q_lat = df = math.nan
     for _ in range(100):
         f, df, q_i, dq_i = _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_dp_b, cp_v, R_wc, h_film, M_v,
                                      T_sat, ln_p, h_fg)
@@ -232,7 +233,7 @@ def wall_node_from(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, l
         q_lat = _gas_film(T_i, T_h, T_c, h_g, g_m, p, ln_dp_b, cp_v, R_wc, h_film, M_v, T_sat,
                           ln_p, h_fg)[2]
     T_w = T_i - q_lat / h_film
-    return (T_w - T_c) / R_wc, T_w, q_lat, T_i
+    return (T_w - T_c) / R_wc, T_w, q_lat, T_i, df
 
 
 @njit(cache=True)
@@ -285,7 +286,7 @@ def profile(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, h_col
 @njit(cache=True)
 def work_array(n):
     """A fresh work array of :func:`profile_from` for a hot grid of `n` nodes (all NaN)."""
-    return np.full((3, n + 1), math.nan)
+    return np.full((7, n + 1), math.nan)
 
 
 @njit(cache=True)
@@ -316,11 +317,12 @@ def profile_from(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, 
                  h_c_in, R_wall, Di_Do, p, p_dry, h_film, M_v, T_sat, ln_p, h_fg, work):
     """:func:`profile` for the root search's sequence of trial outlets on one hot grid.
 
-    `work` (3, len(Th) + 1), from :func:`work_array` for each grid, carries from one call
-    to the next the interface temperature of each wet node (Newton's start in
-    :func:`wall_node_from`: the nodes move little between trial outlets; column
-    ``len(Th)`` is the outlet's node), the bulk CO2 partial pressure at each grid node and
-    the O2 temperature at each node (the start of :func:`hermite_T_from`).  The same
+    `work` (7, len(Th) + 1), from :func:`work_array` for each grid, carries from one call
+    to the next, at each node (column ``len(Th)`` the outlet's): the interface temperature
+    of a wet node with the O2 temperature, ``R_wc`` and the slopes of the interface with
+    those two at that solution (Newton's start in :func:`wall_node_from`: the previous
+    interface moved to first order; the nodes move little between trial outlets), the bulk
+    CO2 partial pressure and the O2 temperature (the start of :func:`hermite_T_from`).  The same
     numbers as :func:`profile` to the iterations' tolerances (1e-10 K at the interface).
     """
     n_g = Th.shape[0]
@@ -366,9 +368,14 @@ def profile_from(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, 
                 p_b = min(p_dry, math.exp(ln_psat(Th_s[j], T_sat, ln_p)[0]))
                 work[1, k] = p_b
         R_wc = R_wall + Di_Do / interp1(Tc_s[j], Tc_grid, h_cold)
-        flux[j], T_w[j], _, T_i = wall_node_from(Th_s[j], Tc_s[j], hg_j, gm_j, p, p_b, cp_j, R_wc,
-                                                 h_film, M_v, T_sat, ln_p, h_fg, work[0, k])
-        work[0, k] = T_i
+        # Newton's start: the previous interface moved with the O2 side's T_c and R_wc to first
+        # order (implicit function of the gas-film balance; NaN at the first call or if dry)
+        T_g = work[0, k] - work[5, k] * (Tc_s[j] - work[3, k]) - work[6, k] * (R_wc - work[4, k])
+        flux[j], T_w[j], _, T_i, df = wall_node_from(Th_s[j], Tc_s[j], hg_j, gm_j, p, p_b, cp_j,
+                                                     R_wc, h_film, M_v, T_sat, ln_p, h_fg, T_g)
+        work[0, k], work[3, k], work[4, k] = T_i, Tc_s[j], R_wc
+        work[5, k] = 1.0 / (R_wc * df)
+        work[6, k] = (T_w[j] - Tc_s[j]) / (R_wc * R_wc * df)
         if j > 0:        # trapezoidal rule, summed in order as numpy.sum
             A_req += 0.5 * (1.0 / flux[j] + 1.0 / flux[j - 1]) * (q[j] - q[j - 1])
     return Th_s, Tc_s, T_w, flux, A_req, q
