@@ -181,7 +181,8 @@ def wall_node(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, ln_p, 
 
 
 @njit(cache=True)
-def wall_node_from(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, ln_p, h_fg, T_guess):
+def wall_node_from(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, ln_p, h_fg, T_guess,
+                   ln_pb=math.nan, ln_dp_b=math.nan):
     """:func:`wall_node` with Newton's method started from `T_guess` [K] where that lies
     inside the bracket (NaN: the first guess of the linearised latent flux); returns also the
     interface temperature [K] and the heat balance's slope there [W/(m2 K2)] (NaN where the
@@ -189,11 +190,13 @@ def wall_node_from(T_h, T_c, h_g, g_m, p, p_b, cp_v, R_wc, h_film, M_v, T_sat, l
     iteration's tolerance (1e-10 K) from any start: the residual is monotonic in ``T_i``."""
     q = (T_h - T_c) / (1.0 / h_g + R_wc)
     T_w = T_h - q / h_g
-    ln_pb = math.log(p_b)
+    if ln_pb != ln_pb:
+        ln_pb = math.log(p_b)
     if ln_psat(T_w, T_sat, ln_p)[0] >= ln_pb:
         return q, T_w, 0.0, math.nan, math.nan
     a, b = T_w, T_h          # residual > 0 at the dry wall, < 0 at the bulk temperature
-    ln_dp_b = math.log(p - math.exp(ln_pb))
+    if ln_dp_b != ln_dp_b:
+        ln_dp_b = math.log(p - math.exp(ln_pb))
     if a < T_guess < b:
         T_i = T_guess
     else:
@@ -286,7 +289,7 @@ def profile(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, h_col
 @njit(cache=True)
 def work_array(n):
     """A fresh work array of :func:`profile_from` for a hot grid of `n` nodes (all NaN)."""
-    return np.full((7, n + 1), math.nan)
+    return np.full((9, n + 1), math.nan)
 
 
 @njit(cache=True)
@@ -317,12 +320,13 @@ def profile_from(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, 
                  h_c_in, R_wall, Di_Do, p, p_dry, h_film, M_v, T_sat, ln_p, h_fg, work):
     """:func:`profile` for the root search's sequence of trial outlets on one hot grid.
 
-    `work` (7, len(Th) + 1), from :func:`work_array` for each grid, carries from one call
+    `work` (9, len(Th) + 1), from :func:`work_array` for each grid, carries from one call
     to the next, at each node (column ``len(Th)`` the outlet's): the interface temperature
     of a wet node with the O2 temperature, ``R_wc`` and the slopes of the interface with
     those two at that solution (Newton's start in :func:`wall_node_from`: the previous
     interface moved to first order; the nodes move little between trial outlets), the bulk
-    CO2 partial pressure and the O2 temperature (the start of :func:`hermite_T_from`).  The same
+    CO2 partial pressure with ``ln p_b`` and ``ln(p - p_b)``, and the O2 temperature (the
+    start of :func:`hermite_T_from`).  The same
     numbers as :func:`profile` to the iterations' tolerances (1e-10 K at the interface).
     """
     n_g = Th.shape[0]
@@ -360,6 +364,7 @@ def profile_from(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, 
             hg_j, gm_j = interp1(T_out, Th, h_g), interp1(T_out, Th, g_m)
             cp_j = interp1(T_out, Th, cp_v)
             p_b = min(p_dry, math.exp(ln_psat(T_out, T_sat, ln_p)[0]))
+            ln_pb = ln_dp_b = math.nan
         else:
             k = k0 + j - 1  # np.interp at a node is the node's value
             hg_j, gm_j, cp_j = h_g[k], g_m[k], cp_v[k]
@@ -367,12 +372,16 @@ def profile_from(T_out, H_out, Th, H, T_dew, h_g, g_m, cp_v, hc, Tc_grid, cp_c, 
             if p_b != p_b:
                 p_b = min(p_dry, math.exp(ln_psat(Th_s[j], T_sat, ln_p)[0]))
                 work[1, k] = p_b
+                work[7, k] = math.log(p_b)      # as wall_node_from would take them
+                work[8, k] = math.log(p - math.exp(work[7, k]))
+            ln_pb, ln_dp_b = work[7, k], work[8, k]
         R_wc = R_wall + Di_Do / interp1(Tc_s[j], Tc_grid, h_cold)
         # Newton's start: the previous interface moved with the O2 side's T_c and R_wc to first
         # order (implicit function of the gas-film balance; NaN at the first call or if dry)
         T_g = work[0, k] - work[5, k] * (Tc_s[j] - work[3, k]) - work[6, k] * (R_wc - work[4, k])
         flux[j], T_w[j], _, T_i, df = wall_node_from(Th_s[j], Tc_s[j], hg_j, gm_j, p, p_b, cp_j,
-                                                     R_wc, h_film, M_v, T_sat, ln_p, h_fg, T_g)
+                                                     R_wc, h_film, M_v, T_sat, ln_p, h_fg, T_g,
+                                                     ln_pb, ln_dp_b)
         work[0, k], work[3, k], work[4, k] = T_i, Tc_s[j], R_wc
         work[5, k] = 1.0 / (R_wc * df)
         work[6, k] = (T_w[j] - Tc_s[j]) / (R_wc * R_wc * df)
