@@ -10,9 +10,16 @@ numbers, and return arrays and numbers:
   dew point) from :mod:`cryothermal.properties.mixture_kernels`, the compiled
   :mod:`~cryothermal.properties.mixtures` (shared, not copied);
 * Gnielinski's blend (:func:`cryothermal.plant.osh._nu`) and the range count;
-* the wall model and profile of :mod:`cryothermal.plant.osh_wall` (shared, not copied);
+* the wall model and profile of :mod:`cryothermal.plant.osh_wall` (shared, not copied),
+  in its root-search form :func:`~cryothermal.plant.osh_wall.profile_from`: each grid
+  carries a work array from one trial outlet to the next (each wet node's interface
+  temperature and its slopes, the O2 temperatures, the bulk CO2 pressures), so Newton's
+  method at a node starts next to its root; the same numbers as the reference's fresh
+  profiles to the iterations' tolerances (measured on 57 OSH cases: T_cs and the hot
+  temperatures within 4e-13, the duty within 1e-12, h_hot within 2e-10, relative);
 * :func:`brentq`, the Brent-Dekker method as SciPy's ``brentq`` (C code by
-  C. Harris) iterates it, so both paths visit the same trial outlets.
+  C. Harris) iterates it, so both paths visit the same trial outlets; the residuals at
+  the bracket's ends that the solve has already computed are handed to it.
 
 The kernel returns a status instead of raising: 0 solved, 1 the gas enters
 saturated, 2 CO2 would freeze, 3 a state outside the tables (or anything the
