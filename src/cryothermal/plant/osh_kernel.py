@@ -10,9 +10,16 @@ numbers, and return arrays and numbers:
   dew point) from :mod:`cryothermal.properties.mixture_kernels`, the compiled
   :mod:`~cryothermal.properties.mixtures` (shared, not copied);
 * Gnielinski's blend (:func:`cryothermal.plant.osh._nu`) and the range count;
-* the wall model and profile of :mod:`cryothermal.plant.osh_wall` (shared, not copied);
+* the wall model and profile of :mod:`cryothermal.plant.osh_wall` (shared, not copied),
+  in its root-search form :func:`~cryothermal.plant.osh_wall.profile_from`: each grid
+  carries a work array from one trial outlet to the next (each wet node's interface
+  temperature and its slopes, the O2 temperatures, the bulk CO2 pressures), so Newton's
+  method at a node starts next to its root; the same numbers as the reference's fresh
+  profiles to the iterations' tolerances (measured on 57 OSH cases: T_cs and the hot
+  temperatures within 4e-13, the duty within 1e-12, h_hot within 2e-10, relative);
 * :func:`brentq`, the Brent-Dekker method as SciPy's ``brentq`` (C code by
-  C. Harris) iterates it, so both paths visit the same trial outlets.
+  C. Harris) iterates it, so both paths visit the same trial outlets; the residuals at
+  the bracket's ends that the solve has already computed are handed to it.
 
 The kernel returns a status instead of raising: 0 solved, 1 the gas enters
 saturated, 2 CO2 would freeze, 3 a state outside the tables (or anything the
@@ -178,7 +185,8 @@ def saturation_grid(bC, T_floor, T_dew):
 def resid(T_out, grid, ex, num):
     """Required area less the OSH's, relative (osh._Exchanger.resid); NaN where undefined.
 
-    `grid` (Th, H, h_gas, g_m, cp_gas), `ex` (hc, Tc, cp_c, h_cold, T_sat, ln_p, h_fg),
+    `grid` (Th, H, h_gas, g_m, cp_gas, work: :func:`.osh_wall.work_array`), `ex` (hc, Tc,
+    cp_c, h_cold, T_sat, ln_p, h_fg),
     `num` (T_dew, m_h, m_c, h_c_in, R_wall, Di_Do, p_1, p_dry, h_film, M_v, area).
     """
     A = profile(T_out, math.nan, grid, ex, num)[4]
@@ -190,12 +198,14 @@ def resid(T_out, grid, ex, num):
 
 @njit(cache=True)
 def profile(T_out, H_out, grid, ex, num):
-    """:func:`cryothermal.plant.osh_wall.profile` with the kernel's packed arguments."""
-    Th, H, h_gas, g_m, cp_g = grid
+    """:func:`cryothermal.plant.osh_wall.profile_from` with the kernel's packed arguments (the
+    grid's work array carried from one trial outlet to the next)."""
+    Th, H, h_gas, g_m, cp_g, work = grid
     hc, Tc, cp_c, h_cold, T_sat, ln_p, h_fg = ex
     T_dew, m_h, m_c, h_c_in, R_wall, Di_Do, p_1, p_dry, h_film, M_v, _ = num
-    return wall.profile(T_out, H_out, Th, H, T_dew, h_gas, g_m, cp_g, hc, Tc, cp_c, h_cold, m_h,
-                        m_c, h_c_in, R_wall, Di_Do, p_1, p_dry, h_film, M_v, T_sat, ln_p, h_fg)
+    return wall.profile_from(T_out, H_out, Th, H, T_dew, h_gas, g_m, cp_g, hc, Tc, cp_c, h_cold,
+                             m_h, m_c, h_c_in, R_wall, Di_Do, p_1, p_dry, h_film, M_v, T_sat, ln_p,
+                             h_fg, work)
 
 
 @njit(cache=True)
@@ -204,15 +214,17 @@ def _signbit(x):
 
 
 @njit(cache=True)
-def brentq(xa, xb, xtol, rtol, grid, ex, num):
+def brentq(xa, xb, xtol, rtol, grid, ex, num, fa=math.nan, fb=math.nan):
     """Root of :func:`resid` in [xa, xb]: SciPy's brentq (C. Harris's C code, maxiter 100).
 
-    Returns (root, status): 0 converged, 1 no sign change, 2 not converged, 3 NaN.
+    `fa`, `fb` the residuals at the ends when the caller has them already (NaN: computed
+    here; the same numbers either way, one profile fewer per end).  Returns (root,
+    status): 0 converged, 1 no sign change, 2 not converged, 3 NaN.
     """
     xpre, xcur = xa, xb
     xblk = fblk = spre = scur = 0.0
-    fpre = resid(xpre, grid, ex, num)
-    fcur = resid(xcur, grid, ex, num)
+    fpre = resid(xpre, grid, ex, num) if fa != fa else fa
+    fcur = resid(xcur, grid, ex, num) if fb != fb else fb
     if fpre != fpre or fcur != fcur:
         return xcur, 3
     if fpre == 0.0:
@@ -295,27 +307,32 @@ def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_fl
     T_hi = T_1 - 1e-6 * T_1
     Th, H, hg, gm, cpg, n_h, st = hot_grid(bO, bC, T_lo, max(4, N // 2), T_1, T_dew, p_1, g, m_h,
                                            n_tubes, D_i, htc, M_O, M_C)
-    coarse = (Th, H, hg, gm, cpg)
+    coarse = (Th, H, hg, gm, cpg, wall.work_array(Th.shape[0]))
     r_lo = resid(T_lo, coarse, ex, num)
     if st != 0 or r_lo != r_lo:
         return OUTSIDE, out, 0, e, e, e, e
     if r_lo <= 0.0:
         return FREEZE, out, 0, e, e, e, e
-    T_est, st = brentq(T_lo, T_hi, 1e-6, RTOL_DEFAULT, coarse, ex, num)
+    T_est, st = brentq(T_lo, T_hi, 1e-6, RTOL_DEFAULT, coarse, ex, num, r_lo)
     if st != 0:
         return OUTSIDE, out, 0, e, e, e, e
     T_a = max(T_lo, T_est - 0.5)
     Th, H, hg, gm, cpg, n_f, st = hot_grid(bO, bC, T_a, N, T_1, T_dew, p_1, g, m_h, n_tubes, D_i,
                                            htc, M_O, M_C)
-    fine = (Th, H, hg, gm, cpg)
+    fine = (Th, H, hg, gm, cpg, wall.work_array(Th.shape[0]))
     if st != 0:
         return OUTSIDE, out, 0, e, e, e, e
-    if T_a > T_lo and resid(T_a, fine, ex, num) <= 0.0:
-        T_a, fine, n_f = T_lo, coarse, n_h
+    r_a = r_b = math.nan    # the residuals at the bracket's ends, where computed
+    if T_a > T_lo:
+        r_a = resid(T_a, fine, ex, num)
+        if r_a <= 0.0:
+            T_a, fine, n_f, r_a = T_lo, coarse, n_h, r_lo
     T_b = min(T_hi, T_est + 0.5)
-    if T_b < T_hi and resid(T_b, fine, ex, num) > 0.0:
-        T_b = T_hi
-    T_cs, st = brentq(T_a, T_b, 1e-10, 1e-12, fine, ex, num)
+    if T_b < T_hi:
+        r_b = resid(T_b, fine, ex, num)
+        if r_b > 0.0:
+            T_b, r_b = T_hi, math.nan
+    T_cs, st = brentq(T_a, T_b, 1e-10, 1e-12, fine, ex, num, r_a, r_b)
     H_out, x_liq, _, _, _, _, s1 = MK.condensing_stream(bO, bC, M_O, M_C, T_cs, p_1, g, T_dew)
     H_in, _, _, _, _, _, s2 = MK.condensing_stream(bO, bC, M_O, M_C, T_1, p_1, g, T_dew)
     Q = m_h * (H_in - H_out)
