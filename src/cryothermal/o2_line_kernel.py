@@ -1,0 +1,202 @@
+"""The O2 line's fixed point compiled on the property tables (the fast path of :mod:`.o2_line`).
+
+The same algorithm and the same iterates as :func:`cryothermal.o2_line.solve`
+(first guess from the warm start, Newton steps on ``m - G(m)`` with the secant
+slope, the step between two OSH solutions taken without a third when the
+interpolated OSH is good to :data:`~cryothermal.o2_line.TOL_M_OX`), written as
+``numba.njit(cache=True)`` functions of the species' table buffers and numbers.
+The OSH is the compiled :func:`cryothermal.plant.osh_kernel.solve` (called, not
+copied), the OCV the compiled orifice of
+:func:`cryothermal.plant.co2_vessel_kernel.flow`, the O2 gas's ratio of specific
+heats :func:`cryothermal.properties.mixture_kernels.gamma_ideal`.  Of the OSH
+result the line keeps what the right-hand side uses: the duty ``Q``, the O2
+outlet ``T_3``, ``h_3`` and the gas outlet enthalpy ``h_cs``.
+
+The Python stays the reference (and the exact-property path); the compiled
+right-hand side (:mod:`cryothermal.wiring_kernel`) calls :func:`solve`.  Status
+returned last: 0 solved; otherwise a state outside a table or a case the Python
+raises on (the OSH's ``SATURATED``, ``FREEZE``, ``OUTSIDE`` plus 10, a property
+outside its table 1): the caller then runs the Python reference.
+
+Numba's cache checks the source of this file only: after a change to
+``plant/osh_kernel.py``, ``plant/osh_wall.py``, ``plant/co2_vessel_kernel.py`` or the
+property kernels, clear this file's cache (in its ``__pycache__``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .o2_line import DT_3_GUESS, M_OX_MIN, SECANT_MIN, SLOPE_GUESS, TOL_M_OX, TOL_M_OX_ABS
+from .plant import co2_vessel_kernel as VK
+from .plant import osh_kernel as OK_
+from .plant.compressor_kernel import darcy_dp
+from .plant.osh import nu_annulus
+from .properties import kernels as K
+from .properties import mixture_kernels as MK
+from .properties.kernels import njit
+
+#: status: a state outside a property table (the Python falls back to the exact path)
+OUTSIDE = 1
+#: status offset of the OSH kernel's own status (its SATURATED, FREEZE, OUTSIDE)
+OSH_STATUS = 10
+#: the O2 line's numbers in the cold-side array of :func:`pack`: the OSH geometry tuple's
+#: ten entries, then the O2 side's flow area [m2] and hydraulic diameter [m]
+N_LINE = 4
+
+
+def pack(geo, A_OCV: float, T_floor: float, m_de_min: float) -> tuple[tuple, np.ndarray]:
+    """The O2 line's parameters: the OSH kernel's geometry tuple (as
+    :func:`cryothermal.plant.osh._solve_compiled` builds it) and an array (OCV area `A_OCV`
+    [m2], O2 side flow area [m2] and hydraulic diameter [m] as :func:`.osh.cold_side_dp`
+    computes them, CO2 triple point `T_floor` [K], smallest compressor flow `m_de_min` [kg/s])."""
+    g = (float(geo.n_sections), float(geo.n_tubes), geo.D_i, geo.D_o, geo.D_s, geo.L, geo.h_film,
+         geo.k_wall, geo.htc_mult, nu_annulus(geo.D_o / geo.D_s))
+    A_c = math.pi / 4.0 * (geo.D_s**2 - geo.D_o**2)
+    Dh = geo.D_s - geo.D_o
+    return tuple(float(v) for v in g), np.array([A_OCV, A_c, Dh, T_floor, m_de_min], float)
+
+
+@njit(cache=True)
+def cold_side_dp(bO, n_tubes, L, A_c, Dh, m_c, p_so, T_so):
+    """O2-side pressure drop [Pa] (:func:`cryothermal.plant.osh.cold_side_dp`), status."""
+    T_m = 0.5 * (T_so + 273.15)
+    _, _, rho, _, st = K.gas(bO, T_m, p_so)
+    if st != 0:
+        return 0.0, OUTSIDE
+    mu, _, st = K.transport(bO, T_m, p_so)
+    if st != 0:
+        return 0.0, OUTSIDE
+    return darcy_dp(m_c / n_tubes, rho, mu, Dh, A_c, L)
+
+
+@njit(cache=True)
+def valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, dp_cold, T_3):
+    """OCV flow [kg/s] with the O2 at `T_3` [K] and `p_so - dp_cold` [Pa] upstream
+    (:func:`cryothermal.o2_line._valve`), status."""
+    gam, st = MK.gamma_ideal(bO, bC, bW, MO, MC, MW, 1.0, 0.0, 0.0, T_3, p_so)
+    if st != 0:
+        return 0.0, OUTSIDE
+    R, st = MK.gas_constant(1.0, 0.0, 0.0, MO, MC, MW)
+    if st != 0:
+        return 0.0, OUTSIDE
+    return VK.flow(x_ocv, A_OCV, p_so - dp_cold, p_b, T_3, R, gam), 0
+
+
+@njit(cache=True)
+def osh(bO, bC, MO, MC, geo, T_floor, m_de_min, m_de, g_deox, T_1, p_1, h_1, m_osh, p_so, T_so,
+        h_v):
+    """The OSH step (:func:`cryothermal.wiring.osh_step`): Q [W], T_3 [K], h_3 [J/kg],
+    h_cs [J/kg] and the status; with no compressed gas (`m_de` <= `m_de_min`) no duty."""
+    if m_de > m_de_min:
+        st, v, _, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, m_osh, p_so,
+                                         T_so, h_v, T_floor)
+        if st != 0:
+            return 0.0, 0.0, 0.0, 0.0, OSH_STATUS + st
+        return v[0], v[1], v[2], v[4], 0
+    if not 0.0 < g_deox < 1.0:
+        return 0.0, 0.0, 0.0, 0.0, OUTSIDE
+    T_dew = MK.dew_point(bC, MO, MC, p_1, g_deox)       # the Python computes it (its domain)
+    if T_dew != T_dew:
+        return 0.0, 0.0, 0.0, 0.0, OUTSIDE
+    return 0.0, T_so, h_v, h_1, 0
+
+
+@njit(cache=True)
+def first_guess(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, has_warm, w_m, w_T3, w_dp,
+                w_slope, m_guess, T_3_guess):
+    """First guess of m_ox [kg/s] and of the slope dG/dm [-] (:func:`.o2_line.first_guess`;
+    `has_warm` the warm start's presence, `m_guess` NaN for none), status."""
+    if not has_warm:
+        if math.isfinite(m_guess) and m_guess >= 0.0:
+            return m_guess, SLOPE_GUESS, 0
+        m_v, st = valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, 0.0, T_3_guess)
+        return m_v, SLOPE_GUESS, st
+    slope = w_slope
+    if not (math.isfinite(slope) and abs(slope) < 0.9):
+        slope = 0.0
+    m_v, st = valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, w_dp, w_T3)
+    if st != 0:
+        return 0.0, 0.0, st
+    if not math.isfinite(w_m):
+        return m_v, slope, 0
+    m_0 = (m_v - slope * w_m) / (1.0 - slope)
+    return (m_0 if m_0 >= 0.0 else m_v), slope, 0
+
+
+@njit(cache=True)
+def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1, g_deox, T_so,
+          h_v, has_warm, w_m, w_T3, w_dp, w_slope, m_guess):
+    """The O2 line (:func:`cryothermal.o2_line.solve`) at OCV opening `x_ocv` [-].
+
+    Parameters
+    ----------
+    geo, lp
+        :func:`pack` of the OSH geometry and the line.
+    x_ocv, p_b, p_so : float
+        OCV opening [-], OMM and LOX-vessel pressures [Pa].
+    m_de, T_1, p_1, h_1, g_deox : float
+        The compressed gas: flow [kg/s], OSH inlet temperature [K], pressure [Pa],
+        enthalpy [J/kg], O2 mass fraction [-].
+    T_so, h_v : float
+        LOX-vessel saturation temperature [K] and vapour enthalpy [J/kg].
+    has_warm, w_m, w_T3, w_dp, w_slope : bool, float
+        The warm start (``m_ox`` [kg/s], ``T_3`` [K], ``dp_osh_cold`` [Pa], ``ox_slope`` [-]).
+    m_guess : float
+        First guess of the flow [kg/s] without a warm start (NaN: none).
+
+    Returns
+    -------
+    m_ox, m_osh [kg/s], Q [W], T_3 [K], h_3, h_cs [J/kg], dp_cold [Pa], slope [-], status
+    """
+    A_OCV, A_c, Dh, T_floor, m_de_min = lp[0], lp[1], lp[2], lp[3], lp[4]
+    n_tubes, L = geo[1], geo[5]
+    T_3_guess = T_1 - DT_3_GUESS if m_de > m_de_min else T_so
+    m, slope, st = first_guess(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, has_warm, w_m, w_T3,
+                               w_dp, w_slope, m_guess, T_3_guess)
+    if st != 0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
+    have_prev = False
+    pm = pG = pQ = pT3 = ph3 = phcs = pdp = 0.0   # the previous OSH solution
+    G = m_osh = Q = T_3 = h_3 = h_cs = dp_cold = 0.0
+    for _ in range(40):
+        m_osh = max(m, M_OX_MIN)
+        dp_cold, st = cold_side_dp(bO, n_tubes, L, A_c, Dh, m_osh, p_so, T_so)
+        if st != 0:
+            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
+        Q, T_3, h_3, h_cs, st = osh(bO, bC, MO, MC, geo, T_floor, m_de_min, m_de, g_deox, T_1, p_1,
+                                    h_1, m_osh, p_so, T_so, h_v)
+        if st != 0:
+            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
+        G, st = valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, dp_cold, T_3)
+        if st != 0:
+            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
+        if abs(G - m) <= TOL_M_OX_ABS + TOL_M_OX * m:
+            return G, m_osh, Q, T_3, h_3, h_cs, dp_cold, slope, 0
+        if have_prev and abs(m - pm) > SECANT_MIN * m_osh:
+            s_new = (G - pG) / (m - pm)
+            if math.isfinite(s_new) and abs(s_new) < 0.9:
+                slope = s_new
+                # o2_line._between: the Newton step from the two solutions, if interpolation will do
+                m_a, m_b = pm, m
+                mn = m + (G - m) / (1.0 - slope)
+                if (mn > M_OX_MIN and m_a > M_OX_MIN and m_b > M_OX_MIN
+                        and not abs(mn - m_a) * abs(mn - m_b) > TOL_M_OX * mn * mn):
+                    w = (mn - m_a) / (m_b - m_a)
+                    Qi = pQ + w * (Q - pQ)
+                    T3i = pT3 + w * (T_3 - pT3)
+                    hcsi = phcs + w * (h_cs - phcs)
+                    h3i = h_v + Qi / mn
+                    dpi = pdp + w * (dp_cold - pdp)
+                    Gi, st = valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, dpi, T3i)
+                    if st != 0:
+                        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
+                    if not abs(Gi - mn) > TOL_M_OX_ABS + TOL_M_OX * mn:
+                        return Gi, mn, Qi, T3i, h3i, hcsi, dpi, slope, 0
+        have_prev = True
+        pm, pG, pQ, pT3, ph3, phcs, pdp = m, G, Q, T_3, h_3, h_cs, dp_cold
+        nxt = m + (G - m) / (1.0 - slope)
+        m = nxt if nxt >= 0.0 else G
+    return G, m_osh, Q, T_3, h_3, h_cs, dp_cold, slope, 0
