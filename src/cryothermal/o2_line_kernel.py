@@ -159,7 +159,7 @@ def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1
     if st != 0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
     have_prev = False
-    pm = pG = pQ = pT3 = ph3 = phcs = pdp = 0.0   # the previous OSH solution
+    pm = pG = pQ = pT3 = phcs = pdp = 0.0   # the previous OSH solution
     G = m_osh = Q = T_3 = h_3 = h_cs = dp_cold = 0.0
     for _ in range(40):
         m_osh = max(m, M_OX_MIN)
@@ -196,7 +196,7 @@ def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1
                     if not abs(Gi - mn) > TOL_M_OX_ABS + TOL_M_OX * mn:
                         return Gi, mn, Qi, T3i, h3i, hcsi, dpi, slope, 0
         have_prev = True
-        pm, pG, pQ, pT3, ph3, phcs, pdp = m, G, Q, T_3, h_3, h_cs, dp_cold
+        pm, pG, pQ, pT3, phcs, pdp = m, G, Q, T_3, h_cs, dp_cold
         nxt = m + (G - m) / (1.0 - slope)
         m = nxt if nxt >= 0.0 else G
     return G, m_osh, Q, T_3, h_3, h_cs, dp_cold, slope, 0
