@@ -102,7 +102,7 @@ from dataclasses import replace
 import numpy as np
 
 from . import auxiliaries as outputs
-from . import o2_line, wiring
+from . import o2_line, wiring, wiring_kernel
 from .errors import OperatingPointError
 from .events import SPEED_MARGIN  # noqa: F401 - re-exported (the run's stall margin)
 from .inputs import ACTUATORS, LOX_VALVE_MODES, Inputs, actuator_range, check_actuators
@@ -446,7 +446,13 @@ class CryothermalModel:
         return st.h - p / st.rho
 
     def rhs(self, t: float, x, u: Inputs) -> np.ndarray:
-        """Time derivatives of the 12 states (for the integrators)."""
+        """Time derivatives of the 12 states (for the integrators): on the tables from the
+        compiled right-hand side (:mod:`cryothermal.wiring_kernel`, the same numbers), else
+        (and for what it leaves to the Python) from :meth:`evaluate`."""
+        c = wiring_kernel.CompiledRHS.for_model(self)
+        r = c(x, u) if c is not None else None
+        if r is not None:
+            return r[0][:N_STATES]
         return self.evaluate(x, u)["dxdt"]
 
     def check_point(self, n: float, C_r: float) -> None:

@@ -59,6 +59,7 @@ from ..events import ENGINE_STOPS, LIMITS, QUAD_NAMES, QUADRATURES, SPEED_MARGIN
 from ..model import WARM_KEYS, CryothermalModel, Inputs
 from ..plant import engine
 from ..states import N_STATES, SCALE_FLOORS, index
+from ..wiring_kernel import CompiledRHS, warm_dict
 from .integrators import FIXED_STEP, METHODS, get
 from .integrators.adaptive import ADAPTIVE, RESTART_STEP, integrate_adaptive
 from .integrators.common import Event, Trajectory, step_grid
@@ -210,7 +211,20 @@ class PlantODE:
         return a
 
     def f(self, t: float, y, valve: bool, left: bool = False) -> np.ndarray:
-        """Right-hand side: derivatives of states and quadratures (see :meth:`evaluate`)."""
+        """Right-hand side: derivatives of states and quadratures (see :meth:`evaluate`).
+
+        On the tables from the compiled right-hand side (:mod:`cryothermal.wiring_kernel`,
+        the same numbers and warm start); what it leaves to the Python goes to :meth:`evaluate`.
+        """
+        c = CompiledRHS.for_model(self.model)
+        if c is not None:
+            r = c(y, self.inputs(t, valve, left), self.warm)
+            if r is not None:
+                self.n_eval += 1
+                dydt, w = r
+                if math.isfinite(w[0]) and math.isfinite(w[1]):
+                    self.warm = warm_dict(w)
+                return dydt
         return self.evaluate(t, y, valve, left)["dydt"]
 
     # ---- events: valve switching, stall, overspeed -----------------------------------
