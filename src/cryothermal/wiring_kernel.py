@@ -40,6 +40,9 @@ from .properties import vle
 from .properties.kernels import njit
 from .wiring import M_DE_MIN, engine_buffer
 
+#: the integrators use the compiled right-hand side (False: the Python evaluate everywhere,
+#: e.g. to time or check the reference)
+ENABLED = True
 #: number of state derivatives and of quadrature integrands
 N_X, N_Q = 12, 14
 N_WARM = len(WARM_KEYS)
@@ -279,8 +282,8 @@ class CompiledRHS:
     @staticmethod
     def for_model(model) -> CompiledRHS | None:
         """The model's compiled right-hand side (kept on the model, packed again when its
-        parameter set changes); None on the exact properties."""
-        if getattr(model.fl, "mixture_args", None) is None:
+        parameter set changes); None on the exact properties or with :data:`ENABLED` False."""
+        if not ENABLED or getattr(model.fl, "mixture_args", None) is None:
             return None
         c = model.__dict__.get("_compiled_rhs")
         if c is None or c.p is not model.p or c.args is not model.fl.mixture_args:
