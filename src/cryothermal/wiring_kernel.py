@@ -273,7 +273,6 @@ class CompiledRHS:
     """
 
     def __init__(self, model):
-        self.model = model
         self.p = model.p
         self.args = model.fl.mixture_args
         self.packed = pack_parameters(model)
