@@ -34,6 +34,7 @@ import json
 import multiprocessing as mp
 import os
 import signal
+import sys
 import threading
 import time
 from collections import deque
@@ -190,6 +191,25 @@ def solve_task(task: PointTask) -> PointResult:
                            time.perf_counter() - t0, transient=not expected)
 
 
+def warm_up(tasks: Iterable[PointTask]) -> None:
+    """Load in this process what the first point of a model loads lazily, before workers fork.
+
+    The first stationary point of a process imports the property library for
+    the evaporator's liquid-CO2 transport tables (CoolProp: seconds), loads the
+    compiled kernels from their cache and fills the per-model caches.  Solving
+    each task of `tasks` here once (its result is not kept; a failure is
+    ignored) does it once in the parent, so the forked workers inherit it all
+    instead of each doing it again on its first point.  The points the workers
+    then compute are the same: the solver starts every point from its own
+    first guess.
+    """
+    for t in tasks:
+        solve_task(t)
+    if "matplotlib" in sys.modules:
+        # the figures are drawn on the same workers: their renderer, imported once here
+        import matplotlib.backends.backend_agg  # noqa: F401
+
+
 class Executor:
     """Interface of an executor: run a function on many items, report as they finish.
 
@@ -276,8 +296,13 @@ class ProcessExecutor(Executor):
     def prepare(self, tasks):
         # build the models in the parent before forking, so every worker inherits them
         if self.start_method == "fork" and self._pool is None:
-            for key, params in {t.params_key: t.params for t in tasks}.items():
-                model_for(params, key)
+            firsts = {}
+            for t in tasks:
+                if isinstance(t, PointTask):
+                    firsts.setdefault(t.params_key, t)
+            for key, t in firsts.items():
+                model_for(t.params, key)
+            warm_up(firsts.values())
 
     def _ensure_pool(self, n_items: int) -> ProcessPoolExecutor:
         if self._pool is None:

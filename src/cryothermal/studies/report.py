@@ -92,9 +92,16 @@ class StudyResults:
         return any(df.attrs.get("interrupted", False) for df in self.tables.values())
 
     def claims(self) -> list[Claim]:
+        """The claims R1-R11 judged on the tables (computed once per set of tables)."""
         t = self.tables
-        return evaluate_claims(t.get("sweep_f_design"), t.get("map_design"), t.get("map_variant"),
-                               t.get("sweep_f_variant"), t.get("map_variant_ours"))
+        key = tuple((k, id(df), len(df)) for k, df in t.items())
+        cached = self.__dict__.get("_claims")
+        if cached is not None and cached[0] == key:
+            return list(cached[1])
+        out = evaluate_claims(t.get("sweep_f_design"), t.get("map_design"), t.get("map_variant"),
+                              t.get("sweep_f_variant"), t.get("map_variant_ours"))
+        self.__dict__["_claims"] = (key, tuple(out))
+        return out
 
 
 def _check_changes(changes) -> None:
@@ -417,19 +424,34 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
     return "\n".join(parts)
 
 
+def _plain(df: pd.DataFrame | None) -> pd.DataFrame | None:
+    """`df` without its ``attrs`` (a view, the data not copied).
+
+    pandas copies ``attrs`` deeply into every frame an operation returns; the
+    units dictionary there is not drawn, and copying it into each of the
+    figures' many selections cost about a tenth of their drawing time.
+    """
+    if df is None:
+        return None
+    out = df.copy(deep=False)
+    out.attrs = {}
+    return out
+
+
 def figure_items(res: StudyResults) -> list[tuple]:
     """Descriptions of every figure of the report (see :func:`figures.render_item`)."""
     items = []
-    for key, df in res.tables.items():
+    tables = {k: _plain(df) for k, df in res.tables.items()}
+    for key, df in tables.items():
         if df is None or counts(df)["ok"] == 0 or key == "map_variant_ours":
             continue
         case = key.split("_")[-1]
         specs = figs.SWEEP_FIGURES if key.startswith("sweep") else figs.MAP_FIGURES
         items += [("draw", df, s.key, case, key) for s in specs]
-    dm, vm = res.tables.get("map_design"), res.tables.get("map_variant")
+    dm, vm = tables.get("map_design"), tables.get("map_variant")
     if dm is not None and vm is not None and counts(dm)["ok"] and counts(vm)["ok"]:
         items.append(("compare", dm, vm, "CLF", "comparison"))
-    om = res.tables.get("map_variant_ours")
+    om = tables.get("map_variant_ours")
     if dm is not None and om is not None and counts(dm)["ok"] and counts(om)["ok"]:
         items.append(("compare", dm, om, "CLF", "comparison_ours"))
     return items
