@@ -107,12 +107,16 @@ class StationaryResult:
         return point_html(self.values)
 
 
-def _residuals(model: CryothermalModel, u, n: float, C_r: float, f: float, out: dict | None = None):
+def _residuals(model: CryothermalModel, u, n: float, C_r: float, f: float, out: dict | None = None,
+               memo: dict | None = None):
     """Reduced residuals at u = (p_b, T_b, p_c, T_sc) scaled; fills `out` with the point.
 
     The blocks are the model's own steps (:mod:`cryothermal.wiring`); what is
     stationary here is the closure: the flows from the species balances (module
-    docstring) instead of the valves and shafts.
+    docstring) instead of the valves and shafts.  `memo` (a dict kept over the
+    calls of one solution) keeps the cold end, which depends on ``T_sc`` alone:
+    three of the four finite-difference columns of the Jacobian do not move
+    ``T_sc`` and reuse it (the same function of the same number).
     """
     P, fu = model.p, model.fuel
     p_b, T_b, p_c, T_sc = (float(v) for v in u)
@@ -138,7 +142,12 @@ def _residuals(model: CryothermalModel, u, n: float, C_r: float, f: float, out: 
     m_O2l = co2_vessel.dissolved_O2(gas, m_de * (1.0 - g_deox) / f)
     m_lcd = m_lcd - m_O2l  # the CO2 stored (= Bf m_burnt)
     m_ox = m_burnt + m_O2l  # O2 from the LOX: burnt and stored
-    ce = wiring.cold_end(model, sp.p_so, T_sc)
+    ce = memo.get(("cold_end", T_sc)) if memo is not None else None
+    if ce is None:
+        ce = wiring.cold_end(model, sp.p_so, T_sc)
+        if memo is not None:
+            memo.clear()  # only the latest T_sc is asked again
+            memo[("cold_end", T_sc)] = ce
     T_1 = wiring.post_cooler_outlet(model, T_e)
     dp_hot = osh.hot_side_dp(model.fl, P.osh, m_de, p_sc, T_1, g_deox)
     p_1 = p_sc + dp_hot
@@ -249,13 +258,28 @@ def solve_stationary(model: CryothermalModel, n: float, C_r: float, f: float | N
     guess = _typical_guess(model, n) if x0 is None else np.asarray(x0, float)
     scale = np.array([1e5, 100.0, 1e5, 100.0])
 
+    memo: dict = {}
+    # the latest evaluations: scipy's shape check and MINPACK's first call are at the same guess,
+    # and the solution MINPACK returns is a point it has evaluated (one residual call saved each)
+    seen: dict = {}
+
     def F(z, out=None):
-        try:
-            return _residuals(model, z * scale, n, C_r, f, out)
-        except OperatingPointError:
-            raise
-        except (CryothermalError, ArithmeticError, ValueError):
-            return np.full(4, 1e3)
+        key = np.asarray(z, float).tobytes()
+        hit = seen.get(key)
+        if hit is None:
+            blocks: dict = {}
+            try:
+                r = _residuals(model, z * scale, n, C_r, f, blocks, memo)
+            except OperatingPointError:
+                raise
+            except (CryothermalError, ArithmeticError, ValueError):
+                r, blocks = np.full(4, 1e3), {}
+            if len(seen) >= 8:
+                seen.pop(next(iter(seen)))
+            hit = seen[key] = (r, blocks)
+        if out is not None:
+            out.update(hit[1])
+        return hit[0].copy()
 
     point: dict = {}  # the blocks at the solution, for _assemble (one residual call for both)
     sol = root(F, guess / scale, method="hybr", options={"xtol": 1e-12})
