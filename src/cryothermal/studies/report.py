@@ -98,6 +98,7 @@ class StudyResults:
         cached = self.__dict__.get("_claims")
         if cached is not None and cached[0] == key:
             return list(cached[1])
+        t = {k: _plain(df) for k, df in t.items()}  # the claims do not read the units in attrs
         out = evaluate_claims(t.get("sweep_f_design"), t.get("map_design"), t.get("map_variant"),
                               t.get("sweep_f_variant"), t.get("map_variant_ours"))
         self.__dict__["_claims"] = (key, tuple(out))
