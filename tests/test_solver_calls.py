@@ -1,6 +1,8 @@
-"""Stationary solver: no residual is computed twice at one point, and what it reuses is exact."""
+"""Stationary solver: no residual is computed twice at one point, what it reuses is exact, and the
+Broyden path from the model's reference Jacobian finds the hybrid method's points."""
 
 import numpy as np
+import pytest
 
 import cryothermal as ct
 from cryothermal.solvers import stationary
@@ -20,10 +22,11 @@ def _counting(monkeypatch):
 
 def test_each_residual_once(model, design, max_point, monkeypatch):
     d = design["max_power"]
+    stationary._reference_jacobian(model, np.array([1e5, 100.0, 1e5, 100.0]))  # once per model
     seen = _counting(monkeypatch)
     r = ct.solve_stationary(model, d["n"], d["C_r"])
     assert len(seen) == len(set(seen))
-    assert len(seen) <= 11
+    assert len(seen) <= 9
     # the same point as without the reuse (the session's fixture is computed the same way)
     assert np.array_equal(r.x, max_point.x)
 
@@ -45,3 +48,22 @@ def test_memo_gives_the_same_residuals(model, max_point):
     v[3] += 0.01
     assert np.array_equal(stationary._residuals(model, v, n, C_r, f, None, memo),
                           stationary._residuals(model, v, n, C_r, f))
+
+
+def test_broyden_path_finds_the_hybrid_methods_point(model, design, monkeypatch):
+    pts = [(design["min_power"]["n"], design["min_power"]["C_r"], None), (2000.0, 25.0, 1.3),
+           (2800.0, 12.0, 1.2)]
+    fast = [ct.solve_stationary(model, *p) for p in pts]
+    monkeypatch.setattr(stationary, "_broyden", lambda F, z, J: None)  # MINPACK's hybrid method only
+    for p, a in zip(pts, fast):
+        b = ct.solve_stationary(model, *p)
+        assert np.allclose(a.x, b.x, rtol=1e-12, atol=0.0)
+        for k in ("p_sc", "T_sc", "T_3", "m_ox", "m_de", "P_comp", "CLF"):
+            assert a[k] == pytest.approx(b[k], rel=1e-9)
+
+
+def test_reference_jacobian_is_fixed_by_the_model(params):
+    scale = np.array([1e5, 100.0, 1e5, 100.0])
+    a, b = ct.CryothermalModel(params), ct.CryothermalModel(params)
+    ct.solve_stationary(a, 2000.0, 25.0)  # solving first does not change it
+    assert np.array_equal(stationary._reference_jacobian(a, scale), stationary._reference_jacobian(b, scale))

@@ -9,8 +9,14 @@ fix the flows (all O2 fed is burnt, all CO2 formed is liquefied):
 * ``m_de = f Bf m_ox / (1 - g_deox)`` (eqs. 1-2), ``g_iox`` from eq. 3,
   ``m_i = m_de g_deox / g_iox``, ``m_r = m_e1 - m_de``.
 
-What is left is solved by Newton iteration (MINPACK hybrid method) on four
-unknowns with their four balances:
+What is left is solved by Newton iteration on four unknowns with their four
+balances: first Newton steps with Broyden updates of a Jacobian computed once
+per model at a point fixed by its parameters (:func:`_reference_jacobian`;
+about 7-9 residual calls a point instead of 10-11), and where those do not
+converge MINPACK's hybrid method (forward-difference Jacobian at the guess,
+then from the cold-balance scan of :func:`first_guess`).  Both stop at a
+relative step of 1e-12 with every scaled residual below 1e-9, so they give the
+same point to the solver's tolerance.  The unknowns and balances:
 
 =========  =====================================================
 unknown    equation
@@ -35,6 +41,7 @@ equations that do not.
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -282,6 +289,10 @@ def solve_stationary(model: CryothermalModel, n: float, C_r: float, f: float | N
         return hit[0].copy()
 
     point: dict = {}  # the blocks at the solution, for _assemble (one residual call for both)
+    z = _broyden(F, guess / scale, _reference_jacobian(model, scale)) if x0 is None else None
+    if z is not None:
+        F(z, point)  # the last point Broyden evaluated: its blocks
+        return _assemble(model, z * scale, n, C_r, f, point)
     sol = root(F, guess / scale, method="hybr", options={"xtol": 1e-12})
     r = F(sol.x, point)
     if not np.all(np.abs(r) < 1e-9) and x0 is None:
@@ -297,6 +308,76 @@ def solve_stationary(model: CryothermalModel, n: float, C_r: float, f: float | N
             f"stationary solver did not converge at n = {n:g} rpm, C_r = {C_r:g} N m, f = {f:g} "
             f"({sol.message.strip()})", dict(zip(REDUCED_EQUATIONS, r)))
     return _assemble(model, sol.x * scale, n, C_r, f, point)
+
+
+#: the reference Jacobian of each model (:func:`_reference_jacobian`; None: not available)
+_JACOBIANS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+#: Broyden iterations from the reference Jacobian before MINPACK's hybrid method takes over
+BROYDEN_ITERATIONS = 12
+
+
+def _reference_jacobian(model: CryothermalModel, scale: np.ndarray) -> np.ndarray | None:
+    """Forward-difference Jacobian of the scaled reduced residuals at the rated point's first guess.
+
+    Computed once per model (4 + 1 residual calls) at a point fixed by the
+    parameters alone (full load at the map speed of the highest power, the
+    cheap first guess there, the parameter set's f), so every solution of
+    :func:`solve_stationary` depends on its own inputs only, not on what was
+    solved before.  The steps are MINPACK's (square root of the machine
+    epsilon, relative).  None if the residuals cannot be computed there.
+    """
+    if model in _JACOBIANS:
+        return _JACOBIANS[model]
+    J = None
+    em = model.p.engine_map
+    speeds = [float(v) for v in em.n]
+    n = max(speeds, key=lambda v: engine.C_max(em, v) * v)
+    C_r, f = engine.C_max(em, n), model.p.case.f
+    z = _typical_guess(model, n) / scale
+    try:
+        r0 = _residuals(model, z * scale, n, C_r, f)
+        J = np.empty((4, 4))
+        for j in range(4):
+            h = math.sqrt(np.finfo(float).eps) * (abs(z[j]) or 1.0)
+            zj = z.copy()
+            zj[j] += h
+            J[:, j] = (_residuals(model, zj * scale, n, C_r, f) - r0) / h
+        if not np.all(np.isfinite(J)) or np.linalg.cond(J) > 1e12:
+            J = None
+    except (CryothermalError, ArithmeticError, ValueError):
+        J = None
+    _JACOBIANS[model] = J
+    return J
+
+
+def _broyden(F, z: np.ndarray, J: np.ndarray | None) -> np.ndarray | None:
+    """Newton steps with Broyden's ("good") rank-one updates of `J`, from `z`: the zero, or None.
+
+    Converged when the step is at most 1e-12 of the unknowns (scaled; the
+    ``xtol`` of the hybrid method) and every scaled residual below 1e-9 (the
+    check after it).  None (the caller goes on with the hybrid method) if `J`
+    is None, a residual cannot be computed, the residuals grow tenfold, or
+    :data:`BROYDEN_ITERATIONS` do not converge.
+    """
+    if J is None:
+        return None
+    r = F(z)
+    r_first = np.max(np.abs(r))
+    for _ in range(BROYDEN_ITERATIONS):
+        if not (np.all(np.isfinite(r)) and np.max(np.abs(r)) < max(10.0 * r_first, 1e-6)) or \
+                np.max(np.abs(r)) >= 1e3:
+            return None
+        try:
+            dz = -np.linalg.solve(J, r)
+        except np.linalg.LinAlgError:
+            return None
+        z_new = z + dz
+        r_new = F(z_new)
+        J = J + np.outer(r_new - r - J @ dz, dz) / (dz @ dz)
+        z, r = z_new, r_new
+        if np.linalg.norm(dz) <= 1e-12 * np.linalg.norm(z) and np.max(np.abs(r)) < 1e-9:
+            return z
+    return None
 
 
 def _infeasible_reason(model: CryothermalModel, n: float, C_r: float, f: float) -> str:
