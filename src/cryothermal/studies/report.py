@@ -426,15 +426,18 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
 
 
 def _plain(df: pd.DataFrame | None) -> pd.DataFrame | None:
-    """`df` without its ``attrs`` (a view, the data not copied).
+    """A copy of `df` for the figures and the claims: the same values, without ``attrs``, consolidated.
 
     pandas copies ``attrs`` deeply into every frame an operation returns; the
-    units dictionary there is not drawn, and copying it into each of the
-    figures' many selections cost about a tenth of their drawing time.
+    units dictionary there is neither drawn nor judged, and copying it into
+    each of the many selections cost about a tenth of the figures' time.  A
+    table is built column by column (one block of memory per column); the
+    copy holds one block per dtype, so that selecting rows takes a few
+    blocks instead of every column (5 times faster).
     """
     if df is None:
         return None
-    out = df.copy(deep=False)
+    out = df.copy()  # a deep copy consolidates the blocks
     out.attrs = {}
     return out
 
