@@ -87,6 +87,7 @@ def build_frame(tasks: Sequence[PointTask], results: Sequence[PointResult | None
     df["error"] = df["error"].fillna("")
     if "error_type" in df.columns:
         df["error_type"] = df["error_type"].fillna("")
+    df = df.copy()  # one block per dtype (the columns were converted one by one): faster selections
     df.attrs["interrupted"] = any(r is None for r in results)
     df.attrs["units"] = {c: unit(c) for c in df.columns}
     return df
