@@ -196,12 +196,12 @@ def warm_up(tasks: Iterable[PointTask]) -> None:
 
     The first stationary point of a process imports the property library for
     the evaporator's liquid-CO2 transport tables (CoolProp: seconds), loads the
-    compiled kernels from their cache and fills the per-model caches.  Solving
-    each task of `tasks` here once (its result is not kept; a failure is
-    ignored) does it once in the parent, so the forked workers inherit it all
-    instead of each doing it again on its first point.  The points the workers
-    then compute are the same: the solver starts every point from its own
-    first guess.
+    compiled kernels from their cache and fills the model's caches (its
+    reference Jacobian).  Solving each task of `tasks` here once (its result is
+    not kept; a failure is ignored) does it once in the parent, so the forked
+    workers inherit it all instead of each doing it again on its first point.
+    The points the workers then compute are the same: a point depends on its
+    own inputs only.
     """
     for t in tasks:
         solve_task(t)
@@ -302,7 +302,9 @@ class ProcessExecutor(Executor):
                     firsts.setdefault(t.params_key, t)
             for key, t in firsts.items():
                 model_for(t.params, key)
-            warm_up(firsts.values())
+            # what is loaded lazily is mostly the same for every model: one point (a robustness
+            # study has a parameter set per point, and must not compute them all here)
+            warm_up(list(firsts.values())[:1])
 
     def _ensure_pool(self, n_items: int) -> ProcessPoolExecutor:
         if self._pool is None:
