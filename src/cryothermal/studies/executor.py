@@ -16,8 +16,10 @@ Two executors come with the package:
 * :class:`ProcessExecutor` (the default): a local pool of worker processes,
   one per core.  On Linux the workers are forked, so they inherit the already
   imported property library (importing CoolProp takes seconds) and the
-  models built in the parent; elsewhere they are spawned and each builds its
-  model once, on its first point.  Workers ignore SIGINT: an interrupt
+  models built in the parent, after the parent has solved one point
+  (:func:`warm_up`: what a first point loads lazily is then loaded once, not
+  once per worker); elsewhere they are spawned and each builds its model
+  once, on its first point.  Workers ignore SIGINT: an interrupt
   (Ctrl-C) reaches the parent, which stops handing out points and keeps the
   results it has.  A worker whose parent is killed exits by itself.
 
