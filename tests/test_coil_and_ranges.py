@@ -95,3 +95,22 @@ def test_whole_plant_first_law_closes(model, design, point):
     E_out = (v["P_engine"] + v["Q_cool"] + v["Q_wc"] + v["Q_dh"] + v["Q_ic"] + v["Q_pc"] + Q_comp_loss
              + (v["m_lcd"] + v["m_O2l"]) * v["h_lcd"] + v["m_H2O"] * v["h_H2O"])
     assert abs(E_in - E_out) / (v["m_fuel"] * model.fuel.LHV) < 1e-6
+
+
+def test_shipped_coil_tables_are_coolprop_heos():
+    """The coil's stored liquid-CO2 transport and O2 surface tension are CoolProp's HEOS values
+    at their nodes (scripts/build_evaporator_transport.py), to the last digits."""
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "scripts" / "build_evaporator_transport.py"
+    spec = importlib.util.spec_from_file_location("build_evaporator_transport", script)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = mod
+    spec.loader.exec_module(mod)
+    fresh = mod.compute()
+    T_l, mu_l, k_l = evaporator._co2_liquid_table()
+    T_s, sigma = evaporator._o2_sigma_table()
+    for stored, key in ((T_l, "T_l"), (mu_l, "mu_l"), (k_l, "k_l"), (T_s, "T_sigma"), (sigma, "sigma_O2")):
+        np.testing.assert_allclose(stored, fresh[key], rtol=1e-12, atol=0.0, err_msg=key)

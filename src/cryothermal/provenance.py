@@ -29,13 +29,18 @@ def command_line() -> str:
 
 def versions() -> dict[str, str]:
     """Versions of the package, Python and the numerical libraries the results depend on."""
-    import CoolProp
+    from importlib.metadata import PackageNotFoundError, version
+
     import numpy
     import pandas
     import scipy
 
     from ._version import __version__
-    return {"cryothermal": __version__, "python": platform.python_version(), "CoolProp": CoolProp.__version__,
+    try:  # the installed distribution's version: importing CoolProp takes seconds
+        coolprop = version("CoolProp")
+    except PackageNotFoundError:  # pragma: no cover - CoolProp is a dependency
+        coolprop = "not installed"
+    return {"cryothermal": __version__, "python": platform.python_version(), "CoolProp": coolprop,
             "numpy": numpy.__version__, "scipy": scipy.__version__, "pandas": pandas.__version__}
 
 

@@ -47,6 +47,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 from scipy.optimize import brentq
@@ -85,32 +86,34 @@ class CoilResult:
     n_range: int
 
 
+#: the coil's two small property tables, built from CoolProp's HEOS by
+#: ``scripts/build_evaporator_transport.py`` (shipped, so the coil needs no CoolProp)
+TRANSPORT_FILE = Path(__file__).resolve().parents[1] / "properties" / "data" / "evaporator_transport.npz"
+
+
 @lru_cache(maxsize=1)
+def _transport_file() -> dict:
+    with np.load(TRANSPORT_FILE) as z:
+        return {k: z[k] for k in z.files}
+
+
 def _co2_liquid_table():
     """Saturated liquid CO2 from its triple point to 270 K: T [K], mu_l [Pa s], k_l [W/(m K)].
 
-    Transport of the liquid comes from CoolProp's HEOS (Fenghour 1998 viscosity,
-    Scalabrin 2006 conductivity); both are smooth, so 30 nodes interpolated
-    linearly are within 0.1 % of them (the tabulated backends carry no transport).
+    Transport of the liquid from CoolProp's HEOS (Fenghour 1998 viscosity,
+    Scalabrin 2006 conductivity) on 30 nodes, stored in :data:`TRANSPORT_FILE`;
+    both are smooth, so the nodes interpolated linearly are within 0.1 % of them
+    (the tabulated backends carry no transport of the liquid).
     """
-    import CoolProp.CoolProp as CP
-
-    st = CP.AbstractState("HEOS", "CO2")
-    T = np.linspace(st.Ttriple() + 1e-3, 270.0, 30)
-    mu, k = np.empty_like(T), np.empty_like(T)
-    for i, t in enumerate(T):
-        st.update(CP.QT_INPUTS, 0.0, t)
-        mu[i], k[i] = st.viscosity(), st.conductivity()
-    return T, mu, k
+    z = _transport_file()
+    return z["T_l"], z["mu_l"], z["k_l"]
 
 
-@lru_cache(maxsize=1)
 def _o2_sigma_table():
-    """Surface tension of O2 [N/m] on T [K] from 60 to 150 K (CoolProp, Mulero 2012)."""
-    import CoolProp.CoolProp as CP
-
-    T = np.linspace(60.0, 150.0, 19)
-    return T, np.array([CP.PropsSI("I", "T", t, "Q", 0, "O2") for t in T])
+    """Surface tension of O2 [N/m] on T [K] from 60 to 150 K (CoolProp, Mulero 2012), 19 nodes
+    stored in :data:`TRANSPORT_FILE`."""
+    z = _transport_file()
+    return z["T_sigma"], z["sigma_O2"]
 
 
 def condensing_h(T_sc: float, T_wo: float, D_o: float, liq, vap) -> float:
