@@ -1,6 +1,7 @@
 """The compiled OSH (plant/osh_kernel.py) against its Python reference on the property tables."""
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -68,3 +69,18 @@ def test_compiled_osh_fails_as_the_reference_does(model, cases):
         fast, ref = _both(fl, model.p.osh, bad)
         assert isinstance(ref, Exception), bad
         assert type(fast) is type(ref) and str(fast) == str(ref)
+
+
+def test_root_search_from_a_nearby_solution_gives_the_same_osh(model, cases):
+    """solve_osh_near (the O2 line's second and later solutions) against solve_osh: the same
+    result from a solution at a flow 1e-6-1e-3 away, from a far start and from none."""
+    for kw in cases:
+        ref = osh.solve_osh(model.fl, model.p.osh, **kw)
+        for dm in (1e-6, 1e-4, 1e-3):
+            near = osh.solve_osh(model.fl, model.p.osh, **dict(kw, m_c=kw["m_c"] * (1.0 + dm)))
+            for T_near in (near.T_cs, near.T_cs + 3.0, math.nan):
+                got = osh.solve_osh_near(model.fl, model.p.osh, **kw, T_near=T_near)
+                assert got.T_cs == pytest.approx(ref.T_cs, rel=0.0, abs=1e-10)
+                for f in dataclasses.fields(ref):
+                    np.testing.assert_allclose(getattr(got, f.name), getattr(ref, f.name),
+                                               rtol=1e-9, atol=0.0, err_msg=f.name)

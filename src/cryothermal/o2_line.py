@@ -61,6 +61,9 @@ SLOPE_GUESS = 0.05
 DT_3_GUESS = 7.0
 #: what an evaluation hands the next one as its warm start
 WARM_KEYS = ("m_ox", "T_3", "dp_osh_cold", "ox_slope", "dp_osh_hot")
+#: an OSH solution's root search starts from the previous one's outlet when the flows differ
+#: by less than this fraction [-] (the outlet moves by about 10 K per unit of it)
+NEAR = 1.0e-3
 _O2 = {"O2": 1.0}
 
 
@@ -144,7 +147,7 @@ def solve(model, x_ocv: float, p_b: float, p_so: float, cp: dict, g_deox: float,
     for _ in range(40):
         m_osh = max(m, M_OX_MIN)
         dp_cold = osh.cold_side_dp(model.fl, model.p.osh, m_osh, p_so, so.T_so)
-        sh = wiring.osh_step(model, m_de, g_deox, T_1, p_1, h_1, m_osh, p_so, so)
+        sh = _osh(model, m_de, g_deox, T_1, p_1, h_1, m_osh, p_so, so, prev)
         G = _valve(model, x_ocv, p_b, p_so, dp_cold, sh.T_3)
         if abs(G - m) <= TOL_M_OX_ABS + TOL_M_OX * m:
             return dict(m_ox=G, m_osh=m_osh, sh=sh, dp_cold=dp_cold, slope=slope)
@@ -159,6 +162,19 @@ def solve(model, x_ocv: float, p_b: float, p_so: float, cp: dict, g_deox: float,
         nxt = m + (G - m) / (1.0 - slope)  # Newton step on m - G(m) with the estimated slope
         m = nxt if nxt >= 0.0 else G
     return dict(m_ox=G, m_osh=m_osh, sh=sh, dp_cold=dp_cold, slope=slope)
+
+
+def _osh(model, m_de: float, g_deox: float, T_1: float, p_1: float, h_1: float, m_osh: float,
+         p_so: float, so, prev) -> osh.OSHResult:
+    """The OSH at O2 flow `m_osh` [kg/s] (:func:`cryothermal.wiring.osh_step`); after a first
+    solution `prev` (m, G, result, drop) at a flow within :data:`NEAR` of it, its root
+    search starts from that solution's hot outlet (:func:`.osh.solve_osh_near`: the same
+    result to the OSH's tolerance, about 1e-12 of T_3)."""
+    if (prev is not None and m_de > wiring.M_DE_MIN and prev[0] > M_OX_MIN
+            and abs(m_osh - prev[0]) <= NEAR * prev[0]):
+        return osh.solve_osh_near(model.fl, model.p.osh, m_de, g_deox, T_1, p_1, m_osh, p_so,
+                                  so.T_so, so.h_v, model.T_triple_CO2, prev[2].T_cs)
+    return wiring.osh_step(model, m_de, g_deox, T_1, p_1, h_1, m_osh, p_so, so)
 
 
 def _between(model, x_ocv, p_b, p_so, so, a, b, slope) -> dict | None:

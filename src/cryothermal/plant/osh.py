@@ -293,16 +293,36 @@ def _freezes(T_lo: float, T_floor: float) -> OperatingPointError:
         f"(CO2 triple point {T_floor - 273.15:.1f} degC): CO2 would freeze in the exchanger")
 
 
+def solve_osh_near(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float, m_c: float,
+                   p_so: float, T_so: float, h_c_in: float, T_floor: float,
+                   T_near: float) -> OSHResult:
+    """:func:`solve_osh` with the hot outlet `T_near` [K] of a solution at nearby inputs.
+
+    On the property tables the kernel's fine root search starts there
+    (:func:`cryothermal.plant.osh_kernel.near_root`: the same outlet to the reference's
+    tolerance, from a quarter of its residuals); elsewhere, or where that search fails,
+    :func:`solve_osh` as it is.
+    """
+    if getattr(fl, "buffers", None) is not None and math.isfinite(T_near):
+        r = _solve_compiled(fl, geo, m_h, g_ox, T_1, p_1, m_c, p_so, T_so, h_c_in, T_floor, T_near)
+        if r is not None:
+            return r
+    return solve_osh(fl, geo, m_h, g_ox, T_1, p_1, m_c, p_so, T_so, h_c_in, T_floor)
+
+
 def _solve_compiled(fl, geo, m_h: float, g_ox: float, T_1: float, p_1: float, m_c: float,
-                    p_so: float, T_so: float, h_c_in: float, T_floor: float) -> OSHResult | None:
+                    p_so: float, T_so: float, h_c_in: float, T_floor: float,
+                    T_near: float = math.nan) -> OSHResult | None:
     """:func:`solve_osh` in the compiled kernel on the table buffers of `fl`; None when a
-    state is outside the tables (the reference then falls back or raises as it does)."""
+    state is outside the tables (the reference then falls back or raises as it does).
+    `T_near`: :func:`solve_osh_near`."""
     b = fl.buffers
     g = (float(geo.n_sections), float(geo.n_tubes), geo.D_i, geo.D_o, geo.D_s, geo.L, geo.h_film,
          geo.k_wall, geo.htc_mult, nu_annulus(geo.D_o / geo.D_s))
     status, v, n_range, T_hot, T_cold, T_wall, h_hot = kernel.solve(
         b["O2"], b["CO2"], g, fl.M["O2"], fl.M["CO2"], float(m_h), float(g_ox), float(T_1),
-        float(p_1), float(m_c), float(p_so), float(T_so), float(h_c_in), float(T_floor))
+        float(p_1), float(m_c), float(p_so), float(T_so), float(h_c_in), float(T_floor),
+        float(T_near))
     if status == kernel.SATURATED:
         raise _saturated(v[6], T_1, p_1)
     if status == kernel.FREEZE:

@@ -49,6 +49,8 @@ RE_LAM, RE_TURB = 2300.0, 1.0e4      # as osh.RE_LAM, osh.RE_TURB
 PR_LO, PR_HI, RE_MAX = 0.1, 1000.0, 1.0e6
 #: SciPy's default relative tolerance of brentq, 4 machine epsilons
 RTOL_DEFAULT = 4.0 * np.finfo(float).eps
+#: :func:`near_root` ends at a step below this [K]
+STEP_TOL_NEAR = 1e-11
 
 
 # -- correlations (osh._nu, osh.out_of_range) ------------------------------------------
@@ -214,11 +216,14 @@ def _signbit(x):
 
 
 @njit(cache=True)
-def brentq(xa, xb, xtol, rtol, grid, ex, num, fa=math.nan, fb=math.nan):
+def brentq(xa, xb, xtol, rtol, grid, ex, num, fa=math.nan, fb=math.nan, polish=False):
     """Root of :func:`resid` in [xa, xb]: SciPy's brentq (C. Harris's C code, maxiter 100).
 
     `fa`, `fb` the residuals at the ends when the caller has them already (NaN: computed
-    here; the same numbers either way, one profile fewer per end).  Returns (root,
+    here; the same numbers either way, one profile fewer per end).  With `polish`, the
+    root is the chord's through the final bracket (narrower than the tolerance; the
+    chord's error is of the order of the bracket squared), not its better end: the root
+    to rounding, not to the tolerance, without a further residual.  Returns (root,
     status): 0 converged, 1 no sign change, 2 not converged, 3 NaN.
     """
     xpre, xcur = xa, xb
@@ -243,6 +248,10 @@ def brentq(xa, xb, xtol, rtol, grid, ex, num, fa=math.nan, fb=math.nan):
         delta = (xtol + rtol * abs(xcur)) / 2
         sbis = (xblk - xcur) / 2
         if fcur == 0.0 or abs(sbis) < delta:
+            if polish and fcur != 0.0 and fblk != fcur:
+                x = xcur - fcur * (xblk - xcur) / (fblk - fcur)
+                if min(xcur, xblk) <= x <= max(xcur, xblk):
+                    return x, 0
             return xcur, 0
         if abs(spre) > delta and abs(fcur) < abs(fpre):
             if xpre == xblk:
@@ -269,13 +278,42 @@ def brentq(xa, xb, xtol, rtol, grid, ex, num, fa=math.nan, fb=math.nan):
 
 
 @njit(cache=True)
+def near_root(x0, lo, hi, grid, ex, num):
+    """Root of :func:`resid` by secant steps from `x0` [K], a root at nearby inputs, inside
+    (`lo`, `hi`): (root, 0), or (x0, 1) when a step leaves the interval, a residual is NaN
+    or 8 steps do not converge (the caller then runs :func:`brentq`).
+
+    Ends at a step below :data:`STEP_TOL_NEAR`, taking it: the secant's error is then of
+    order ``|step| |previous error|``, far below the step, so the root agrees with
+    brentq's to brentq's tolerance (1e-10 K with 1e-12 relative), from 2-3 residuals
+    when `x0` is within 1e-3 K of the root instead of brentq's 10 from a 1 K bracket.
+    """
+    f0 = resid(x0, grid, ex, num)
+    x1 = x0 + (1e-6 if x0 + 1e-6 < hi else -1e-6)
+    f1 = resid(x1, grid, ex, num)
+    for _ in range(8):
+        if f0 != f0 or f1 != f1 or f1 == f0:
+            return x0, 1
+        step = -f1 * (x1 - x0) / (f1 - f0)
+        x = x1 + step
+        if not lo < x < hi:
+            return x0, 1
+        if abs(step) < STEP_TOL_NEAR:
+            return x, 0
+        x0, f0 = x1, f1
+        x1, f1 = x, resid(x, grid, ex, num)
+    return x0, 1
+
+
+@njit(cache=True)
 def _lmtd_like(dT, q):
     inv = np.sum(0.5 * (1.0 / dT[1:] + 1.0 / dT[:-1]) * (q[1:] - q[:-1]))
     return q[-1] / inv if inv > 0 else math.nan
 
 
 @njit(cache=True)
-def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_floor):
+def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_floor,
+          T_near=math.nan):
     """The whole OSH (:func:`cryothermal.plant.osh.solve_osh`) on the tables.
 
     `bO`, `bC` the O2 and CO2 table buffers; `geo` (n_sections, n_tubes, D_i, D_o,
@@ -283,6 +321,11 @@ def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_fl
     OSH's inputs as ``solve_osh``'s.  Returns (status, numbers, n_range, T_hot,
     T_cold, T_wall, h_hot) with numbers (Q, T_3, h_3, T_cs, h_cs, x_liq, T_dew,
     dT_min, T_wall_min, UA, T_lo) and the status of the module docstring.
+
+    `T_near` [K], the outlet of a solution at nearby inputs (NaN: none): the fine root
+    search is then :func:`near_root` from there, not :func:`brentq` from the first
+    pass's bracket (the same root to brentq's tolerance; brentq where it fails).  The
+    first pass and the grids are the same either way.
     """
     N, n_tubes, D_i, D_o, D_s, L, h_film, k_wall, htc, nu_ann = geo
     N = int(N)
@@ -327,12 +370,16 @@ def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_fl
         r_a = resid(T_a, fine, ex, num)
         if r_a <= 0.0:
             T_a, fine, n_f, r_a = T_lo, coarse, n_h, r_lo
-    T_b = min(T_hi, T_est + 0.5)
-    if T_b < T_hi:
-        r_b = resid(T_b, fine, ex, num)
-        if r_b > 0.0:
-            T_b, r_b = T_hi, math.nan
-    T_cs, st = brentq(T_a, T_b, 1e-10, 1e-12, fine, ex, num, r_a, r_b)
+    st = 1
+    if T_a < T_near < T_hi:
+        T_cs, st = near_root(T_near, T_a, T_hi, fine, ex, num)
+    if st != 0:
+        T_b = min(T_hi, T_est + 0.5)
+        if T_b < T_hi:
+            r_b = resid(T_b, fine, ex, num)
+            if r_b > 0.0:
+                T_b, r_b = T_hi, math.nan
+        T_cs, st = brentq(T_a, T_b, 1e-10, 1e-12, fine, ex, num, r_a, r_b, True)
     H_out, x_liq, _, _, _, _, s1 = MK.condensing_stream(bO, bC, M_O, M_C, T_cs, p_1, g, T_dew)
     H_in, _, _, _, _, _, s2 = MK.condensing_stream(bO, bC, M_O, M_C, T_1, p_1, g, T_dew)
     Q = m_h * (H_in - H_out)
