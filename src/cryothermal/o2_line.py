@@ -13,8 +13,11 @@ Tolerance chain, outer to inner.  The integrators hold the states to ``rtol``
 finite-difference Jacobians step each state by 1e-6 of its scale, so a
 right-hand side that is deterministic to :data:`TOL_M_OX` = 1e-11 of ``m_ox``
 gives columns good to about 1e-5 and a Jacobian that stays valid over many
-steps.  The OSH's own root search (1e-10 K on ``T_cs``, about 1e-12 of
-``T_3``) is finer still.  The stationary solver checks its balances to 1e-8.
+steps.  The OSH's own root search (1e-10 K on ``T_cs``, polished to rounding on
+the tables, about 1e-13 of ``T_3``) is finer still.  The stationary solver
+checks its balances to 1e-8.  The second and later OSH solutions of one fixed
+point start their root search from the previous solution's outlet
+(:func:`_osh`), which gives the same result to rounding from fewer residuals.
 
 Warm start.  The previous evaluation (in time: the last accepted or trial
 state) hands over its flow, ``T_3``, drop and slope (:data:`WARM_KEYS`); the
