@@ -10,9 +10,16 @@ numbers, and return arrays and numbers:
   dew point) from :mod:`cryothermal.properties.mixture_kernels`, the compiled
   :mod:`~cryothermal.properties.mixtures` (shared, not copied);
 * Gnielinski's blend (:func:`cryothermal.plant.osh._nu`) and the range count;
-* the wall model and profile of :mod:`cryothermal.plant.osh_wall` (shared, not copied);
+* the wall model and profile of :mod:`cryothermal.plant.osh_wall` (shared, not copied),
+  in its root-search form :func:`~cryothermal.plant.osh_wall.profile_from`: each grid
+  carries a work array from one trial outlet to the next (each wet node's interface
+  temperature and its slopes, the O2 temperatures, the bulk CO2 pressures), so Newton's
+  method at a node starts next to its root; the same numbers as the reference's fresh
+  profiles to the iterations' tolerances (measured on 57 OSH cases: T_cs and the hot
+  temperatures within 4e-13, the duty within 1e-12, h_hot within 2e-10, relative);
 * :func:`brentq`, the Brent-Dekker method as SciPy's ``brentq`` (C code by
-  C. Harris) iterates it, so both paths visit the same trial outlets.
+  C. Harris) iterates it, so both paths visit the same trial outlets; the residuals at
+  the bracket's ends that the solve has already computed are handed to it.
 
 The kernel returns a status instead of raising: 0 solved, 1 the gas enters
 saturated, 2 CO2 would freeze, 3 a state outside the tables (or anything the
@@ -42,6 +49,8 @@ RE_LAM, RE_TURB = 2300.0, 1.0e4      # as osh.RE_LAM, osh.RE_TURB
 PR_LO, PR_HI, RE_MAX = 0.1, 1000.0, 1.0e6
 #: SciPy's default relative tolerance of brentq, 4 machine epsilons
 RTOL_DEFAULT = 4.0 * np.finfo(float).eps
+#: :func:`near_root` ends at a step below this [K]
+STEP_TOL_NEAR = 1e-11
 
 
 # -- correlations (osh._nu, osh.out_of_range) ------------------------------------------
@@ -178,7 +187,8 @@ def saturation_grid(bC, T_floor, T_dew):
 def resid(T_out, grid, ex, num):
     """Required area less the OSH's, relative (osh._Exchanger.resid); NaN where undefined.
 
-    `grid` (Th, H, h_gas, g_m, cp_gas), `ex` (hc, Tc, cp_c, h_cold, T_sat, ln_p, h_fg),
+    `grid` (Th, H, h_gas, g_m, cp_gas, work: :func:`.osh_wall.work_array`), `ex` (hc, Tc,
+    cp_c, h_cold, T_sat, ln_p, h_fg),
     `num` (T_dew, m_h, m_c, h_c_in, R_wall, Di_Do, p_1, p_dry, h_film, M_v, area).
     """
     A = profile(T_out, math.nan, grid, ex, num)[4]
@@ -190,12 +200,14 @@ def resid(T_out, grid, ex, num):
 
 @njit(cache=True)
 def profile(T_out, H_out, grid, ex, num):
-    """:func:`cryothermal.plant.osh_wall.profile` with the kernel's packed arguments."""
-    Th, H, h_gas, g_m, cp_g = grid
+    """:func:`cryothermal.plant.osh_wall.profile_from` with the kernel's packed arguments (the
+    grid's work array carried from one trial outlet to the next)."""
+    Th, H, h_gas, g_m, cp_g, work = grid
     hc, Tc, cp_c, h_cold, T_sat, ln_p, h_fg = ex
     T_dew, m_h, m_c, h_c_in, R_wall, Di_Do, p_1, p_dry, h_film, M_v, _ = num
-    return wall.profile(T_out, H_out, Th, H, T_dew, h_gas, g_m, cp_g, hc, Tc, cp_c, h_cold, m_h,
-                        m_c, h_c_in, R_wall, Di_Do, p_1, p_dry, h_film, M_v, T_sat, ln_p, h_fg)
+    return wall.profile_from(T_out, H_out, Th, H, T_dew, h_gas, g_m, cp_g, hc, Tc, cp_c, h_cold,
+                             m_h, m_c, h_c_in, R_wall, Di_Do, p_1, p_dry, h_film, M_v, T_sat, ln_p,
+                             h_fg, work)
 
 
 @njit(cache=True)
@@ -204,15 +216,20 @@ def _signbit(x):
 
 
 @njit(cache=True)
-def brentq(xa, xb, xtol, rtol, grid, ex, num):
+def brentq(xa, xb, xtol, rtol, grid, ex, num, fa=math.nan, fb=math.nan, polish=False):
     """Root of :func:`resid` in [xa, xb]: SciPy's brentq (C. Harris's C code, maxiter 100).
 
-    Returns (root, status): 0 converged, 1 no sign change, 2 not converged, 3 NaN.
+    `fa`, `fb` the residuals at the ends when the caller has them already (NaN: computed
+    here; the same numbers either way, one profile fewer per end).  With `polish`, the
+    root is the chord's through the final bracket (narrower than the tolerance; the
+    chord's error is of the order of the bracket squared), not its better end: the root
+    to rounding, not to the tolerance, without a further residual.  Returns (root,
+    status): 0 converged, 1 no sign change, 2 not converged, 3 NaN.
     """
     xpre, xcur = xa, xb
     xblk = fblk = spre = scur = 0.0
-    fpre = resid(xpre, grid, ex, num)
-    fcur = resid(xcur, grid, ex, num)
+    fpre = resid(xpre, grid, ex, num) if fa != fa else fa
+    fcur = resid(xcur, grid, ex, num) if fb != fb else fb
     if fpre != fpre or fcur != fcur:
         return xcur, 3
     if fpre == 0.0:
@@ -231,6 +248,10 @@ def brentq(xa, xb, xtol, rtol, grid, ex, num):
         delta = (xtol + rtol * abs(xcur)) / 2
         sbis = (xblk - xcur) / 2
         if fcur == 0.0 or abs(sbis) < delta:
+            if polish and fcur != 0.0 and fblk != fcur:
+                x = xcur - fcur * (xblk - xcur) / (fblk - fcur)
+                if min(xcur, xblk) <= x <= max(xcur, xblk):
+                    return x, 0
             return xcur, 0
         if abs(spre) > delta and abs(fcur) < abs(fpre):
             if xpre == xblk:
@@ -257,13 +278,42 @@ def brentq(xa, xb, xtol, rtol, grid, ex, num):
 
 
 @njit(cache=True)
+def near_root(x0, lo, hi, grid, ex, num):
+    """Root of :func:`resid` by secant steps from `x0` [K], a root at nearby inputs, inside
+    (`lo`, `hi`): (root, 0), or (x0, 1) when a step leaves the interval, a residual is NaN
+    or 8 steps do not converge (the caller then runs :func:`brentq`).
+
+    Ends at a step below :data:`STEP_TOL_NEAR`, taking it: the secant's error is then of
+    order ``|step| |previous error|``, far below the step, so the root agrees with
+    brentq's to brentq's tolerance (1e-10 K with 1e-12 relative), from 2-3 residuals
+    when `x0` is within 1e-3 K of the root instead of brentq's 10 from a 1 K bracket.
+    """
+    f0 = resid(x0, grid, ex, num)
+    x1 = x0 + (1e-6 if x0 + 1e-6 < hi else -1e-6)
+    f1 = resid(x1, grid, ex, num)
+    for _ in range(8):
+        if f0 != f0 or f1 != f1 or f1 == f0:
+            return x0, 1
+        step = -f1 * (x1 - x0) / (f1 - f0)
+        x = x1 + step
+        if not lo < x < hi:
+            return x0, 1
+        if abs(step) < STEP_TOL_NEAR:
+            return x, 0
+        x0, f0 = x1, f1
+        x1, f1 = x, resid(x, grid, ex, num)
+    return x0, 1
+
+
+@njit(cache=True)
 def _lmtd_like(dT, q):
     inv = np.sum(0.5 * (1.0 / dT[1:] + 1.0 / dT[:-1]) * (q[1:] - q[:-1]))
     return q[-1] / inv if inv > 0 else math.nan
 
 
 @njit(cache=True)
-def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_floor):
+def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_floor,
+          T_near=math.nan):
     """The whole OSH (:func:`cryothermal.plant.osh.solve_osh`) on the tables.
 
     `bO`, `bC` the O2 and CO2 table buffers; `geo` (n_sections, n_tubes, D_i, D_o,
@@ -271,6 +321,11 @@ def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_fl
     OSH's inputs as ``solve_osh``'s.  Returns (status, numbers, n_range, T_hot,
     T_cold, T_wall, h_hot) with numbers (Q, T_3, h_3, T_cs, h_cs, x_liq, T_dew,
     dT_min, T_wall_min, UA, T_lo) and the status of the module docstring.
+
+    `T_near` [K], the outlet of a solution at nearby inputs (NaN: none): the fine root
+    search is then :func:`near_root` from there, not :func:`brentq` from the first
+    pass's bracket (the same root to brentq's tolerance; brentq where it fails).  The
+    first pass and the grids are the same either way.
     """
     N, n_tubes, D_i, D_o, D_s, L, h_film, k_wall, htc, nu_ann = geo
     N = int(N)
@@ -295,27 +350,36 @@ def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_fl
     T_hi = T_1 - 1e-6 * T_1
     Th, H, hg, gm, cpg, n_h, st = hot_grid(bO, bC, T_lo, max(4, N // 2), T_1, T_dew, p_1, g, m_h,
                                            n_tubes, D_i, htc, M_O, M_C)
-    coarse = (Th, H, hg, gm, cpg)
+    coarse = (Th, H, hg, gm, cpg, wall.work_array(Th.shape[0]))
     r_lo = resid(T_lo, coarse, ex, num)
     if st != 0 or r_lo != r_lo:
         return OUTSIDE, out, 0, e, e, e, e
     if r_lo <= 0.0:
         return FREEZE, out, 0, e, e, e, e
-    T_est, st = brentq(T_lo, T_hi, 1e-6, RTOL_DEFAULT, coarse, ex, num)
+    T_est, st = brentq(T_lo, T_hi, 1e-6, RTOL_DEFAULT, coarse, ex, num, r_lo)
     if st != 0:
         return OUTSIDE, out, 0, e, e, e, e
     T_a = max(T_lo, T_est - 0.5)
     Th, H, hg, gm, cpg, n_f, st = hot_grid(bO, bC, T_a, N, T_1, T_dew, p_1, g, m_h, n_tubes, D_i,
                                            htc, M_O, M_C)
-    fine = (Th, H, hg, gm, cpg)
+    fine = (Th, H, hg, gm, cpg, wall.work_array(Th.shape[0]))
     if st != 0:
         return OUTSIDE, out, 0, e, e, e, e
-    if T_a > T_lo and resid(T_a, fine, ex, num) <= 0.0:
-        T_a, fine, n_f = T_lo, coarse, n_h
-    T_b = min(T_hi, T_est + 0.5)
-    if T_b < T_hi and resid(T_b, fine, ex, num) > 0.0:
-        T_b = T_hi
-    T_cs, st = brentq(T_a, T_b, 1e-10, 1e-12, fine, ex, num)
+    r_a = r_b = math.nan    # the residuals at the bracket's ends, where computed
+    if T_a > T_lo:
+        r_a = resid(T_a, fine, ex, num)
+        if r_a <= 0.0:
+            T_a, fine, n_f, r_a = T_lo, coarse, n_h, r_lo
+    st = 1
+    if T_a < T_near < T_hi:
+        T_cs, st = near_root(T_near, T_a, T_hi, fine, ex, num)
+    if st != 0:
+        T_b = min(T_hi, T_est + 0.5)
+        if T_b < T_hi:
+            r_b = resid(T_b, fine, ex, num)
+            if r_b > 0.0:
+                T_b, r_b = T_hi, math.nan
+        T_cs, st = brentq(T_a, T_b, 1e-10, 1e-12, fine, ex, num, r_a, r_b, True)
     H_out, x_liq, _, _, _, _, s1 = MK.condensing_stream(bO, bC, M_O, M_C, T_cs, p_1, g, T_dew)
     H_in, _, _, _, _, _, s2 = MK.condensing_stream(bO, bC, M_O, M_C, T_1, p_1, g, T_dew)
     Q = m_h * (H_in - H_out)
