@@ -16,8 +16,10 @@ Two executors come with the package:
 * :class:`ProcessExecutor` (the default): a local pool of worker processes,
   one per core.  On Linux the workers are forked, so they inherit the already
   imported property library (importing CoolProp takes seconds) and the
-  models built in the parent; elsewhere they are spawned and each builds its
-  model once, on its first point.  Workers ignore SIGINT: an interrupt
+  models built in the parent, after the parent has solved one point
+  (:func:`warm_up`: what a first point loads lazily is then loaded once, not
+  once per worker); elsewhere they are spawned and each builds its model
+  once, on its first point.  Workers ignore SIGINT: an interrupt
   (Ctrl-C) reaches the parent, which stops handing out points and keeps the
   results it has.  A worker whose parent is killed exits by itself.
 
@@ -34,6 +36,7 @@ import json
 import multiprocessing as mp
 import os
 import signal
+import sys
 import threading
 import time
 from collections import deque
@@ -190,6 +193,25 @@ def solve_task(task: PointTask) -> PointResult:
                            time.perf_counter() - t0, transient=not expected)
 
 
+def warm_up(tasks: Iterable[PointTask]) -> None:
+    """Load in this process what the first point of a model loads lazily, before workers fork.
+
+    The first stationary point of a process imports the property library for
+    the evaporator's liquid-CO2 transport tables (CoolProp: seconds), loads the
+    compiled kernels from their cache and fills the model's caches (its
+    reference Jacobian).  Solving each task of `tasks` here once (its result is
+    not kept; a failure is ignored) does it once in the parent, so the forked
+    workers inherit it all instead of each doing it again on its first point.
+    The points the workers then compute are the same: a point depends on its
+    own inputs only.
+    """
+    for t in tasks:
+        solve_task(t)
+    if "matplotlib" in sys.modules:
+        # the figures are drawn on the same workers: their renderer, imported once here
+        import matplotlib.backends.backend_agg  # noqa: F401
+
+
 class Executor:
     """Interface of an executor: run a function on many items, report as they finish.
 
@@ -276,8 +298,15 @@ class ProcessExecutor(Executor):
     def prepare(self, tasks):
         # build the models in the parent before forking, so every worker inherits them
         if self.start_method == "fork" and self._pool is None:
-            for key, params in {t.params_key: t.params for t in tasks}.items():
-                model_for(params, key)
+            firsts = {}
+            for t in tasks:
+                if isinstance(t, PointTask):
+                    firsts.setdefault(t.params_key, t)
+            for key, t in firsts.items():
+                model_for(t.params, key)
+            # what is loaded lazily is mostly the same for every model: one point (a robustness
+            # study has a parameter set per point, and must not compute them all here)
+            warm_up(list(firsts.values())[:1])
 
     def _ensure_pool(self, n_items: int) -> ProcessPoolExecutor:
         if self._pool is None:
