@@ -10,7 +10,9 @@ copied), the OCV the compiled orifice of
 :func:`cryothermal.plant.co2_vessel_kernel.flow`, the O2 gas's ratio of specific
 heats :func:`cryothermal.properties.mixture_kernels.gamma_ideal`.  Of the OSH
 result the line keeps what the right-hand side uses: the duty ``Q``, the O2
-outlet ``T_3``, ``h_3`` and the gas outlet enthalpy ``h_cs``.
+outlet ``T_3``, ``h_3`` and the gas outlet enthalpy ``h_cs`` (and the gas outlet
+temperature ``T_cs``, where the next solution's root search starts when the flows are
+within :data:`~cryothermal.o2_line.NEAR` of each other, as in ``o2_line._osh``).
 
 The Python stays the reference (and the exact-property path); the compiled
 right-hand side (:mod:`cryothermal.wiring_kernel`) calls :func:`solve`.  Status
@@ -29,7 +31,7 @@ import math
 
 import numpy as np
 
-from .o2_line import DT_3_GUESS, M_OX_MIN, SECANT_MIN, SLOPE_GUESS, TOL_M_OX, TOL_M_OX_ABS
+from .o2_line import DT_3_GUESS, M_OX_MIN, NEAR, SECANT_MIN, SLOPE_GUESS, TOL_M_OX, TOL_M_OX_ABS
 from .plant import co2_vessel_kernel as VK
 from .plant import osh_kernel as OK_
 from .plant.compressor_kernel import darcy_dp
@@ -87,21 +89,29 @@ def valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, dp_cold, T_3):
 
 @njit(cache=True)
 def osh(bO, bC, MO, MC, geo, T_floor, m_de_min, m_de, g_deox, T_1, p_1, h_1, m_osh, p_so, T_so,
-        h_v):
-    """The OSH step (:func:`cryothermal.wiring.osh_step`): Q [W], T_3 [K], h_3 [J/kg],
-    h_cs [J/kg] and the status; with no compressed gas (`m_de` <= `m_de_min`) no duty."""
+        h_v, T_near):
+    """The OSH step (:func:`cryothermal.o2_line._osh`): Q [W], T_3 [K], h_3 [J/kg], T_cs [K],
+    h_cs [J/kg] and the status; with no compressed gas (`m_de` <= `m_de_min`) no duty
+    (:func:`cryothermal.wiring.osh_step`).  A finite `T_near` [K] starts the root search
+    there (:func:`cryothermal.plant.osh.solve_osh_near`: where that search leaves the
+    tables, the whole solution from the first pass, as there)."""
     if m_de > m_de_min:
-        st, v, _, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, m_osh, p_so,
-                                         T_so, h_v, T_floor)
+        st = OK_.OUTSIDE
+        if math.isfinite(T_near):
+            st, v, _, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, m_osh,
+                                             p_so, T_so, h_v, T_floor, T_near)
+        if st == OK_.OUTSIDE:
+            st, v, _, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, m_osh,
+                                             p_so, T_so, h_v, T_floor, math.nan)
         if st != 0:
-            return 0.0, 0.0, 0.0, 0.0, OSH_STATUS + st
-        return v[0], v[1], v[2], v[4], 0
+            return 0.0, 0.0, 0.0, 0.0, 0.0, OSH_STATUS + st
+        return v[0], v[1], v[2], v[3], v[4], 0
     if not 0.0 < g_deox < 1.0:
-        return 0.0, 0.0, 0.0, 0.0, OUTSIDE
+        return 0.0, 0.0, 0.0, 0.0, 0.0, OUTSIDE
     T_dew = MK.dew_point(bC, MO, MC, p_1, g_deox)       # the Python computes it (its domain)
     if T_dew != T_dew:
-        return 0.0, 0.0, 0.0, 0.0, OUTSIDE
-    return 0.0, T_so, h_v, h_1, 0
+        return 0.0, 0.0, 0.0, 0.0, 0.0, OUTSIDE
+    return 0.0, T_so, h_v, T_1, h_1, 0
 
 
 @njit(cache=True)
@@ -159,15 +169,18 @@ def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1
     if st != 0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
     have_prev = False
-    pm = pG = pQ = pT3 = phcs = pdp = 0.0   # the previous OSH solution
-    G = m_osh = Q = T_3 = h_3 = h_cs = dp_cold = 0.0
+    pm = pG = pQ = pT3 = pTcs = phcs = pdp = 0.0   # the previous OSH solution
+    G = m_osh = Q = T_3 = h_3 = T_cs = h_cs = dp_cold = 0.0
     for _ in range(40):
         m_osh = max(m, M_OX_MIN)
         dp_cold, st = cold_side_dp(bO, n_tubes, L, A_c, Dh, m_osh, p_so, T_so)
         if st != 0:
             return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
-        Q, T_3, h_3, h_cs, st = osh(bO, bC, MO, MC, geo, T_floor, m_de_min, m_de, g_deox, T_1, p_1,
-                                    h_1, m_osh, p_so, T_so, h_v)
+        T_near = math.nan                   # o2_line._osh: near the previous solution
+        if have_prev and m_de > m_de_min and pm > M_OX_MIN and abs(m_osh - pm) <= NEAR * pm:
+            T_near = pTcs
+        Q, T_3, h_3, T_cs, h_cs, st = osh(bO, bC, MO, MC, geo, T_floor, m_de_min, m_de, g_deox, T_1,
+                                          p_1, h_1, m_osh, p_so, T_so, h_v, T_near)
         if st != 0:
             return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
         G, st = valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, dp_cold, T_3)
@@ -196,7 +209,7 @@ def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1
                     if not abs(Gi - mn) > TOL_M_OX_ABS + TOL_M_OX * mn:
                         return Gi, mn, Qi, T3i, h3i, hcsi, dpi, slope, 0
         have_prev = True
-        pm, pG, pQ, pT3, phcs, pdp = m, G, Q, T_3, h_cs, dp_cold
+        pm, pG, pQ, pT3, pTcs, phcs, pdp = m, G, Q, T_3, T_cs, h_cs, dp_cold
         nxt = m + (G - m) / (1.0 - slope)
         m = nxt if nxt >= 0.0 else G
     return G, m_osh, Q, T_3, h_3, h_cs, dp_cold, slope, 0
