@@ -140,9 +140,10 @@ def test_separator_pressure_rate_and_omm_match_reference(model):
             worst = max(worst, *map(_rel, a, b))
         st = (rng.uniform(0.9e5, 1.3e5), rng.uniform(285.0, 330.0), rng.uniform(0.05, 0.6))
         bal = (rng.normal(0.0, 1e-3), rng.normal(0.0, 300.0), rng.normal(0.0, 3e-4))
-        a = omm.state_derivatives(fl, *st, P.omm.V_b, *bal)
-        b = omm.state_derivatives(fl, *st, P.omm.V_b, *bal, compiled=False)
-        worst = max(worst, *map(_rel, a, b))
+        for analytic in (False, True):
+            a = omm.state_derivatives(fl, *st, P.omm.V_b, *bal, analytic=analytic)
+            b = omm.state_derivatives(fl, *st, P.omm.V_b, *bal, compiled=False, analytic=analytic)
+            worst = max(worst, *map(_rel, a, b))
         flows = rng.uniform(0.0, 0.05, 11)
         worst = max(worst, *map(_rel, omm.balances(*flows), omm_kernel.balances(*flows)))
         dp, rho = rng.normal(0.0, 3e3), rng.uniform(0.5, 3.0)
@@ -150,6 +151,16 @@ def test_separator_pressure_rate_and_omm_match_reference(model):
         assert status == 0
         worst = max(worst, _rel(m, bypass.pipe_flow(dp, rho, P.recirculation.D, P.recirculation.K)))
     assert worst <= RTOL, worst
+
+
+def test_solve3_matches_numpy_and_reports_a_singular_matrix():
+    rng = np.random.default_rng(12)
+    for _ in range(200):
+        A, b = rng.normal(size=(3, 3)) * np.array([1e-8, 1e-3, 1.0]), rng.normal(size=3)
+        x0, x1, x2, st = omm_kernel.solve3(A.copy(), b.copy())
+        assert st == 0
+        np.testing.assert_allclose([x0, x1, x2], np.linalg.solve(A, b), rtol=1e-9)
+    assert omm_kernel.solve3(np.ones((3, 3)), np.ones(3))[-1] != 0
 
 
 def test_pipe_flow_kernel_leaves_bad_inputs_to_python():
@@ -174,8 +185,10 @@ def test_analytic_slopes_match_central_differences(fluids):
         hi[k] += steps[k]
         lo[k] -= steps[k]
         J[:, k] = (omm._inventory(fl, *hi, V) - omm._inventory(fl, *lo, V)) / (2.0 * steps[k])
-    np.testing.assert_allclose(omm.state_derivatives(fl, p, T, g, V, *bal), np.linalg.solve(J, bal),
-                               rtol=1e-6)
+    ref = np.linalg.solve(J, bal)
+    np.testing.assert_allclose(omm.state_derivatives(fl, p, T, g, V, *bal, analytic=True), ref, rtol=1e-6)
+    # the default: the same differences (the compiled twin solves them written out)
+    np.testing.assert_allclose(omm.state_derivatives(fl, p, T, g, V, *bal), ref, rtol=1e-12)
     V_ws, p_c, T_ws = m.p.separator.V_ws, 1.1e5, 295.0
     p_w = fl.p_sat("H2O", T_ws)
 

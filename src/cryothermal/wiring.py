@@ -91,9 +91,6 @@ def engine_fuel(model, n: float, g_r: float, compiled: bool = True) -> float:
     return engine.fuel_flow(em, n_map, g_r * engine.C_max(em, n_map)) * (n / n_map)
 
 
-_ENGINE_STEP = ("n_map", "C_m", "P_engine", "m_fuel", "st_b", "m_s", "ex")
-
-
 def engine_step(model, n: float, g_r: float, p_b: float, T_b: float, g_sox: float,
                 p_c: float, compiled: bool = True) -> EngineStep:
     """The engine at speed `n` [rpm] and rack `g_r` [-], drawing from the OMM at

@@ -4,6 +4,10 @@ Node (gas and O2 mass): ``m_e1 = m_r + m_de``; both branches carry the
 dehydrated gas of the separator, O2 mass fraction ``g_deox`` (paper, eq. 2.3
 and nomenclature).  Pipe (momentum, quasi-steady, storage neglected as in the
 paper): ``p_c - p_b = K m_r |m_r| / (2 rho A^2)``, ``A = pi D^2 / 4``.
+
+The compiled twin of :func:`pipe_flow`, for compiled plant code, is
+:func:`cryothermal.plant.separator_kernel.pipe_flow` (the same operations); a
+call from Python costs as much as this function, which stays the one the model calls.
 """
 
 from __future__ import annotations

@@ -24,6 +24,8 @@ import math
 
 import numpy as np
 
+from ..parameters import EngineMap
+from ..properties import Fuel
 from ..properties import mixture_kernels as MK
 from ..properties.kernels import njit
 from ..units import RPM
@@ -40,7 +42,7 @@ E_N, E_CMAX, E_ETA, E_LOAD, E_Q, E_CL, E_CR = 12, 13, 14, 15, 16, 17, 18
 E_HEADER = 20
 
 
-def pack(emap, fuel, lambda_min: float, dp_ex: float) -> np.ndarray:
+def pack(emap: EngineMap, fuel: Fuel, lambda_min: float, dp_ex: float) -> np.ndarray:
     """The engine buffer: map `emap` (:class:`~cryothermal.parameters.EngineMap`), `fuel`
     (:class:`~cryothermal.properties.Fuel`), the smallest O2 excess ratio `lambda_min` [-]
     and the exhaust pressure drop `dp_ex` [Pa], in one flat ``float64`` array.

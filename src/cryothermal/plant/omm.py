@@ -11,10 +11,18 @@ g_sox, h_s).  Balances (paper eqs. 2.1-2.3):
 with ``M_b = rho(p_b, T_b, g_sox) V_b``, ``U_b = M_b (h - p/rho)`` (Dalton
 mixture, real gases) and ``M_ox = g_sox M_b``.  The three time derivatives of
 (p_b, T_b, g_sox) follow from these through the 3x3 Jacobian of
-(M_b, U_b, M_ox) with respect to (p_b, T_b, g_sox): analytic, from the
-property slopes of the two species (:func:`dry_gas_slopes`).  The O2 row is
-``g_sox`` times the mass row plus ``M_b`` in its ``g_sox`` column, so the
-system is solved written out: ``dg_sox/dt`` first, then a 2x2 by Cramer's rule.
+(M_b, U_b, M_ox) with respect to (p_b, T_b, g_sox): central differences of the
+inventories (solved by LAPACK here, by Gaussian elimination with partial
+pivoting written out in the compiled twin, :func:`~.omm_kernel.solve3`: the two
+agree to rounding), or with ``analytic=True`` its analytic form from the
+property slopes of the two species (:func:`dry_gas_slopes`), where the O2 row is
+``g_sox`` times the mass row plus ``M_b`` in its ``g_sox`` column: ``dg_sox/dt``
+first, then a 2x2 by Cramer's rule.  The differences stay the default
+(:data:`ANALYTIC_SLOPES`): the analytic slopes move the stored reference run by
+at most 2.5e-8 of a quadrature's scale (its states by 6e-10 at most), but they
+call ``Fluids.gas_slopes``, a property call that the tables-vs-HEOS test of the
+recorded calls (``tests/test_property_tables.py``) does not know yet (there
+dh/dp of the near-ideal O2 differs by 1e-3 relative between the two paths).
 
 On the tables (:class:`~cryothermal.properties.tables.TableFluids`) the
 functions call their compiled twins in :mod:`.omm_kernel` (the same operations);
@@ -30,6 +38,8 @@ from ..properties import mixtures as mx
 from . import omm_kernel as kernel
 
 BLOCK = "OMM"
+#: the OMM's state derivatives from the analytic slopes of its inventories (else differences)
+ANALYTIC_SLOPES = False
 
 
 def balances(m_ox: float, h_3: float, m_i: float, g_iox: float, h_4: float,
@@ -105,20 +115,23 @@ def _inventory(fl: Fluids, p: float, T: float, g: float, V: float) -> np.ndarray
 
 
 def state_derivatives(fl: Fluids, p_b: float, T_b: float, g_sox: float, V_b: float,
-                      dM: float, dU: float, dMox: float, compiled: bool = True) -> tuple[float, float, float]:
+                      dM: float, dU: float, dMox: float, compiled: bool = True,
+                      analytic: bool | None = None) -> tuple[float, float, float]:
     """dp_b/dt [Pa/s], dT_b/dt [K/s], dg_sox/dt [1/s] from the balances.
 
-    `compiled` False runs the Python reference on the tables too.  A pure gas
-    (``g_sox`` not strictly between 0 and 1, where one species' slopes are not
-    defined) takes central differences of the inventories.
+    Central differences of the inventories, or their analytic slopes with `analytic`
+    (default :data:`ANALYTIC_SLOPES`; a pure gas, ``g_sox`` not strictly between 0 and
+    1, takes the differences).  `compiled` False runs the Python reference on the tables too.
     """
+    if analytic is None:
+        analytic = ANALYTIC_SLOPES
     a = getattr(fl, "mixture_args", None)
     if compiled and a is not None:
-        dp, dT, dg, st = kernel.state_derivatives(a[0], a[1], a[3], a[4], p_b, T_b, g_sox, V_b,
-                                                  dM, dU, dMox)
+        dp, dT, dg, st = kernel.state_derivatives(*a, p_b, T_b, g_sox, V_b, dM, dU, dMox,
+                                                  analytic)
         if st == 0:
             return dp, dT, dg
-    if 0.0 < g_sox < 1.0:
+    if analytic and 0.0 < g_sox < 1.0:
         s = dry_gas_slopes(fl, T_b, p_b, g_sox, BLOCK)
         return solve_rates(g_sox, V_b, *s, dM, dU, dMox)
     x0 = np.array([p_b, T_b, g_sox])

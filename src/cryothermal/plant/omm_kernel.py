@@ -2,9 +2,10 @@
 
 The functions repeat, operation for operation, the Python of
 :mod:`cryothermal.plant.omm` (``balances``, ``state_derivatives`` and
-``dry_gas_slopes``), with the species' table buffers ``bO, bC`` and molar masses
-``MO, MC`` as arguments, so that the tables path returns the same numbers
-(``tests/test_engine_kernel.py``).  The slopes are the analytic derivatives of
+``dry_gas_slopes``), with the species' table buffers ``bO, bC, bW`` and molar
+masses ``MO, MC, MW`` as arguments (the leading arguments of
+:mod:`cryothermal.properties.mixture_kernels`), so that the tables path returns
+the same numbers (``tests/test_engine_kernel.py``).  The slopes are the analytic derivatives of
 the tables' interpolants (:func:`cryothermal.properties.kernels.gas_state`)
 combined by Dalton's rule.  A status is returned last: 0 ok, not 0 when a
 state is outside the tables or is a case the Python treats itself (a pure gas,
@@ -18,6 +19,7 @@ import math
 import numpy as np
 
 from ..properties import kernels as K
+from ..properties import mixture_kernels as MK
 from ..properties.kernels import njit
 
 #: status: the Python reference handles the case (a pure gas, or an input that is not finite)
@@ -89,8 +91,70 @@ def solve_rates(g, V, rho, h, rho_p, rho_T, rho_g, h_p, h_T, h_g, dM, dU, dMox):
 
 
 @njit(cache=True)
-def state_derivatives(bO, bC, MO, MC, p_b, T_b, g_sox, V_b, dM, dU, dMox):
-    """dp_b/dt [Pa/s], dT_b/dt [K/s], dg_sox/dt [1/s] from the balances, and the status."""
+def solve3(A, b):
+    """x of ``A x = b`` (3x3) by Gaussian elimination with partial pivoting, written out;
+    `A` and `b` are overwritten.  Returns x0, x1, x2 and the status (:data:`ST_PYTHON`
+    for a zero pivot: a singular matrix)."""
+    for k in range(3):
+        piv = k
+        for i in range(k + 1, 3):
+            if abs(A[i, k]) > abs(A[piv, k]):
+                piv = i
+        if A[piv, k] == 0.0:
+            return 0.0, 0.0, 0.0, ST_PYTHON
+        if piv != k:
+            for j in range(3):
+                A[k, j], A[piv, j] = A[piv, j], A[k, j]
+            b[k], b[piv] = b[piv], b[k]
+        for i in range(k + 1, 3):
+            f = A[i, k] / A[k, k]
+            for j in range(k + 1, 3):
+                A[i, j] -= f * A[k, j]
+            b[i] -= f * b[k]
+    x2 = b[2] / A[2, 2]
+    x1 = (b[1] - A[1, 2] * x2) / A[1, 1]
+    x0 = (b[0] - A[0, 1] * x1 - A[0, 2] * x2) / A[0, 0]
+    return x0, x1, x2, 0
+
+
+@njit(cache=True)
+def _inventory(bO, bC, bW, MO, MC, MW, p, T, g, V, out):
+    """(M, U, M_ox) of the volume `V` [m3] of dry gas at (`p`, `T`, `g`) into `out`; status."""
+    h, s, rho, cp, st = MK.gas(bO, bC, bW, MO, MC, MW, g, 1.0 - g, 0.0, T, p)
+    if st != 0:
+        return st
+    M = rho * V
+    out[0], out[1], out[2] = M, M * (h - p / rho), g * M
+    return 0
+
+
+@njit(cache=True)
+def _rates_differences(bO, bC, bW, MO, MC, MW, p_b, T_b, g_sox, V_b, dM, dU, dMox):
+    """:func:`state_derivatives` with central differences of the inventories."""
+    x0 = np.array([p_b, T_b, g_sox])
+    steps = np.array([1e-4 * p_b, 1e-4 * T_b, 1e-6])
+    Jm = np.empty((3, 3))
+    hi_v, lo_v = np.empty(3), np.empty(3)
+    for k in range(3):
+        hi, lo = x0.copy(), x0.copy()
+        hi[k] += steps[k]
+        lo[k] -= steps[k]
+        if (_inventory(bO, bC, bW, MO, MC, MW, hi[0], hi[1], hi[2], V_b, hi_v) != 0
+                or _inventory(bO, bC, bW, MO, MC, MW, lo[0], lo[1], lo[2], V_b, lo_v) != 0):
+            return 0.0, 0.0, 0.0, 1
+        for i in range(3):
+            Jm[i, k] = (hi_v[i] - lo_v[i]) / (2.0 * steps[k])
+    return solve3(Jm, np.array([dM, dU, dMox]))
+
+
+@njit(cache=True)
+def state_derivatives(bO, bC, bW, MO, MC, MW, p_b, T_b, g_sox, V_b, dM, dU, dMox, analytic):
+    """dp_b/dt [Pa/s], dT_b/dt [K/s], dg_sox/dt [1/s] from the balances, and the status;
+    `analytic` the slopes of :func:`dry_gas_slopes` instead of central differences."""
+    if not (math.isfinite(p_b) and math.isfinite(T_b) and math.isfinite(g_sox)):
+        return 0.0, 0.0, 0.0, ST_PYTHON
+    if not analytic:
+        return _rates_differences(bO, bC, bW, MO, MC, MW, p_b, T_b, g_sox, V_b, dM, dU, dMox)
     rho, h, rho_p, rho_T, rho_g, h_p, h_T, h_g, st = dry_gas_slopes(bO, bC, MO, MC, T_b, p_b, g_sox)
     if st != 0:
         return 0.0, 0.0, 0.0, st
