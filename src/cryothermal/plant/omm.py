@@ -25,8 +25,9 @@ recorded calls (``tests/test_property_tables.py``) does not know yet (there
 dh/dp of the near-ideal O2 differs by 1e-3 relative between the two paths).
 
 On the tables (:class:`~cryothermal.properties.tables.TableFluids`) the
-functions call their compiled twins in :mod:`.omm_kernel` (the same operations);
-the Python here is the reference and the exact-property path.
+functions call their compiled twins in :mod:`.omm_kernel` (the same operations,
+the 3x3 solve apart: within 1e-12 relative); the Python here is the reference and
+the exact-property path.
 """
 
 from __future__ import annotations

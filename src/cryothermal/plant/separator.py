@@ -34,9 +34,10 @@ species' property slopes by Dalton's rule,
 :func:`cryothermal.plant.omm.dry_gas_slopes`, and the slope of the water
 saturation line).  The differences stay the default (:data:`ANALYTIC_SLOPES`):
 the analytic slopes remove their truncation error, which moves the stored
-reference run (``tests/data/reference_outputs.json``) by 2e-10 to 4e-9 of its
-states and by 7e-6 of its OMM O2 quadrature ``I_box`` (a net amount of 9e-8 kg,
-tolerance 1e-6), so choosing them means writing that reference again.  On the tables
+reference run (``tests/data/reference_outputs.json``, with the OMM's analytic
+slopes too) by 2e-10 to 4e-9 of its states and by 7e-6 of its OMM O2
+quadrature ``I_box`` (a net amount of 9e-8 kg, tolerance 1e-6), so choosing them
+means writing that reference again.  On the tables
 (:class:`~cryothermal.properties.tables.TableFluids`) the functions call their
 compiled twins in :mod:`.separator_kernel` (the same operations); the Python
 here is the reference and the exact-property path.
