@@ -60,6 +60,27 @@ def _cell1(buf, h, x):
 
 
 @njit(cache=True)
+def _dot4(buf, o, q, a0, a1, a2, a3):
+    """``a0 buf[o] + a1 buf[o + q] + a2 buf[o + 2 q] + a3 buf[o + 3 q]``, summed left to right."""
+    return a0 * buf[o] + a1 * buf[o + q] + a2 * buf[o + 2 * q] + a3 * buf[o + 3 * q]
+
+
+@njit(cache=True)
+def _at1(buf, h, q, x):
+    """Offset of the cell of `x` in the 1-D table at header `h` (-1 outside) and its weights.
+
+    One cell search and one set of weights for all the columns wanted at `x`:
+    column ``col`` is ``_dot4(buf, o + col, q, *v[:4])`` (its slope: ``*v[4:]``),
+    the numbers of :func:`eval1`.
+    """
+    i, t = _cell1(buf, h, x)
+    v = _weights(t, buf[h + 2])
+    if i < 0:
+        return -1, v
+    return int(buf[h + 3]) + i * 4 * q, v
+
+
+@njit(cache=True)
 def eval1(buf, h, q, x, col, slope):
     """Quantity `col` of the 1-D table at header `h` (with `q` quantities) at `x`, or its slope."""
     i, t = _cell1(buf, h, x)
@@ -74,17 +95,87 @@ def eval1(buf, h, q, x, col, slope):
 
 @njit(cache=True)
 def _find(buf, o, n, x):
-    """Cell of `x` among the `n` increasing nodes at `o` (-1 outside)."""
+    """Cell of `x` among the `n` increasing nodes at `o` (-1 outside).
+
+    The last node of 0 .. n - 2 not above `x`, by a bisection without branches on the
+    comparisons (the cell of the former textbook bisection, at a third of its cost).
+    """
     if not (buf[o] <= x <= buf[o + n - 1]):
         return -1
-    lo, hi = 0, n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if buf[o + mid] <= x:
-            lo = mid
-        else:
-            hi = mid
+    lo, m = 0, n - 1
+    while m > 1:
+        half = m >> 1
+        lo = lo + half if buf[o + lo + half] <= x else lo
+        m -= half
     return lo
+
+
+@njit(cache=True)
+def _grid(buf, o, n, x):
+    """Cell of `x` among the `n` nodes at `o` (-1 outside) and its Hermite weights."""
+    i = _find(buf, o, n, x)
+    if i < 0:
+        return -1, _weights(0.0, 1.0)
+    w = buf[o + i + 1] - buf[o + i]
+    return i, _weights((x - buf[o + i]) / w, w)
+
+
+@njit(cache=True)
+def _ucell(buf, h, u):
+    """Cell of `u` on the u nodes of the 2-D table at header `h` (-1 outside) and its weights."""
+    return _grid(buf, int(buf[h + 2]), int(buf[h]), u)
+
+
+@njit(cache=True)
+def _cell2(buf, h, i, y):
+    """Offset of the cell (u cell `i`, `y`) of the 2-D table at `h` (-1 outside), the y weights."""
+    ny = int(buf[h + 1])
+    j, vy = _grid(buf, int(buf[h + 3]), ny, y)
+    if i < 0 or j < 0:
+        return -1, vy
+    return int(buf[h + 4]) + (i * (ny - 1) + j) * 16 * int(buf[h + 5]), vy
+
+
+@njit(cache=True)
+def _sum16(buf, o, q, a0, a1, a2, a3, b0, b1, b2, b3):
+    """One quantity of a 2-D cell: sum over the 16 node numbers at ``o + m q`` (m = 4 m1 + m2)
+    of ``a[m1] b[m2] d``, in the order of :func:`eval2`."""
+    f = 0.0
+    f += a0 * b0 * buf[o]
+    f += a0 * b1 * buf[o + q]
+    f += a0 * b2 * buf[o + 2 * q]
+    f += a0 * b3 * buf[o + 3 * q]
+    f += a1 * b0 * buf[o + 4 * q]
+    f += a1 * b1 * buf[o + 5 * q]
+    f += a1 * b2 * buf[o + 6 * q]
+    f += a1 * b3 * buf[o + 7 * q]
+    f += a2 * b0 * buf[o + 8 * q]
+    f += a2 * b1 * buf[o + 9 * q]
+    f += a2 * b2 * buf[o + 10 * q]
+    f += a2 * b3 * buf[o + 11 * q]
+    f += a3 * b0 * buf[o + 12 * q]
+    f += a3 * b1 * buf[o + 13 * q]
+    f += a3 * b2 * buf[o + 14 * q]
+    f += a3 * b3 * buf[o + 15 * q]
+    return f
+
+
+@njit(cache=True)
+def _val2(buf, o, q, vu, vy):
+    """Value of the quantity at `o` of a 2-D cell with weights `vu`, `vy`."""
+    return _sum16(buf, o, q, vu[0], vu[1], vu[2], vu[3], vy[0], vy[1], vy[2], vy[3])
+
+
+@njit(cache=True)
+def _du2(buf, o, q, vu, vy):
+    """d/du of the quantity at `o` of a 2-D cell."""
+    return _sum16(buf, o, q, vu[4], vu[5], vu[6], vu[7], vy[0], vy[1], vy[2], vy[3])
+
+
+@njit(cache=True)
+def _dy2(buf, o, q, vu, vy):
+    """d/dy of the quantity at `o` of a 2-D cell."""
+    return _sum16(buf, o, q, vu[0], vu[1], vu[2], vu[3], vy[4], vy[5], vy[6], vy[7])
 
 
 @njit(cache=True)
@@ -94,31 +185,20 @@ def eval2(buf, h, u, y, col, out):
     ``out`` receives value, d/du, d/dy of each (in that order, per quantity);
     returns 0, or 1 when (u, y) is outside or a node is missing (NaN).
     """
-    nu, ny, ou, oy, oc, q = (int(buf[h]), int(buf[h + 1]), int(buf[h + 2]), int(buf[h + 3]),
-                             int(buf[h + 4]), int(buf[h + 5]))
-    i = _find(buf, ou, nu, u)
-    j = _find(buf, oy, ny, y)
-    if i < 0 or j < 0:
+    i, vu = _ucell(buf, h, u)
+    base, vy = _cell2(buf, h, i, y)
+    if base < 0:
         return 1
-    wu = buf[ou + i + 1] - buf[ou + i]
-    wy = buf[oy + j + 1] - buf[oy + j]
-    vu = _weights((u - buf[ou + i]) / wu, wu)
-    vy = _weights((y - buf[oy + j]) / wy, wy)
-    base = oc + (i * (ny - 1) + j) * 16 * q
+    q = int(buf[h + 5])
     nq = len(out) // 3
     for c in range(nq):
-        f = fu = fy = 0.0
-        for m1 in range(4):
-            for m2 in range(4):
-                d = buf[base + (m1 * 4 + m2) * q + col + c]
-                f += vu[m1] * vy[m2] * d
-                fu += vu[m1 + 4] * vy[m2] * d
-                fy += vu[m1] * vy[m2 + 4] * d
+        o = base + col + c
+        f = _val2(buf, o, q, vu, vy)
         if f != f:
             return 1
         out[3 * c] = f
-        out[3 * c + 1] = fu
-        out[3 * c + 2] = fy
+        out[3 * c + 1] = _du2(buf, o, q, vu, vy)
+        out[3 * c + 2] = _dy2(buf, o, q, vu, vy)
     return 0
 
 
@@ -130,9 +210,73 @@ def base_T(buf, u):
     x = min(u, buf[H_JOIN])
     x = max(x, x0)
     x = min(x, x0 + (n - 1) * dx)
-    T = eval1(buf, h, Q_SAT, x, 0, False)
-    s = eval1(buf, h, Q_SAT, x, 0, True)
+    o, v = _at1(buf, h, Q_SAT, x)
+    if o < 0:
+        return math.nan, math.nan
+    T = _dot4(buf, o, Q_SAT, v[0], v[1], v[2], v[3])
+    s = _dot4(buf, o, Q_SAT, v[4], v[5], v[6], v[7])
     return T + s * (u - x), s
+
+
+# -- one state of a 2-D table: tuples, no arrays --------------------------------------
+NAN4 = (math.nan, math.nan, math.nan, math.nan)
+
+
+@njit(cache=True)
+def _ideal(buf, T):
+    """h0, s0, cp0, dh0/dT of the ideal-gas table at `T`, status (1 outside)."""
+    o, v = _at1(buf, H_IDEAL, Q_IDEAL, T)
+    if o < 0:
+        return math.nan, math.nan, math.nan, math.nan, 1
+    return (_dot4(buf, o, Q_IDEAL, v[0], v[1], v[2], v[3]),
+            _dot4(buf, o + 1, Q_IDEAL, v[0], v[1], v[2], v[3]),
+            _dot4(buf, o + 2, Q_IDEAL, v[0], v[1], v[2], v[3]),
+            _dot4(buf, o, Q_IDEAL, v[4], v[5], v[6], v[7]), 0)
+
+
+@njit(cache=True)
+def _values(buf, h, T, p, u, i, vu, y):
+    """h, s, rho, cp of :func:`thermo` (u = ln p, its cell `i` and weights `vu`), status."""
+    base, vy = _cell2(buf, h, i, y)
+    if base < 0:
+        return math.nan, math.nan, math.nan, math.nan, 1
+    q = int(buf[h + 5])
+    dh = _val2(buf, base, q, vu, vy)
+    ds = _val2(buf, base + 1, q, vu, vy)
+    lz = _val2(buf, base + 2, q, vu, vy)
+    dcp = _val2(buf, base + 3, q, vu, vy)
+    if dh != dh or ds != ds or lz != lz or dcp != dcp:
+        return math.nan, math.nan, math.nan, math.nan, 1
+    h0, s0, cp0, _, st = _ideal(buf, T)
+    if st != 0:
+        return math.nan, math.nan, math.nan, math.nan, 1
+    R = buf[H_R]
+    return h0 + dh, s0 + ds - R * (u - U_IDEAL), p * math.exp(lz) / (R * T), cp0 + dcp, 0
+
+
+@njit(cache=True)
+def _state(buf, h, T, p, u, i, vu, y, sb):
+    """The eight numbers of :func:`thermo` (u = ln p, its cell `i` and weights `vu`), status."""
+    base, vy = _cell2(buf, h, i, y)
+    if base < 0:
+        return NAN4 + NAN4 + (1,)
+    q = int(buf[h + 5])
+    dh = _val2(buf, base, q, vu, vy)
+    ds = _val2(buf, base + 1, q, vu, vy)
+    lz = _val2(buf, base + 2, q, vu, vy)
+    dcp = _val2(buf, base + 3, q, vu, vy)
+    if dh != dh or ds != ds or lz != lz or dcp != dcp:
+        return NAN4 + NAN4 + (1,)
+    hu, hy = _du2(buf, base, q, vu, vy), _dy2(buf, base, q, vu, vy)
+    lzu, lzy = _du2(buf, base + 2, q, vu, vy), _dy2(buf, base + 2, q, vu, vy)
+    h0, s0, cp0, h0T, st = _ideal(buf, T)
+    if st != 0:
+        return NAN4 + NAN4 + (1,)
+    R = buf[H_R]
+    rho = p * math.exp(lz) / (R * T)
+    # d/dT at fixed p is d/dy; d/dp at fixed T is (d/du - T_b' d/dy) / p
+    return (h0 + dh, s0 + ds - R * (u - U_IDEAL), rho, cp0 + dcp, h0T + hy, (hu - sb * hy) / p,
+            rho * (lzy - 1.0 / T), rho * (1.0 + lzu - sb * lzy) / p, 0)
 
 
 @njit(cache=True)
@@ -141,67 +285,87 @@ def thermo(buf, h, T, p, y, sb, out):
 
     The table holds departures from the ideal gas (h, s + R ln p, ln Z, cp) on
     (ln p, y); ``sb`` is dT_b/du of its base line.  ``out`` (length 8) receives
-    the results; returns the status.
+    the results; returns the status.  (:func:`thermo_values` and
+    :func:`thermo_state`: the same numbers as a tuple.)
     """
-    u = math.log(p)
-    dep = np.empty(12)
-    if eval2(buf, h, u, y, 0, dep) != 0:
+    r = thermo_state(buf, h, T, p, y, sb)
+    if r[8] != 0:
         return 1
-    if _cell1(buf, H_IDEAL, T)[0] < 0:
-        return 1
-    R = buf[H_R]
-    h0 = eval1(buf, H_IDEAL, Q_IDEAL, T, 0, False)
-    s0 = eval1(buf, H_IDEAL, Q_IDEAL, T, 1, False)
-    cp0 = eval1(buf, H_IDEAL, Q_IDEAL, T, 2, False)
-    h0T = eval1(buf, H_IDEAL, Q_IDEAL, T, 0, True)
-    dh, hu, hy = dep[0], dep[1], dep[2]
-    lz, lzu, lzy = dep[6], dep[7], dep[8]
-    rho = p * math.exp(lz) / (R * T)
-    out[0] = h0 + dh
-    out[1] = s0 + dep[3] - R * (u - U_IDEAL)
-    out[2] = rho
-    out[3] = cp0 + dep[9]
-    # d/dT at fixed p is d/dy; d/dp at fixed T is (d/du - T_b' d/dy) / p
-    out[4] = h0T + hy
-    out[5] = (hu - sb * hy) / p
-    out[6] = rho * (lzy - 1.0 / T)
-    out[7] = rho * (1.0 + lzu - sb * lzy) / p
+    out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7] = r[:8]
     return 0
+
+
+@njit(cache=True)
+def thermo_state(buf, h, T, p, y, sb):
+    """:func:`thermo`'s eight numbers as a tuple, then the status (NaN when not 0)."""
+    u = math.log(p)
+    i, vu = _ucell(buf, h, u)
+    return _state(buf, h, T, p, u, i, vu, y, sb)
+
+
+@njit(cache=True)
+def thermo_values(buf, h, T, p, y):
+    """:func:`thermo`'s h, s, rho, cp only, status (NaN when not 0)."""
+    u = math.log(p)
+    i, vu = _ucell(buf, h, u)
+    return _values(buf, h, T, p, u, i, vu, y)
 
 
 @njit(cache=True)
 def gas_state(buf, T, p, out):
     """Gas at (T [K], p [Pa]) into `out` (length 8, see :func:`thermo`); returns the status."""
-    if not p > 0.0:
+    r = gas_slopes(buf, T, p)
+    if r[8] != 0:
         return 1
-    Tb, sb = base_T(buf, math.log(p))
-    return thermo(buf, H_GAS, T, p, T - Tb, sb, out)
+    out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7] = r[:8]
+    return 0
 
 
 @njit(cache=True)
 def gas(buf, T, p):
-    """h [J/kg], s [J/(kg K)], rho [kg/m3], cp [J/(kg K)] of the gas, and the status."""
-    out = np.empty(8)
-    st = gas_state(buf, T, p, out)
-    return out[0], out[1], out[2], out[3], st
+    """h [J/kg], s [J/(kg K)], rho [kg/m3], cp [J/(kg K)] of the gas, and the status.
+
+    Not 0: the numbers are NaN.
+    """
+    if not p > 0.0:
+        return math.nan, math.nan, math.nan, math.nan, 1
+    u = math.log(p)
+    Tb, _ = base_T(buf, u)
+    i, vu = _ucell(buf, H_GAS, u)
+    return _values(buf, H_GAS, T, p, u, i, vu, T - Tb)
 
 
 @njit(cache=True)
 def gas_slopes(buf, T, p):
-    """As :func:`gas`, then dh/dT, dh/dp, drho/dT, drho/dp, and the status."""
-    out = np.empty(8)
-    st = gas_state(buf, T, p, out)
-    return out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7], st
+    """As :func:`gas`, then dh/dT, dh/dp, drho/dT, drho/dp, and the status (NaN when not 0)."""
+    if not p > 0.0:
+        return NAN4 + NAN4 + (1,)
+    u = math.log(p)
+    Tb, sb = base_T(buf, u)
+    i, vu = _ucell(buf, H_GAS, u)
+    return _state(buf, H_GAS, T, p, u, i, vu, T - Tb, sb)
 
 
 @njit(cache=True)
 def liquid(buf, T, p):
     """h, s, rho, cp of the compressed liquid (tables on (ln p, T)), and the status."""
-    out = np.empty(8)
     if buf[H_LIQ] == 0 or not p > 0.0:
         return 0.0, 0.0, 0.0, 0.0, 1
-    st = thermo(buf, H_LIQ, T, p, T, 0.0, out)
-    return out[0], out[1], out[2], out[3], st
+    return thermo_values(buf, H_LIQ, T, p, T)
+
+
+@njit(cache=True)
+def _transport_at(buf, i, vu, y):
+    """Viscosity, conductivity at u cell `i` (weights `vu`) and `y`, status."""
+    base, vy = _cell2(buf, H_GAS, i, y)
+    if base < 0:
+        return math.nan, math.nan, 1
+    q = int(buf[H_GAS + 5])
+    mu = _val2(buf, base + 4, q, vu, vy)
+    k = _val2(buf, base + 5, q, vu, vy)
+    if mu != mu or k != k:
+        return math.nan, math.nan, 1
+    return mu, k, 0
 
 
 @njit(cache=True)
@@ -211,9 +375,8 @@ def transport(buf, T, p):
         return 0.0, 0.0, 1
     u = math.log(p)
     Tb, _ = base_T(buf, u)
-    out = np.empty(6)
-    st = eval2(buf, H_GAS, u, T - Tb, 4, out)
-    return out[0], out[3], st
+    i, vu = _ucell(buf, H_GAS, u)
+    return _transport_at(buf, i, vu, T - Tb)
 
 
 @njit(cache=True)
@@ -222,11 +385,14 @@ def saturation(buf, h, x, liquid):
 
     Returns (first column: ln p for the T table, T for the ln p table), h, rho, cp, status.
     """
-    if _cell1(buf, h, x)[0] < 0:
+    o, v = _at1(buf, h, Q_SAT, x)
+    if o < 0:
         return 0.0, 0.0, 0.0, 0.0, 1
     k = 0 if liquid else 1
-    return (eval1(buf, h, Q_SAT, x, 0, False), eval1(buf, h, Q_SAT, x, 1 + k, False),
-            math.exp(eval1(buf, h, Q_SAT, x, 3 + k, False)), eval1(buf, h, Q_SAT, x, 5 + k, False), 0)
+    a0, a1, a2, a3 = v[0], v[1], v[2], v[3]
+    return (_dot4(buf, o, Q_SAT, a0, a1, a2, a3), _dot4(buf, o + 1 + k, Q_SAT, a0, a1, a2, a3),
+            math.exp(_dot4(buf, o + 3 + k, Q_SAT, a0, a1, a2, a3)),
+            _dot4(buf, o + 5 + k, Q_SAT, a0, a1, a2, a3), 0)
 
 
 @njit(cache=True)
@@ -238,11 +404,17 @@ def sat_first(buf, h, x):
 @njit(cache=True)
 def T_from_h(buf, hm, p, T):
     """Temperature [K] of the gas of enthalpy `hm` at `p` (Newton on cp from `T`), status."""
-    out = np.empty(8)
+    if not p > 0.0:
+        return T, 1
+    # p is fixed: its base line and its u cell are those of the first step
+    u = math.log(p)
+    Tb, _ = base_T(buf, u)
+    i, vu = _ucell(buf, H_GAS, u)
     for _ in range(50):
-        if gas_state(buf, T, p, out) != 0:
+        h, s, rho, cp, st = _values(buf, H_GAS, T, p, u, i, vu, T - Tb)
+        if st != 0:
             return T, 1
-        dT = (hm - out[0]) / out[3]
+        dT = (hm - h) / cp
         T += dT
         if abs(dT) < 1e-12 * T:
             return T, 0
@@ -256,10 +428,8 @@ def gas_many(buf, T, p):
     n = len(T)
     res = np.empty((n, 4))
     st = np.zeros(n, np.int64)
-    out = np.empty(8)
     for i in range(n):
-        st[i] = gas_state(buf, T[i], p[i], out)
-        res[i, :] = out[:4]
+        res[i, 0], res[i, 1], res[i, 2], res[i, 3], st[i] = gas(buf, T[i], p[i])
     return res, st
 
 
@@ -290,10 +460,12 @@ def saturation_many(buf, T, liquid):
 def saturation_slopes(buf, u, liquid):
     """d/dp [per Pa] of T, h, rho of the saturated liquid or vapour at ``u = ln p``, status."""
     h = H_SATP
-    if _cell1(buf, h, u)[0] < 0:
+    o, v = _at1(buf, h, Q_SAT, u)
+    if o < 0:
         return 0.0, 0.0, 0.0, 1
     k = 0 if liquid else 1
     p = math.exp(u)
-    rho = math.exp(eval1(buf, h, Q_SAT, u, 3 + k, False))
-    return (eval1(buf, h, Q_SAT, u, 0, True) / p, eval1(buf, h, Q_SAT, u, 1 + k, True) / p,
-            rho * eval1(buf, h, Q_SAT, u, 3 + k, True) / p, 0)
+    rho = math.exp(_dot4(buf, o + 3 + k, Q_SAT, v[0], v[1], v[2], v[3]))
+    d0, d1, d2, d3 = v[4], v[5], v[6], v[7]
+    return (_dot4(buf, o, Q_SAT, d0, d1, d2, d3) / p, _dot4(buf, o + 1 + k, Q_SAT, d0, d1, d2, d3) / p,
+            rho * _dot4(buf, o + 3 + k, Q_SAT, d0, d1, d2, d3) / p, 0)

@@ -100,25 +100,61 @@ def gas(bO, bC, bW, MO, MC, MW, wO, wC, wW, T, p):
     yO, yC, yW, st = moles(wO, wC, wW, MO, MC, MW)
     if st != 0:
         return 0.0, 0.0, 0.0, 0.0, st
-    out = np.empty(8)
     h = s = rho = cp = 0.0
     for k in range(3):
         w = _pick(k, wO, wC, wW)
         if w > 0.0:
-            if K.gas_state(_pick(k, bO, bC, bW), T, _pick(k, yO, yC, yW) * p, out) != 0:
+            hk, sk, rk, cpk, st = K.gas(_pick(k, bO, bC, bW), T, _pick(k, yO, yC, yW) * p)
+            if st != 0:
                 return 0.0, 0.0, 0.0, 0.0, 1
-            h += w * out[0]
-            s += w * out[1]
-            cp += w * out[3]
-            rho += out[2]
+            h += w * hk
+            s += w * sk
+            cp += w * cpk
+            rho += rk
+    return h, s, rho, cp, 0
+
+
+@njit(cache=True)
+def _species(b, w, y, p):
+    """What :func:`kernels.gas` computes from the pressure alone, for a species at partial
+    pressure ``y p``: (p_k, ln p_k, T_b, its u cell (-1: absent or outside), the cell's weights)."""
+    pk = y * p
+    if not (w > 0.0 and pk > 0.0):
+        return pk, 0.0, 0.0, -1, K._weights(0.0, 1.0)
+    u = math.log(pk)
+    Tb, _ = K.base_T(b, u)
+    i, vu = K._ucell(b, K.H_GAS, u)
+    return pk, u, Tb, i, vu
+
+
+@njit(cache=True)
+def _gas_fixed_p(bO, bC, bW, wO, wC, wW, T, sO, sC, sW):
+    """:func:`gas` at `T` with the species' pressure data of :func:`_species` (same numbers)."""
+    h = s = rho = cp = 0.0
+    for k in range(3):
+        w = _pick(k, wO, wC, wW)
+        if w > 0.0:
+            pk, u, Tb, i, vu = _pick(k, sO, sC, sW)
+            hk, sk, rk, cpk, st = K._values(_pick(k, bO, bC, bW), K.H_GAS, T, pk, u, i, vu, T - Tb)
+            if st != 0:
+                return 0.0, 0.0, 0.0, 0.0, 1
+            h += w * hk
+            s += w * sk
+            cp += w * cpk
+            rho += rk
     return h, s, rho, cp, 0
 
 
 @njit(cache=True)
 def T_from_h(bO, bC, bW, MO, MC, MW, wO, wC, wW, hm, p, T, tol):
     """Temperature [K] of the mixture of enthalpy `hm` at `p` (Newton on cp from `T`), status."""
+    yO, yC, yW, st = moles(wO, wC, wW, MO, MC, MW)
+    if st != 0:
+        return T, st
+    # p is fixed: each species' base line and u cell are those of the first step
+    sO, sC, sW = _species(bO, wO, yO, p), _species(bC, wC, yC, p), _species(bW, wW, yW, p)
     for _ in range(50):
-        h, s, rho, cp, st = gas(bO, bC, bW, MO, MC, MW, wO, wC, wW, T, p)
+        h, s, rho, cp, st = _gas_fixed_p(bO, bC, bW, wO, wC, wW, T, sO, sC, sW)
         if st != 0:
             return T, st
         dT = (hm - h) / cp
@@ -131,14 +167,18 @@ def T_from_h(bO, bC, bW, MO, MC, MW, wO, wC, wW, hm, p, T, tol):
 @njit(cache=True)
 def T_isentropic(bO, bC, bW, MO, MC, MW, wO, wC, wW, sm, p, T, tol):
     """Temperature [K] of the mixture of entropy `sm` at `p`, its h, s, rho, cp, and status."""
+    yO, yC, yW, st = moles(wO, wC, wW, MO, MC, MW)
+    if st != 0:
+        return T, 0.0, 0.0, 0.0, 0.0, st
+    sO, sC, sW = _species(bO, wO, yO, p), _species(bC, wC, yC, p), _species(bW, wW, yW, p)
     for _ in range(50):
-        h, s, rho, cp, st = gas(bO, bC, bW, MO, MC, MW, wO, wC, wW, T, p)
+        h, s, rho, cp, st = _gas_fixed_p(bO, bC, bW, wO, wC, wW, T, sO, sC, sW)
         if st != 0:
             return T, 0.0, 0.0, 0.0, 0.0, st
         dT = (sm - s) * T / cp
         T += dT
         if abs(dT) < tol * T:
-            h, s, rho, cp, st = gas(bO, bC, bW, MO, MC, MW, wO, wC, wW, T, p)
+            h, s, rho, cp, st = _gas_fixed_p(bO, bC, bW, wO, wC, wW, T, sO, sC, sW)
             return T, h, s, rho, cp, st
     return T, 0.0, 0.0, 0.0, 0.0, ST_ARITH
 
@@ -236,47 +276,48 @@ def dew_point(bC, MO, MC, p, g_ox):
 
 
 @njit(cache=True)
-def _stream(bO, bC, MO, MC, T, p, g_ox, T_dew, dry, out, res):
-    """One condensing-stream state into `res` (h, x_liq, g_ox_gas, p_CO2, cp_gas, m_gas); status.
+def _stream(bO, bC, MO, MC, T, p, g_ox, T_dew, dry):
+    """One condensing-stream state: h, x_liq, g_ox_gas, p_CO2, cp_gas, m_gas, status.
 
     `dry` holds the dry gas's O2 and CO2 mole fractions, its CO2 partial pressure and
     the base lines of the two gas tables at the partial pressures (:func:`_dry_state`),
-    the same for every temperature; `out` is scratch of length 8.
+    the same for every temperature.
     """
     yO, yC, p_dry, TbO, sbO, TbC, sbC = dry
+    nan = math.nan
     if T >= T_dew:
-        # :func:`kernels.gas_state` with its base line computed once for all temperatures
-        if K.thermo(bO, K.H_GAS, T, yO * p, T - TbO, sbO, out) != 0:
-            return 1
-        hd = 0.0 + g_ox * out[0]
-        cpd = 0.0 + g_ox * out[3]
+        # :func:`kernels.gas` with its base line computed once for all temperatures
+        hO, _, _, cpO, st = K.thermo_values(bO, K.H_GAS, T, yO * p, T - TbO)
+        if st != 0:
+            return nan, nan, nan, nan, nan, nan, 1
+        hd = 0.0 + g_ox * hO
+        cpd = 0.0 + g_ox * cpO
         w_c = 1.0 - g_ox
-        if K.thermo(bC, K.H_GAS, T, yC * p, T - TbC, sbC, out) != 0:
-            return 1
-        res[0], res[1], res[2], res[3] = hd + w_c * out[0], 0.0, g_ox, p_dry
-        res[4], res[5] = cpd + w_c * out[3], 1.0
-        return 0
+        hC, _, _, cpC, st = K.thermo_values(bC, K.H_GAS, T, yC * p, T - TbC)
+        if st != 0:
+            return nan, nan, nan, nan, nan, nan, 1
+        return hd + w_c * hC, 0.0, g_ox, p_dry, cpd + w_c * cpC, 1.0, 0
     # the saturated vapour and liquid of :func:`kernels.saturation`, the columns needed
-    if K._cell1(bC, K.H_SATT, T)[0] < 0:
-        return 1
-    p_v = math.exp(K.eval1(bC, K.H_SATT, K.Q_SAT, T, 0, False))
-    h_l = K.eval1(bC, K.H_SATT, K.Q_SAT, T, 1, False)
-    h_v = K.eval1(bC, K.H_SATT, K.Q_SAT, T, 2, False)
-    cp_v = K.eval1(bC, K.H_SATT, K.Q_SAT, T, 6, False)
+    o, v = K._at1(bC, K.H_SATT, K.Q_SAT, T)
+    if o < 0:
+        return nan, nan, nan, nan, nan, nan, 1
+    q = K.Q_SAT
+    p_v = math.exp(K._dot4(bC, o, q, v[0], v[1], v[2], v[3]))
+    h_l = K._dot4(bC, o + 1, q, v[0], v[1], v[2], v[3])
+    h_v = K._dot4(bC, o + 2, q, v[0], v[1], v[2], v[3])
+    cp_v = K._dot4(bC, o + 6, q, v[0], v[1], v[2], v[3])
     p_O2 = p - p_v
     if p_O2 <= 0.0:
-        return ST_ARITH
+        return nan, nan, nan, nan, nan, nan, ST_ARITH
     r = p_v / p_O2 * MC / MO
     m_v = min(r * g_ox, 1.0 - g_ox)
     xl = 1.0 - g_ox - m_v
-    if K.gas_state(bO, T, p_O2, out) != 0:
-        return 1
+    hO, _, _, cpO, st = K.gas(bO, T, p_O2)
+    if st != 0:
+        return nan, nan, nan, nan, nan, nan, 1
     mg = g_ox + m_v
-    res[0] = g_ox * out[0] + m_v * h_v + xl * h_l
-    res[1], res[2], res[3] = xl, g_ox / mg, p_v
-    res[4] = (g_ox * out[3] + m_v * cp_v) / mg
-    res[5] = mg
-    return 0
+    return (g_ox * hO + m_v * h_v + xl * h_l, xl, g_ox / mg, p_v, (g_ox * cpO + m_v * cp_v) / mg,
+            mg, 0)
 
 
 @njit(cache=True)
@@ -298,23 +339,19 @@ def condensing_streams(bO, bC, MO, MC, T, p, g_ox, T_dew):
     if not (g_ox > 0.0 and g_ox < 1.0 and p > 0.0):     # a pure gas: the Python handles it
         return h, x_liq, g_gas, p_CO2, cp_gas, m_gas, ST_SHAPE
     dry = _dry_state(bO, bC, g_ox, p, MO, MC)
-    out, one = np.empty(8), np.empty(6)
     st = 0
     for i in range(n):
-        st = _stream(bO, bC, MO, MC, T[i], p, g_ox, T_dew, dry, out, one)
+        a, b, c, d, e, f, st = _stream(bO, bC, MO, MC, T[i], p, g_ox, T_dew, dry)
         if st != 0:
             break
-        h[i], x_liq[i], g_gas[i], p_CO2[i], cp_gas[i], m_gas[i] = (one[0], one[1], one[2], one[3],
-                                                                   one[4], one[5])
+        h[i], x_liq[i], g_gas[i], p_CO2[i], cp_gas[i], m_gas[i] = a, b, c, d, e, f
     return h, x_liq, g_gas, p_CO2, cp_gas, m_gas, st
 
 
 @njit(cache=True)
 def condensing_stream(bO, bC, MO, MC, T, p, g_ox, T_dew):
     """:func:`condensing_streams` at one temperature: h, x_liq, g_ox_gas, p_CO2, cp_gas, m_gas, status."""
-    one = np.empty(6)
     if not (g_ox > 0.0 and g_ox < 1.0 and p > 0.0):
-        return one[0], one[1], one[2], one[3], one[4], one[5], ST_SHAPE
-    dry = _dry_state(bO, bC, g_ox, p, MO, MC)
-    st = _stream(bO, bC, MO, MC, T, p, g_ox, T_dew, dry, np.empty(8), one)
-    return one[0], one[1], one[2], one[3], one[4], one[5], st
+        nan = math.nan
+        return nan, nan, nan, nan, nan, nan, ST_SHAPE
+    return _stream(bO, bC, MO, MC, T, p, g_ox, T_dew, _dry_state(bO, bC, g_ox, p, MO, MC))
