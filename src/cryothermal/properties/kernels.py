@@ -40,7 +40,7 @@ U_IDEAL = 0.0
 Q_SAT, Q_IDEAL = 7, 3                  # quantities of the saturation and ideal-gas tables
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _weights(t, w):
     t2 = t * t
     t3 = t2 * t
@@ -48,7 +48,7 @@ def _weights(t, w):
             (6 * t2 - 6 * t) / w, 3 * t2 - 4 * t + 1.0, (6 * t - 6 * t2) / w, 3 * t2 - 2 * t)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _cell1(buf, h, x):
     """Cell index and local coordinate of `x` in the uniform 1-D table at header `h` (-1: outside)."""
     n, x0, dx = int(buf[h]), buf[h + 1], buf[h + 2]
@@ -59,13 +59,13 @@ def _cell1(buf, h, x):
     return i, r - i
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _dot4(buf, o, q, a0, a1, a2, a3):
     """``a0 buf[o] + a1 buf[o + q] + a2 buf[o + 2 q] + a3 buf[o + 3 q]``, summed left to right."""
     return a0 * buf[o] + a1 * buf[o + q] + a2 * buf[o + 2 * q] + a3 * buf[o + 3 * q]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _at1(buf, h, q, x):
     """Offset of the cell of `x` in the 1-D table at header `h` (-1 outside) and its weights.
 
@@ -93,7 +93,7 @@ def eval1(buf, h, q, x, col, slope):
     return v0 * buf[o] + v1 * buf[o + q] + v2 * buf[o + 2 * q] + v3 * buf[o + 3 * q]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _find(buf, o, n, x):
     """Cell of `x` among the `n` increasing nodes at `o` (-1 outside).
 
@@ -110,7 +110,7 @@ def _find(buf, o, n, x):
     return lo
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _grid(buf, o, n, x):
     """Cell of `x` among the `n` nodes at `o` (-1 outside) and its Hermite weights."""
     i = _find(buf, o, n, x)
@@ -120,13 +120,13 @@ def _grid(buf, o, n, x):
     return i, _weights((x - buf[o + i]) / w, w)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _ucell(buf, h, u):
     """Cell of `u` on the u nodes of the 2-D table at header `h` (-1 outside) and its weights."""
     return _grid(buf, int(buf[h + 2]), int(buf[h]), u)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _cell2(buf, h, i, y):
     """Offset of the cell (u cell `i`, `y`) of the 2-D table at `h` (-1 outside), the y weights."""
     ny = int(buf[h + 1])
@@ -136,7 +136,7 @@ def _cell2(buf, h, i, y):
     return int(buf[h + 4]) + (i * (ny - 1) + j) * 16 * int(buf[h + 5]), vy
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sum16(buf, o, q, a0, a1, a2, a3, b0, b1, b2, b3):
     """One quantity of a 2-D cell: sum over the 16 node numbers at ``o + m q`` (m = 4 m1 + m2)
     of ``a[m1] b[m2] d``, in the order of :func:`eval2`."""
@@ -160,22 +160,42 @@ def _sum16(buf, o, q, a0, a1, a2, a3, b0, b1, b2, b3):
     return f
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _val2(buf, o, q, vu, vy):
     """Value of the quantity at `o` of a 2-D cell with weights `vu`, `vy`."""
     return _sum16(buf, o, q, vu[0], vu[1], vu[2], vu[3], vy[0], vy[1], vy[2], vy[3])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _du2(buf, o, q, vu, vy):
     """d/du of the quantity at `o` of a 2-D cell."""
     return _sum16(buf, o, q, vu[4], vu[5], vu[6], vu[7], vy[0], vy[1], vy[2], vy[3])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _dy2(buf, o, q, vu, vy):
     """d/dy of the quantity at `o` of a 2-D cell."""
     return _sum16(buf, o, q, vu[0], vu[1], vu[2], vu[3], vy[4], vy[5], vy[6], vy[7])
+
+
+@njit(cache=True)
+def _vals4(buf, o, q, vu, vy):
+    """Values of the four quantities at o .. o + 3 of a 2-D cell (one call for the four)."""
+    return (_val2(buf, o, q, vu, vy), _val2(buf, o + 1, q, vu, vy), _val2(buf, o + 2, q, vu, vy),
+            _val2(buf, o + 3, q, vu, vy))
+
+
+@njit(cache=True)
+def _slopes_h_lz(buf, o, q, vu, vy):
+    """d/du, d/dy of the quantities at `o` (h) and ``o + 2`` (ln Z) of a 2-D cell."""
+    return (_du2(buf, o, q, vu, vy), _dy2(buf, o, q, vu, vy), _du2(buf, o + 2, q, vu, vy),
+            _dy2(buf, o + 2, q, vu, vy))
+
+
+@njit(cache=True)
+def _vals2(buf, o, q, vu, vy):
+    """Values of the two quantities at `o`, ``o + 1`` of a 2-D cell."""
+    return _val2(buf, o, q, vu, vy), _val2(buf, o + 1, q, vu, vy)
 
 
 @njit(cache=True)
@@ -202,7 +222,7 @@ def eval2(buf, h, u, y, col, out):
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def base_T(buf, u):
     """Base temperature T_b(u) [K] of the gas grid and dT_b/du [K] (see tables.py)."""
     h = H_SATP
@@ -222,7 +242,7 @@ def base_T(buf, u):
 NAN4 = (math.nan, math.nan, math.nan, math.nan)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _ideal(buf, T):
     """h0, s0, cp0, dh0/dT of the ideal-gas table at `T`, status (1 outside)."""
     o, v = _at1(buf, H_IDEAL, Q_IDEAL, T)
@@ -234,17 +254,14 @@ def _ideal(buf, T):
             _dot4(buf, o, Q_IDEAL, v[4], v[5], v[6], v[7]), 0)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _values(buf, h, T, p, u, i, vu, y):
     """h, s, rho, cp of :func:`thermo` (u = ln p, its cell `i` and weights `vu`), status."""
     base, vy = _cell2(buf, h, i, y)
     if base < 0:
         return math.nan, math.nan, math.nan, math.nan, 1
     q = int(buf[h + 5])
-    dh = _val2(buf, base, q, vu, vy)
-    ds = _val2(buf, base + 1, q, vu, vy)
-    lz = _val2(buf, base + 2, q, vu, vy)
-    dcp = _val2(buf, base + 3, q, vu, vy)
+    dh, ds, lz, dcp = _vals4(buf, base, q, vu, vy)
     if dh != dh or ds != ds or lz != lz or dcp != dcp:
         return math.nan, math.nan, math.nan, math.nan, 1
     h0, s0, cp0, _, st = _ideal(buf, T)
@@ -254,21 +271,17 @@ def _values(buf, h, T, p, u, i, vu, y):
     return h0 + dh, s0 + ds - R * (u - U_IDEAL), p * math.exp(lz) / (R * T), cp0 + dcp, 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _state(buf, h, T, p, u, i, vu, y, sb):
     """The eight numbers of :func:`thermo` (u = ln p, its cell `i` and weights `vu`), status."""
     base, vy = _cell2(buf, h, i, y)
     if base < 0:
         return NAN4 + NAN4 + (1,)
     q = int(buf[h + 5])
-    dh = _val2(buf, base, q, vu, vy)
-    ds = _val2(buf, base + 1, q, vu, vy)
-    lz = _val2(buf, base + 2, q, vu, vy)
-    dcp = _val2(buf, base + 3, q, vu, vy)
+    dh, ds, lz, dcp = _vals4(buf, base, q, vu, vy)
     if dh != dh or ds != ds or lz != lz or dcp != dcp:
         return NAN4 + NAN4 + (1,)
-    hu, hy = _du2(buf, base, q, vu, vy), _dy2(buf, base, q, vu, vy)
-    lzu, lzy = _du2(buf, base + 2, q, vu, vy), _dy2(buf, base + 2, q, vu, vy)
+    hu, hy, lzu, lzy = _slopes_h_lz(buf, base, q, vu, vy)
     h0, s0, cp0, h0T, st = _ideal(buf, T)
     if st != 0:
         return NAN4 + NAN4 + (1,)
@@ -314,7 +327,12 @@ def thermo_values(buf, h, T, p, y):
 @njit(cache=True)
 def gas_state(buf, T, p, out):
     """Gas at (T [K], p [Pa]) into `out` (length 8, see :func:`thermo`); returns the status."""
-    r = gas_slopes(buf, T, p)
+    if not p > 0.0:
+        return 1
+    u = math.log(p)
+    Tb, sb = base_T(buf, u)
+    i, vu = _ucell(buf, H_GAS, u)
+    r = _state(buf, H_GAS, T, p, u, i, vu, T - Tb, sb)
     if r[8] != 0:
         return 1
     out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7] = r[:8]
@@ -354,15 +372,14 @@ def liquid(buf, T, p):
     return thermo_values(buf, H_LIQ, T, p, T)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _transport_at(buf, i, vu, y):
     """Viscosity, conductivity at u cell `i` (weights `vu`) and `y`, status."""
     base, vy = _cell2(buf, H_GAS, i, y)
     if base < 0:
         return math.nan, math.nan, 1
     q = int(buf[H_GAS + 5])
-    mu = _val2(buf, base + 4, q, vu, vy)
-    k = _val2(buf, base + 5, q, vu, vy)
+    mu, k = _vals2(buf, base + 4, q, vu, vy)
     if mu != mu or k != k:
         return math.nan, math.nan, 1
     return mu, k, 0
