@@ -339,18 +339,24 @@ def gas_state(buf, T, p, out):
     return 0
 
 
-@njit(cache=True)
-def gas(buf, T, p):
-    """h [J/kg], s [J/(kg K)], rho [kg/m3], cp [J/(kg K)] of the gas, and the status.
-
-    Not 0: the numbers are NaN.
-    """
+@njit(cache=True, inline="always")
+def _gas(buf, T, p):
+    """:func:`gas`, inlined into its compiled callers."""
     if not p > 0.0:
         return math.nan, math.nan, math.nan, math.nan, 1
     u = math.log(p)
     Tb, _ = base_T(buf, u)
     i, vu = _ucell(buf, H_GAS, u)
     return _values(buf, H_GAS, T, p, u, i, vu, T - Tb)
+
+
+@njit(cache=True)
+def gas(buf, T, p):
+    """h [J/kg], s [J/(kg K)], rho [kg/m3], cp [J/(kg K)] of the gas, and the status.
+
+    Not 0: the numbers are NaN.
+    """
+    return _gas(buf, T, p)
 
 
 @njit(cache=True)

@@ -104,7 +104,7 @@ def gas(bO, bC, bW, MO, MC, MW, wO, wC, wW, T, p):
     for k in range(3):
         w = _pick(k, wO, wC, wW)
         if w > 0.0:
-            hk, sk, rk, cpk, st = K.gas(_pick(k, bO, bC, bW), T, _pick(k, yO, yC, yW) * p)
+            hk, sk, rk, cpk, st = K._gas(_pick(k, bO, bC, bW), T, _pick(k, yO, yC, yW) * p)
             if st != 0:
                 return 0.0, 0.0, 0.0, 0.0, 1
             h += w * hk
@@ -217,24 +217,44 @@ def wilke(y, mu, k, M, n):
 
 
 @njit(cache=True)
+def _wilke3(y, mu, k, M, n):
+    """:func:`wilke` on tuples of three (the first `n` used): the same operations, no arrays."""
+    mu_mix = k_mix = 0.0
+    for i in range(n):
+        den = 0.0
+        for j in range(n):
+            den += y[j] * _phi(mu[i], mu[j], M[i], M[j])
+        mu_mix += y[i] * mu[i] / den
+        k_mix += y[i] * k[i] / den
+    return mu_mix, k_mix
+
+
+@njit(cache=True)
 def transport(bO, bC, bW, MO, MC, MW, wO, wC, wW, T, p):
     """Viscosity [Pa s] and conductivity [W/(m K)] of the mixture, and status."""
     yO, yC, yW, st = moles(wO, wC, wW, MO, MC, MW)
     if st != 0:
         return 0.0, 0.0, st
-    y, mu, kk, M = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    # the species present, in the order O2, CO2, H2O, packed to the front
+    y0 = y1 = y2 = mu0 = mu1 = mu2 = k0 = k1 = k2 = M0 = M1 = M2 = 0.0
     n = 0
     for c in range(3):
         if _pick(c, wO, wC, wW) > 0.0:
-            y[n] = _pick(c, yO, yC, yW)
-            M[n] = _pick(c, MO, MC, MW)
-            mu[n], kk[n], st = K.transport(_pick(c, bO, bC, bW), T, y[n] * p)
+            yc = _pick(c, yO, yC, yW)
+            muc, kc, st = K.transport(_pick(c, bO, bC, bW), T, yc * p)
             if st != 0:
                 return 0.0, 0.0, 1
+            Mc = _pick(c, MO, MC, MW)
+            if n == 0:
+                y0, mu0, k0, M0 = yc, muc, kc, Mc
+            elif n == 1:
+                y1, mu1, k1, M1 = yc, muc, kc, Mc
+            else:
+                y2, mu2, k2, M2 = yc, muc, kc, Mc
             n += 1
     if n == 1:
-        return mu[0], kk[0], 0
-    mu_mix, k_mix = wilke(y, mu, kk, M, n)
+        return mu0, k0, 0
+    mu_mix, k_mix = _wilke3((y0, y1, y2), (mu0, mu1, mu2), (k0, k1, k2), (M0, M1, M2), n)
     return mu_mix, k_mix, 0
 
 
@@ -312,7 +332,7 @@ def _stream(bO, bC, MO, MC, T, p, g_ox, T_dew, dry):
     r = p_v / p_O2 * MC / MO
     m_v = min(r * g_ox, 1.0 - g_ox)
     xl = 1.0 - g_ox - m_v
-    hO, _, _, cpO, st = K.gas(bO, T, p_O2)
+    hO, _, _, cpO, st = K._gas(bO, T, p_O2)
     if st != 0:
         return nan, nan, nan, nan, nan, nan, 1
     mg = g_ox + m_v
