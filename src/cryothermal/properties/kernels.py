@@ -14,6 +14,15 @@ slope]; cells of a 2-D table hold the 16 node numbers (4 corners x value,
 d/du, d/dy, d2/dudy) of each quantity, ordered ``(a, ku, b, ky)``.
 Status codes returned last: 0 inside the table, 1 outside (or a node HEOS
 could not compute).
+
+The scalar kernels allocate nothing: they return tuples (the ``out``-array forms
+:func:`gas_state` and :func:`thermo` stay for their callers), a 1-D table's cell
+and weights are found once for all the columns wanted, a 2-D lookup sums only
+the values and slopes used, and the small helpers are inlined into their callers
+(``inline="always"``: no call, no reference count of the buffer per helper).  The
+leading-underscore forms ``_gas``, ``_transport``, ``_thermo_values`` inline the
+public kernels into compiled callers.  Every number is the one of the former
+array-based code, bit for bit (``tests/test_kernels_bitwise.py``).
 """
 
 from __future__ import annotations
@@ -316,12 +325,18 @@ def thermo_state(buf, h, T, p, y, sb):
     return _state(buf, h, T, p, u, i, vu, y, sb)
 
 
-@njit(cache=True)
-def thermo_values(buf, h, T, p, y):
-    """:func:`thermo`'s h, s, rho, cp only, status (NaN when not 0)."""
+@njit(cache=True, inline="always")
+def _thermo_values(buf, h, T, p, y):
+    """:func:`thermo_values`, inlined into its compiled callers."""
     u = math.log(p)
     i, vu = _ucell(buf, h, u)
     return _values(buf, h, T, p, u, i, vu, y)
+
+
+@njit(cache=True)
+def thermo_values(buf, h, T, p, y):
+    """:func:`thermo`'s h, s, rho, cp only, status (NaN when not 0)."""
+    return _thermo_values(buf, h, T, p, y)
 
 
 @njit(cache=True)
@@ -391,15 +406,21 @@ def _transport_at(buf, i, vu, y):
     return mu, k, 0
 
 
-@njit(cache=True)
-def transport(buf, T, p):
-    """Viscosity [Pa s], conductivity [W/(m K)] of the gas, and the status."""
+@njit(cache=True, inline="always")
+def _transport(buf, T, p):
+    """:func:`transport`, inlined into its compiled callers."""
     if not p > 0.0:
         return 0.0, 0.0, 1
     u = math.log(p)
     Tb, _ = base_T(buf, u)
     i, vu = _ucell(buf, H_GAS, u)
     return _transport_at(buf, i, vu, T - Tb)
+
+
+@njit(cache=True)
+def transport(buf, T, p):
+    """Viscosity [Pa s], conductivity [W/(m K)] of the gas, and the status."""
+    return _transport(buf, T, p)
 
 
 @njit(cache=True)
