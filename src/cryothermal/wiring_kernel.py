@@ -21,8 +21,9 @@ excess ratio, CO2 saturated or freezing in the OSH, ...), which
 :func:`CompiledRHS.__call__` answers with ``None``.
 
 Cost (measured at the design point of maximum power, warm-started one state step away,
-CPU time, one run): ``evaluate`` 0.68-0.71 ms, this kernel 0.42 ms, two OSH solutions
-of about 0.22 ms each and 46 us for the rest of the right-hand side; the OSH bounds it.
+CPU time, one run, with the table kernels of this commit): ``evaluate`` 0.52 ms, this
+kernel 0.32 ms: two OSH solutions of about 0.19 ms each (one when the warm start is at
+the same state) and 12 us for the rest of the right-hand side; the OSH bounds it.
 One simulated hour after a torque step: BDF 0.594 -> 0.518 s, CVODE 0.504 -> 0.457 s
 (min of 4; the time series' rows, which call ``evaluate``, are about half of it); a 240 h
 mission: BDF 66.2 -> 46.1 s, CVODE 31.3 -> 23.8 s, with the same counts of evaluations.
