@@ -72,6 +72,9 @@ def main(argv: list[str] | None = None) -> int:
     if getattr(args, "properties", None):
         from ..properties.fluids import set_default_path
         set_default_path(args.properties)
+    if hasattr(args, "properties") and args.properties != "exact":
+        from ..kernel_cache import note_first_use
+        note_first_use()  # the tables path compiles its kernels on the first run
     try:
         return args.func(args)
     except CryothermalError as exc:
