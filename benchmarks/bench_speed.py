@@ -7,7 +7,9 @@ compare the ratios.  Wall-clock times (``--clock cpu``: the process's CPU time f
 the in-process cases); the stationary points and evaluations are medians of
 ``--repeat`` runs on a warm model.
 
-Cases: a stationary point at each design point, one right-hand-side evaluation,
+Cases: a stationary point at each design point, one right-hand-side evaluation (the
+model's full ``evaluate``, cold and warm-started, and on the tables the integrators'
+compiled right-hand side, :mod:`cryothermal.wiring_kernel`, warm-started),
 ``cryothermal report`` (design case and variant, all cores), one simulated hour after
 a torque step and a mission profile of ``--mission-hours`` (average LOX valve, with
 each integrator of ``--methods``: scipy's BDF and SUNDIALS CVODE by default), and the
@@ -33,6 +35,7 @@ from cryothermal.model import WARM_KEYS
 from cryothermal.simulation import simulate
 from cryothermal.states import index
 from cryothermal.studies.design_points import operating_range
+from cryothermal.wiring_kernel import CompiledRHS
 
 PATHS = ("exact", "tables")
 #: integrators timed on the runs
@@ -73,6 +76,12 @@ def bench_points(path: str, repeat: int) -> dict[str, float]:
     warm = {k: a[k] for k in WARM_KEYS}
     out["evaluation, warm start"] = _median(lambda: model.evaluate(r.x, r.inputs, warm=warm),
                                             10 * repeat)
+    # the integrators' right-hand side (PlantODE.f): on the tables the whole evaluation in one
+    # compiled kernel (wiring_kernel), warm-started the same way; on the exact path the Python
+    rhs = CompiledRHS.for_model(model)
+    if rhs is not None and rhs(r.x, r.inputs, warm) is not None:
+        out["right-hand side, compiled, warm"] = _median(lambda: rhs(r.x, r.inputs, warm),
+                                                         10 * repeat)
     return out
 
 
@@ -90,9 +99,14 @@ def bench_report(path: str) -> float:
 
 
 def _run(path: str, sc: Scenario, method: str = "bdf") -> tuple[float, int]:
-    """Wall time [s] of the run and its integrator's count of right-hand-side evaluations."""
+    """Wall time [s] of the run and its integrator's count of right-hand-side evaluations.
+
+    A 10 s run of the same scenario first, not timed: the compiled kernels are loaded from
+    numba's cache once per process, and that load is not the run's cost.
+    """
     model = ct.CryothermalModel(ct.design_case(), path)
     sc = replace(sc, solver=replace(sc.solver, method=method))
+    simulate(replace(sc, duration=10.0), model=model, progress=False)
     t0 = CLOCK[0]()
     res = simulate(sc, model=model, progress=False)
     dt = CLOCK[0]() - t0
@@ -169,7 +183,8 @@ def main() -> None:
     if "version" in want:
         for p in a.paths:
             _record(rows, "cryothermal --version", p, _cli(["--version"]))
-    goal_of = {"point": "point", "evaluation": "evaluation", "report": "report",
+    goal_of = {"point": "point", "evaluation": "evaluation", "right-hand side": "evaluation",
+               "report": "report",
                "1 h": "hour", "mission": "mission", "cryothermal": "version"}
     print(f"{'case':<34} {'exact':>10} {'tables':>10} {'ratio':>7} {'goal':>9}")
     for name, t in rows.items():
