@@ -196,17 +196,22 @@ def solve_task(task: PointTask) -> PointResult:
 def warm_up(tasks: Iterable[PointTask]) -> None:
     """Load in this process what the first point of a model loads lazily, before workers fork.
 
-    The first stationary point of a process imports the property library for
-    the evaporator's liquid-CO2 transport tables (CoolProp: seconds), loads the
-    compiled kernels from their cache and fills the model's caches (its
-    reference Jacobian).  Solving each task of `tasks` here once (its result is
+    The first stationary point of a process loads the compiled kernels from
+    their cache and fills the model's caches (its reference Jacobian).  Solving each task of `tasks` here once (its result is
     not kept; a failure is ignored) does it once in the parent, so the forked
     workers inherit it all instead of each doing it again on its first point.
+    The point solved is the set's maximum-power design point (inside the
+    property tables, so the exact path's library is not loaded here for nothing).
     The points the workers then compute are the same: a point depends on its
     own inputs only.
     """
+    from .design_points import operating_range
     for t in tasks:
-        solve_task(t)
+        # at the set's maximum-power design point with its own f, not at the task's inputs:
+        # a point far out (a sweep's end) can leave the property tables in its iterations
+        # and import the exact path's library here, serially (CoolProp: 2-3 s)
+        d = operating_range(t.params)["max_power"]
+        solve_task(dataclasses.replace(t, n=d["n"], C_r=d["C_r"], f=None))
     if "matplotlib" in sys.modules:
         # the figures are drawn on the same workers: their renderer, imported once here
         import matplotlib.backends.backend_agg  # noqa: F401
