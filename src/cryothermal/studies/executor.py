@@ -197,8 +197,9 @@ def warm_up(tasks: Iterable[PointTask]) -> None:
     """Load in this process what the first point of a model loads lazily, before workers fork.
 
     The first stationary point of a process loads the compiled kernels from
-    their cache and fills the model's caches (its reference Jacobian).  Solving each task of `tasks` here once (its result is
-    not kept; a failure is ignored) does it once in the parent, so the forked
+    their cache and fills the model's caches (its reference Jacobian).  Solving
+    one point for each task of `tasks` here (its result is not kept; a failure
+    is ignored) does it once in the parent, so the forked
     workers inherit it all instead of each doing it again on its first point.
     The point solved is the set's maximum-power design point (inside the
     property tables, so the exact path's library is not loaded here for nothing).
