@@ -1,6 +1,7 @@
 """The study commands end to end: `cryothermal sweep-f`, `map`, `report`, errors and Ctrl-C."""
 
 import os
+import re
 import selectors
 import signal
 import subprocess
@@ -86,14 +87,20 @@ def test_bad_arguments_one_line(run, args, needle):
 def test_ctrl_c_still_writes_the_table(tmp_path):
     out = tmp_path / "m"
     # enough points (each a few ms on the tabulated path) that the run is still going when it is hit
-    proc = subprocess.Popen([sys.executable, "-m", "cryothermal", "map", "--speed-count", "10",
-                             "--torque-count", "40", "--out", str(out), "--progress", "always",
+    # 1600 points: a few seconds on the compiled tables path, so the interrupt lands mid-run
+    proc = subprocess.Popen([sys.executable, "-m", "cryothermal", "map", "--speed-count", "20",
+                             "--torque-count", "80", "--out", str(out), "--progress", "always",
                              "--workers", "2"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     sel = selectors.DefaultSelector()
     sel.register(proc.stderr, selectors.EVENT_READ)
     seen, t_end = b"", time.monotonic() + 120
+
+    def done() -> int:  # points done, from the progress bar's last count (it may skip numbers)
+        counts = re.findall(rb"(\d+)/1600", seen)
+        return int(counts[-1]) if counts else 0
+
     # wait until a few points are done (the progress bar shows them), then interrupt
-    while b"3/400" not in seen and b"4/400" not in seen and time.monotonic() < t_end:
+    while done() < 3 and time.monotonic() < t_end:
         if sel.select(timeout=1.0):
             chunk = os.read(proc.stderr.fileno(), 4096)
             if not chunk:
@@ -104,7 +111,7 @@ def test_ctrl_c_still_writes_the_table(tmp_path):
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, (seen + err).decode(errors="replace")
     m = read_table(out / "map.csv")
-    assert len(m) == 400
+    assert len(m) == 1600
     st = set(m["status"])
     assert "ok" in st and "interrupted" in st
     assert (out / "figures" / "fig19_CLF.png").exists()

@@ -14,14 +14,17 @@ import os
 import sys
 from pathlib import Path
 
-#: the kernel whose cache entry stands for all of them (it is compiled last, calling the rest)
-WITNESS = "wiring_kernel"
+#: kernels every computing command calls, whose cache entries stand for all of them
+#: (package subfolder, module)
+WITNESSES = (("plant", "osh_kernel"), ("plant", "compressor_kernel"),
+             ("plant", "evaporator_kernel"))
 NOTE = ("cryothermal: first use: compiling the plant's numba kernels once (a minute or two); "
         "later runs load them from the cache")
 
 
 def _cache_dirs() -> list[Path]:
-    dirs = [Path(__file__).resolve().parent / "__pycache__"]
+    root = Path(__file__).resolve().parent
+    dirs = sorted({root / sub / "__pycache__" for sub, _ in WITNESSES})
     if os.environ.get("NUMBA_CACHE_DIR"):
         dirs.append(Path(os.environ["NUMBA_CACHE_DIR"]))
     xdg = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
@@ -30,11 +33,15 @@ def _cache_dirs() -> list[Path]:
 
 
 def cached() -> bool:
-    """True when an index file of the compiled right-hand side is in one of numba's cache folders."""
-    for d in _cache_dirs():
-        if d.is_dir() and next(d.rglob(f"{WITNESS}.*.nbi"), None) is not None:
-            return True
-    return False
+    """True when every kernel of :data:`WITNESSES` has an index file in one of numba's cache folders."""
+    dirs = [d for d in _cache_dirs() if d.is_dir()]
+    return all(any(next(d.rglob(f"{mod}.*.nbi"), None) is not None for d in dirs)
+               for _, mod in WITNESSES)
+
+
+#: set by the command line: models built on the tables then print :data:`NOTE` when needed
+ANNOUNCE = [False]
+_SAID = [False]
 
 
 def note_first_use(stream=None) -> bool:
@@ -43,3 +50,14 @@ def note_first_use(stream=None) -> bool:
         return False
     print(NOTE, file=stream or sys.stderr, flush=True)
     return True
+
+
+def announce() -> None:
+    """:func:`note_first_use`, once a process, where the command line asked for it (:data:`ANNOUNCE`).
+
+    Called when a model is built on the property tables, i.e. just before the kernels are
+    first needed, so a command refused for a bad input never prints it.
+    """
+    if ANNOUNCE[0] and not _SAID[0]:
+        _SAID[0] = True
+        note_first_use()

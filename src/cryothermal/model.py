@@ -102,7 +102,7 @@ from dataclasses import replace
 import numpy as np
 
 from . import auxiliaries as outputs
-from . import o2_line, wiring, wiring_kernel
+from . import kernel_cache, o2_line, wiring, wiring_kernel
 from .errors import OperatingPointError
 from .events import SPEED_MARGIN  # noqa: F401 - re-exported (the run's stall margin)
 from .inputs import ACTUATORS, LOX_VALVE_MODES, Inputs, actuator_range, check_actuators
@@ -151,6 +151,8 @@ class CryothermalModel:
         self.fuel = Fuel(f.x_C, f.y_H, 0.0)
         self.fuel = Fuel(f.x_C, f.y_H, f.HHV + self.fuel.c_H2O * h_liq)
         self.T_triple_CO2 = self.fl.T_triple["CO2"]
+        if getattr(self.fl, "mixture_args", None) is not None:
+            kernel_cache.announce()  # the command line's note of a first compile
 
     # -----------------------------------------------------------------------------
     def default_inputs(self, n_set: float, C_r: float, **changes) -> Inputs:
