@@ -4,7 +4,7 @@ The kernels of the tables path (:mod:`cryothermal.wiring_kernel` and the block k
 calls) are compiled by numba on their first call and cached (``cache=True``): next to their
 sources in ``__pycache__`` when the package folder is writable, else under
 ``NUMBA_CACHE_DIR`` or numba's per-user cache folder.  The first run after an install
-compiles them, which takes a minute or two on a small machine; the command line says so
+compiles them, which takes a few minutes on a small machine (about 3 min on 2 cores); the command line says so
 instead of appearing to hang.
 """
 
@@ -18,7 +18,7 @@ from pathlib import Path
 #: (package subfolder, module)
 WITNESSES = (("plant", "osh_kernel"), ("plant", "compressor_kernel"),
              ("plant", "evaporator_kernel"))
-NOTE = ("cryothermal: first use: compiling the plant's numba kernels once (a minute or two); "
+NOTE = ("cryothermal: first use: compiling the plant's numba kernels once (a few minutes); "
         "later runs load them from the cache")
 
 
