@@ -88,25 +88,9 @@ def dry_gas_slopes(fl: Fluids, T: float, p: float, g: float, where: str = BLOCK)
     return rho, h, rho_p, rho_T, rho_g, h_p, h_T, h_g
 
 
-def solve_rates(g: float, V: float, rho: float, h: float, rho_p: float, rho_T: float,
-                rho_g: float, h_p: float, h_T: float, h_g: float, dM: float, dU: float,
-                dMox: float) -> tuple[float, float, float]:
-    """dp/dt [Pa/s], dT/dt [K/s], dg/dt [1/s] of a volume `V` [m3] of dry gas from its mass,
-    energy and O2 balances, given its state and slopes (:func:`dry_gas_slopes`).
-
-    ``M = rho V``, ``U = V (rho h - p)``, ``M_ox = g M``: ``dg/dt = (dM_ox/dt - g dM/dt) / M``,
-    then (dp/dt, dT/dt) from the mass and energy rows by Cramer's rule.
-    """
-    M = rho * V
-    a11, a12, a13 = V * rho_p, V * rho_T, V * rho_g
-    a21 = V * (rho_p * h + rho * h_p - 1.0)
-    a22 = V * (rho_T * h + rho * h_T)
-    a23 = V * (rho_g * h + rho * h_g)
-    dg = (dMox - g * dM) / M
-    r1 = dM - a13 * dg
-    r2 = dU - a23 * dg
-    det = a11 * a22 - a12 * a21
-    return (r1 * a22 - a12 * r2) / det, (a11 * r2 - a21 * r1) / det, dg
+#: dp/dt, dT/dt, dg/dt of a dry-gas volume from its balances and slopes: arithmetic only, so
+#: the compiled function serves both paths (:func:`.omm_kernel.solve_rates`)
+solve_rates = kernel.solve_rates
 
 
 def _inventory(fl: Fluids, p: float, T: float, g: float, V: float) -> np.ndarray:

@@ -205,20 +205,8 @@ def _phi(mu_i, mu_j, M_i, M_j):
 
 @njit(cache=True)
 def wilke(y, mu, k, M, n):
-    """Viscosity and conductivity of `n` species (first `n` of y, mu, k, M) by Wilke's rule."""
-    mu_mix = k_mix = 0.0
-    for i in range(n):
-        den = 0.0
-        for j in range(n):
-            den += y[j] * _phi(mu[i], mu[j], M[i], M[j])
-        mu_mix += y[i] * mu[i] / den
-        k_mix += y[i] * k[i] / den
-    return mu_mix, k_mix
-
-
-@njit(cache=True)
-def _wilke3(y, mu, k, M, n):
-    """:func:`wilke` on tuples of three (the first `n` used): the same operations, no arrays."""
+    """Viscosity and conductivity of `n` species (first `n` of y, mu, k, M) by Wilke's rule
+    (arrays, or tuples of three on the scalar paths: numba compiles each once)."""
     mu_mix = k_mix = 0.0
     for i in range(n):
         den = 0.0
@@ -254,7 +242,7 @@ def transport(bO, bC, bW, MO, MC, MW, wO, wC, wW, T, p):
             n += 1
     if n == 1:
         return mu0, k0, 0
-    mu_mix, k_mix = _wilke3((y0, y1, y2), (mu0, mu1, mu2), (k0, k1, k2), (M0, M1, M2), n)
+    mu_mix, k_mix = wilke((y0, y1, y2), (mu0, mu1, mu2), (k0, k1, k2), (M0, M1, M2), n)
     return mu_mix, k_mix, 0
 
 
