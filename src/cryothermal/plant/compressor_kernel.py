@@ -39,6 +39,7 @@ import math
 
 import numpy as np
 
+from ..properties import bspline
 from ..properties import mixture_kernels as MK
 from ..properties.kernels import njit
 from ..units import RPM
@@ -157,26 +158,6 @@ def _span(mp, o, n, k, x):
 
 
 @njit(cache=True)
-def _basis(mp, o, k, x, l, h, hh):
-    """The k + 1 non-zero B-splines at `x` in knot interval `l` into `h` (FITPACK ``fpbspl``,
-    de Boor's recurrence; `hh` scratch)."""
-    h[0] = 1.0
-    for j in range(1, k + 1):
-        for i in range(j):
-            hh[i] = h[i]
-        h[0] = 0.0
-        for i in range(1, j + 1):
-            li = l + i
-            lj = li - j
-            if mp[o + li] == mp[o + lj]:
-                h[i] = 0.0
-                continue
-            f = hh[i - 1] / (mp[o + li] - mp[o + lj])
-            h[i - 1] = h[i - 1] + f * (mp[o + li] - x)
-            h[i] = f * (x - mp[o + lj])
-
-
-@njit(cache=True)
 def map_values(mp, n, x):
     """Both splines of the map at (n [rpm], x [-]) unclamped: (eta_is, eta_vol) as FITPACK's
     ``bispev`` (``RectBivariateSpline.__call__``) sums them."""
@@ -186,9 +167,9 @@ def map_values(mp, n, x):
     w = np.empty(4 * (K_MAX + 1))
     wx, wy, hh = w[:K_MAX + 1], w[K_MAX + 1:2 * K_MAX + 2], w[2 * K_MAX + 2:]
     lx, ax = _span(mp, otx, nx, kx, n)
-    _basis(mp, otx, kx, ax, lx, wx, hh)
+    bspline.basis(mp, otx, kx, ax, lx, wx, hh)
     ly, ay = _span(mp, oty, ny, ky, x)
-    _basis(mp, oty, ky, ay, ly, wy, hh)
+    bspline.basis(mp, oty, ky, ay, ly, wy, hh)
     nky1 = ny - ky - 1
     o_is, o_vol = int(mp[M_OIS]), int(mp[M_OVOL])
     z_is = z_vol = 0.0

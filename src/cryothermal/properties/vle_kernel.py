@@ -32,6 +32,7 @@ import math
 
 import numpy as np
 
+from . import bspline
 from .kernels import njit
 
 # header slots
@@ -152,22 +153,7 @@ def _bspl(buf, ot, n, k, x, h):
         else:
             hi = mid - 1
     l = lo
-    hh = np.empty(k)
-    h[0] = 1.0
-    for j in range(1, k + 1):
-        for i in range(j):
-            hh[i] = h[i]
-        h[0] = 0.0
-        for i in range(1, j + 1):
-            li = l + i
-            lj = li - j
-            tli, tlj = buf[ot + li - 1], buf[ot + lj - 1]
-            if tli != tlj:
-                f = hh[i - 1] / (tli - tlj)
-                h[i - 1] = h[i - 1] + f * (tli - arg)
-                h[i] = f * (arg - tlj)
-            else:
-                h[i] = 0.0
+    bspline.basis(buf, ot, k, arg, l - 1, h, np.empty(k))   # fpbspl (l 1-based here)
     return l - k1
 
 
