@@ -68,14 +68,19 @@ class ScenarioSchedule:
         self.signals = {k: scenario.signal(k, params) for k in INPUTS}
         self.base = base
         self._bp = scenario.breakpoints()
+        self._last: tuple = (None, None)     # ((t, left), Inputs) of the last call of at()
 
     def at(self, t: float, left: bool = False) -> Inputs:
         """Inputs at time `t` [s] (the values before a jump if `left`)."""
+        if (t, left) == self._last[0]:     # asked again at one t (Jacobian columns, events, rows)
+            return self._last[1]
         s = self.signals
-        return replace(self.base, n_set=s["n_set"].value(t, left), C_r=s["C_r"].value(t, left),
-                       T_e=s["T_e"].value(t, left), g_sox_set=s["g_sox_set"].value(t, left),
-                       p_c_set=s["p_c_set"].value(t, left), p_so_set=s["p_so_set"].value(t, left),
-                       dn_set_dt=s["n_set"].slope(t, left), dT_e_dt=s["T_e"].slope(t, left))
+        u = replace(self.base, n_set=s["n_set"].value(t, left), C_r=s["C_r"].value(t, left),
+                    T_e=s["T_e"].value(t, left), g_sox_set=s["g_sox_set"].value(t, left),
+                    p_c_set=s["p_c_set"].value(t, left), p_so_set=s["p_so_set"].value(t, left),
+                    dn_set_dt=s["n_set"].slope(t, left), dT_e_dt=s["T_e"].slope(t, left))
+        self._last = ((t, left), u)
+        return u
 
     def breakpoints(self) -> list[float]:
         return list(self._bp)

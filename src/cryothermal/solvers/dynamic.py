@@ -153,6 +153,8 @@ class PlantODE:
         self.limits.update(limits or {})
         self.model = model
         self.schedule = schedule
+        #: the last inputs asked for: ((t, valve, left), Inputs); the schedule is a function of t
+        self._inputs_at: tuple = (None, None)
         self.lox_valve = lox_valve
         self.progress = progress
         self.band = model.p.controllers.dp_so_band
@@ -176,10 +178,16 @@ class PlantODE:
         left : bool
             At a discontinuity of the inputs, take the values before it.
         """
+        key = (t, valve, left)
+        if key == self._inputs_at[0]:   # the Jacobian's columns and the events ask again at one t
+            return self._inputs_at[1]
         u = self.schedule.at(t, left)
         if self.lox_valve == "average":
-            return replace(u, lox_valve="average")
-        return replace(u, lox_valve="given", vlox=1.0 if valve else 0.0)
+            u = replace(u, lox_valve="average")
+        else:
+            u = replace(u, lox_valve="given", vlox=1.0 if valve else 0.0)
+        self._inputs_at = (key, u)
+        return u
 
     def evaluate(self, t: float, y, valve: bool, left: bool = False) -> dict:
         """The model's auxiliaries at time `t` [s] and state `y`.
