@@ -114,7 +114,12 @@ STORED_RUN = ("torque_step", 6.0)
 
 
 def store(path: Path) -> None:
-    """Write the lean reference of the regression test from this checkout's outputs."""
+    """Write the lean reference of the regression test from this checkout's outputs.
+
+    An existing reference at `path` is compared first: the move of every stored value is
+    printed (relative to the value for the points, to the test's scale of each state for
+    the run), so that the commit writing it again can say how far it moved.
+    """
     import cryothermal as ct
     from cryothermal.properties import CoolPropFluids
     from cryothermal.studies.design_points import operating_range
@@ -132,7 +137,37 @@ def store(path: Path) -> None:
     last = res.trajectory.y[-1]
     run = {"example": example, "duration": T, "status": res.status, "t_end": float(res.data.index[-1]),
            "y_end": [float(v) for v in last], "events": [e.kind for e in res.trajectory.events]}
-    path.write_text(json.dumps({"points": points, "run": run}, indent=1) + "\n")
+    new = {"points": points, "run": run}
+    if path.exists():
+        _print_move(json.loads(path.read_text()), new, res.trajectory.y[0])
+    path.write_text(json.dumps(new, indent=1) + "\n")
+
+
+def _print_move(old: dict, new: dict, y0) -> None:
+    """The move of each stored value from the reference `old` to `new`: per point, the largest
+    relative move of its states and of its values; per component of the run's end state, its
+    move relative to the scale tests/test_reference_outputs.py uses, max(|y_end|, |y_0|)."""
+    from cryothermal.events import QUADRATURES
+    from cryothermal.model import STATES
+
+    for name, pt in new["points"].items():
+        o = old["points"].get(name)
+        if o is None:
+            print(f"point {name}: new")
+            continue
+        dx = max((_rel(a, b), s) for a, b, s in zip(o["x"], pt["x"], STATES))
+        dv = max((_rel(o["values"].get(k, math.nan), v), k) for k, v in pt["values"].items())
+        print(f"point {name:14s} states max rel move {dx[0]:.2e} ({dx[1]}), "
+              f"values {dv[0]:.2e} ({dv[1]})")
+    r_old, r_new = old["run"], new["run"]
+    names = list(STATES) + [q[0] for q in QUADRATURES]
+    for key in ("status", "events", "t_end"):
+        if r_old.get(key) != r_new[key]:
+            print(f"run {key}: {r_old.get(key)!r} -> {r_new[key]!r}")
+    for k, (a, b) in enumerate(zip(r_old["y_end"], r_new["y_end"])):
+        scale = max(abs(a), abs(float(y0[k]))) or 1.0
+        print(f"run y_end {names[k] if k < len(names) else k:12s} {a: .12e} -> {b: .12e}  "
+              f"move {abs(b - a) / scale:.2e} of its scale")
 
 
 def _rel(a, b) -> float:

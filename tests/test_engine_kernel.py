@@ -5,8 +5,8 @@ Each block's public function runs its compiled twin on the tables
 and its Python reference with ``compiled=False``; both must give the same
 numbers (the same operations in the same order: within 1e-12 relative) on random
 plant states across the engine map and beyond its ends, and the same errors
-where the Python raises.  The analytic inventory slopes of the OMM and of the
-separator are checked against central differences.
+where the Python raises.  (The analytic inventory slopes of the OMM and of the
+separator against central differences: ``tests/test_slopes.py``.)
 """
 
 import math
@@ -132,18 +132,15 @@ def test_separator_pressure_rate_and_omm_match_reference(model):
         p_w = fl.p_sat("H2O", T_ws)
         rates = (rng.normal(0.0, 1e-3), float(rng.choice([0.0, rng.normal(0.0, 1e-3)])),
                  float(rng.choice([0.0, rng.normal(0.0, 0.01)])))
-        for analytic in (False, True):
-            a = separator.pressure_rate(fl, p_c, T_ws, g, p_w, P.separator.V_ws, *rates,
-                                        analytic=analytic)
-            b = separator.pressure_rate(fl, p_c, T_ws, g, p_w, P.separator.V_ws, *rates,
-                                        compiled=False, analytic=analytic)
-            worst = max(worst, *map(_rel, a, b))
+        a = separator.pressure_rate(fl, p_c, T_ws, g, p_w, P.separator.V_ws, *rates)
+        b = separator.pressure_rate(fl, p_c, T_ws, g, p_w, P.separator.V_ws, *rates,
+                                    compiled=False)
+        worst = max(worst, *map(_rel, a, b))
         st = (rng.uniform(0.9e5, 1.3e5), rng.uniform(285.0, 330.0), rng.uniform(0.05, 0.6))
         bal = (rng.normal(0.0, 1e-3), rng.normal(0.0, 300.0), rng.normal(0.0, 3e-4))
-        for analytic in (False, True):
-            a = omm.state_derivatives(fl, *st, P.omm.V_b, *bal, analytic=analytic)
-            b = omm.state_derivatives(fl, *st, P.omm.V_b, *bal, compiled=False, analytic=analytic)
-            worst = max(worst, *map(_rel, a, b))
+        a = omm.state_derivatives(fl, *st, P.omm.V_b, *bal)
+        b = omm.state_derivatives(fl, *st, P.omm.V_b, *bal, compiled=False)
+        worst = max(worst, *map(_rel, a, b))
         flows = rng.uniform(0.0, 0.05, 11)
         worst = max(worst, *map(_rel, omm.balances(*flows), omm_kernel.balances(*flows)))
         dp, rho = rng.normal(0.0, 3e3), rng.uniform(0.5, 3.0)
@@ -153,54 +150,8 @@ def test_separator_pressure_rate_and_omm_match_reference(model):
     assert worst <= RTOL, worst
 
 
-def test_solve3_matches_numpy_and_reports_a_singular_matrix():
-    rng = np.random.default_rng(12)
-    for _ in range(200):
-        A, b = rng.normal(size=(3, 3)) * np.array([1e-8, 1e-3, 1.0]), rng.normal(size=3)
-        x0, x1, x2, st = omm_kernel.solve3(A.copy(), b.copy())
-        assert st == 0
-        np.testing.assert_allclose([x0, x1, x2], np.linalg.solve(A, b), rtol=1e-9)
-    assert omm_kernel.solve3(np.ones((3, 3)), np.ones(3))[-1] != 0
-
-
 def test_pipe_flow_kernel_leaves_bad_inputs_to_python():
     assert separator_kernel.pipe_flow(1.0, -1.0, 0.05, 2.0)[-1] != 0
     assert separator_kernel.pipe_flow(1.0, 1.0, 0.05, 0.0)[-1] != 0
     with pytest.raises(ValueError):
         bypass.pipe_flow(1.0, -1.0, 0.05, 2.0)
-
-
-@pytest.mark.parametrize("fluids", ["tables", "exact"])
-def test_analytic_slopes_match_central_differences(fluids):
-    """The OMM's rates and the separator's pressure rate from the analytic slopes agree with
-    central differences of the inventories (to their truncation error)."""
-    m = ct.CryothermalModel(ct.design_case(), fluids)
-    fl, V = m.fl, m.p.omm.V_b
-    p, T, g = 1.1e5, 305.0, 0.28
-    bal = np.array([1e-3, 300.0, 2e-4])
-    x0, steps = np.array([p, T, g]), np.array([1e-4 * p, 1e-4 * T, 1e-6])
-    J = np.empty((3, 3))
-    for k in range(3):
-        hi, lo = x0.copy(), x0.copy()
-        hi[k] += steps[k]
-        lo[k] -= steps[k]
-        J[:, k] = (omm._inventory(fl, *hi, V) - omm._inventory(fl, *lo, V)) / (2.0 * steps[k])
-    ref = np.linalg.solve(J, bal)
-    np.testing.assert_allclose(omm.state_derivatives(fl, p, T, g, V, *bal, analytic=True), ref, rtol=1e-6)
-    # the default: the same differences (the compiled twin solves them written out)
-    np.testing.assert_allclose(omm.state_derivatives(fl, p, T, g, V, *bal), ref, rtol=1e-12)
-    V_ws, p_c, T_ws = m.p.separator.V_ws, 1.1e5, 295.0
-    p_w = fl.p_sat("H2O", T_ws)
-
-    def M(p_c, T_ws, g):
-        return separator.inventory(fl, p_c, T_ws, g, fl.p_sat("H2O", T_ws), V_ws)
-
-    d = (M(p_c * (1 + 1e-5), T_ws, g) - M(p_c * (1 - 1e-5), T_ws, g)) / (2e-5 * p_c)
-    dg = (M(p_c, T_ws, g + 1e-6) - M(p_c, T_ws, g - 1e-6)) / 2e-6
-    dT = (M(p_c, T_ws + 1e-3, g) - M(p_c, T_ws - 1e-3, g)) / 2e-3
-    rate, Mws = separator.pressure_rate(fl, p_c, T_ws, g, p_w, V_ws, 1e-3, 2e-4, 0.01, analytic=True)
-    assert Mws == pytest.approx(M(p_c, T_ws, g), rel=1e-14)
-    assert rate == pytest.approx((1e-3 - dg * 2e-4 - dT * 0.01) / d, rel=1e-6)
-    # the one-sided differences (the default) agree with it to their truncation error
-    rate_d, Mws_d = separator.pressure_rate(fl, p_c, T_ws, g, p_w, V_ws, 1e-3, 2e-4, 0.01)
-    assert Mws_d == Mws and rate_d == pytest.approx(rate, rel=1e-4)

@@ -68,20 +68,95 @@ def _gas_errors(a, b):
     return abs(a.h - b.h), abs(a.rho / b.rho - 1), abs(a.cp / b.cp - 1)
 
 
+#: the property calls that return a state and its slopes, and the names of the slopes
+SLOPES = {"gas_slopes": ("dh/dT", "dh/dp", "drho/dT", "drho/dp"),
+          "saturation_p_slopes": ("dT/dp", "dh/dp", "drho/dp")}
+
+
 def test_recorded_states_within_limits(recorded, exact, tables):
+    """Every recorded call within the limits; the slopes' differences from HEOS reported."""
     kinds = set()
     worst = np.zeros(3)
+    slope_diff: dict = {}
     for name, args in recorded:
         kinds.add(name)
         a, b = getattr(tables, name)(*args), getattr(exact, name)(*args)
         if name in ("gas", "liquid", "saturation_T", "saturation_p"):
             worst = np.maximum(worst, _gas_errors(a, b))
+        elif name in SLOPES:
+            worst = np.maximum(worst, _gas_errors(a[0], b[0]))     # the state: the same limits
+            for label, x, y in zip(SLOPES[name], a[1:], b[1:]):
+                assert math.isfinite(x), (name, args)
+                key = (name, args[0], label)
+                slope_diff[key] = max(slope_diff.get(key, 0.0), abs(x / y - 1.0))
         elif name == "transport":
             assert a == pytest.approx(b, rel=REL), args
         else:                                         # p_sat, T_sat, h_gas_from_h
             assert a == pytest.approx(b, rel=1e-9), args
-    assert {"gas", "transport", "saturation_T", "T_sat"} <= kinds
+    assert {"gas", "transport", "saturation_T", "T_sat", *SLOPES} <= kinds
     assert worst[0] <= DH and worst[1] <= REL and worst[2] <= REL, worst
+    # reported, not asserted: the slope of an interpolant is one order less accurate than its
+    # values, and no limit was fixed for it (run with -s to see them)
+    for (name, fluid, label), d in sorted(slope_diff.items()):
+        print(f"recorded {name} {fluid} {label}: max relative difference from HEOS {d:.2e}")
+
+
+def _slope_states(recorded):
+    """Gas and saturation states for the slope checks: the recorded slope calls, a grid across
+    the dew lines of CO2 and O2 (T - T_dew = 0.01, 0.1, 1, 10 K) and the saturation lines."""
+    gas = {(a[0], a[1], a[2]) for n, a in recorded if n == "gas_slopes"}
+    sat = {(a[0], a[1], a[2]) for n, a in recorded if n == "saturation_p_slopes"}
+    for fluid, p_lo, p_hi in (("CO2", 5.2e5, 4.8e6), ("O2", 1.0e5, 1.0e6)):
+        for p in np.geomspace(p_lo, p_hi, 7):
+            T_dew = F.default_fluids("exact").T_sat(fluid, p)
+            gas |= {(fluid, T_dew + dT, p) for dT in (0.01, 0.1, 1.0, 10.0)}
+            sat |= {(fluid, p, phase) for phase in ("liquid", "vapour")}
+    gas |= {("CO2", 300.0, 7e4), ("O2", 305.0, 8e4), ("H2O", 350.0, 2e4)}
+    sat |= {("H2O", p, "vapour") for p in (1.2e3, 2.3e3, 4.2e3)}
+    return sorted(gas), sorted(sat)
+
+
+def test_table_slopes_are_derivatives_of_the_table_values(recorded, tables):
+    """The tables' slopes are the derivatives of their own values (what the inventories'
+    conservation needs): central differences of the tables' values agree with them.
+
+    Tolerance, fixed from the steps and the interpolant before looking: steps 1e-5 K in T and
+    1e-7 p in p.  Inside a cell the interpolant is cubic in each variable (times smooth
+    functions: exp of ln Z, 1/T), so a central difference errs by step^2/6 times a third
+    derivative, about (step / L)^2 of the slope with L >= 0.1 K (1e-3 in ln p) the length over
+    which the slopes change: <= 1e-8; a stencil across a cell boundary, where the second
+    derivative jumps, errs by up to step/2 times that jump, below 1e-7 of the slope for the
+    jumps of a C1 interpolant of a smooth function; rounding, eps |f| / step, is below 2e-8 of
+    the natural scale of each slope (cp, 1/rho, rho/T, rho/p; T/p, cp T/p, rho/p along the
+    saturation line).  Limit: 1e-6 of that scale.
+    """
+    gas, sat = _slope_states(recorded)
+    dT_step, dp_rel, tol = 1e-5, 1e-7, 1e-6
+    worst = {}
+    for fluid, T, p in gas:
+        st, hT, hp, rT, rp = tables.gas_slopes(fluid, T, p)
+        hi_T, lo_T = tables.gas(fluid, T + dT_step, p), tables.gas(fluid, T - dT_step, p)
+        dp = dp_rel * p
+        hi_p, lo_p = tables.gas(fluid, T, p + dp), tables.gas(fluid, T, p - dp)
+        rows = (("dh/dT", hT, (hi_T.h - lo_T.h) / (2 * dT_step), st.cp),
+                ("dh/dp", hp, (hi_p.h - lo_p.h) / (2 * dp), 1.0 / st.rho),
+                ("drho/dT", rT, (hi_T.rho - lo_T.rho) / (2 * dT_step), st.rho / T),
+                ("drho/dp", rp, (hi_p.rho - lo_p.rho) / (2 * dp), st.rho / p))
+        for label, x, y, scale in rows:
+            worst[label] = max(worst.get(label, 0.0), abs(x - y) / scale)
+            assert abs(x - y) <= tol * scale, (fluid, T, p, label, x, y)
+    for fluid, p, phase in sat:
+        st, dT, dh, drho = tables.saturation_p_slopes(fluid, p, phase)
+        dp = dp_rel * p
+        hi, lo = tables.saturation_p(fluid, p + dp, phase), tables.saturation_p(fluid, p - dp, phase)
+        rows = (("sat dT/dp", dT, (hi.T - lo.T) / (2 * dp), st.T / p),
+                ("sat dh/dp", dh, (hi.h - lo.h) / (2 * dp), st.cp * st.T / p),
+                ("sat drho/dp", drho, (hi.rho - lo.rho) / (2 * dp), st.rho / p))
+        for label, x, y, scale in rows:
+            worst[label] = max(worst.get(label, 0.0), abs(x - y) / scale)
+            assert abs(x - y) <= tol * scale, (fluid, p, phase, label, x, y)
+    for label, w in worst.items():
+        print(f"table slope {label}: max |slope - central difference| {w:.1e} of its scale")
 
 
 @pytest.mark.parametrize("fluid, p_lo, p_hi", [("CO2", 5.2e5, 4.8e6), ("O2", 1.0e5, 1.0e6)])

@@ -48,8 +48,8 @@ Time-domain details (none of them changes a stationary point):
   previous evaluation in time, 2 OSH solutions an evaluation in transients and
   1 in most Jacobian columns and at steady state) or from ``m_ox_guess``.  A closed OCV (``m_ox -> 0``) is
   regular: the OSH is computed with at least :data:`M_OX_MIN` on its cold side.
-* **LOX vessel.**  Its pressure equation uses the central-difference slope of
-  the saturated vapour density (:func:`cryothermal.plant.lox_vessel.saturation`),
+* **LOX vessel.**  Its pressure equation uses the analytic slope of the
+  saturated vapour density, the property path's own (:func:`cryothermal.plant.lox_vessel.saturation`),
   so that the vapour mass the on/off cycle moves in and out of the ullage
   (about 5 g a half cycle) balances.
 * **Vent loop VI** (P on ``p_sc``, set point ``p_sc,set = p_sat,CO2(T_sc) /

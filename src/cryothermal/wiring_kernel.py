@@ -41,7 +41,7 @@ import numpy as np
 from . import o2_line_kernel as OL
 from .o2_line import WARM_KEYS
 from .plant import co2_vessel_kernel as VK
-from .plant import compressor, engine_kernel, evaporator, omm, omm_kernel, separator, separator_kernel
+from .plant import compressor, engine_kernel, evaporator, omm_kernel, separator_kernel
 from .plant import compressor_kernel as CK
 from .plant import evaporator_kernel as EK
 from .properties import vle
@@ -62,9 +62,9 @@ N_U = 13
 
 # -- the scalar parameters (pack_parameters) -----------------------------------------------
 (P_KP_N, P_KI_N, P_KP_OX, P_KI_OX, P_KD_OX, P_TF_OX, P_KP_SC, P_BAND, P_J, P_J_C, P_V_B, P_DT_WS,
- P_V_WS, P_D_R, P_K_R, P_V_G, P_M_L, P_C_WALL, P_REAL, P_V_V, P_UA_OX, P_UA_CD, P_T_AMB, P_A_VI,
- P_ANALYTIC, P_OMM_ANALYTIC) = range(26)
-N_P = 26
+ P_V_WS, P_D_R, P_K_R, P_V_G, P_M_L, P_C_WALL, P_REAL, P_V_V, P_UA_OX, P_UA_CD, P_T_AMB,
+ P_A_VI) = range(24)
+N_P = 24
 
 #: statuses: each block's own status plus its offset (the block named in a failure)
 ST_ENGINE, ST_SEPARATOR, ST_PIPE, ST_COLD, ST_GAS, ST_COMPRESSOR = 100, 200, 300, 400, 500, 600
@@ -95,8 +95,6 @@ def pack_parameters(model) -> tuple:
     par[P_REAL] = 1.0 if cv.co2_vle == "real" else 0.0
     par[P_V_V], par[P_UA_OX], par[P_UA_CD] = P.lox_vessel.V_v, P.lox_vessel.UA_leak, cv.UA_leak
     par[P_T_AMB], par[P_A_VI] = P.environment.ambient(), P.valves.A_VI
-    par[P_ANALYTIC] = 1.0 if separator.ANALYTIC_SLOPES else 0.0
-    par[P_OMM_ANALYTIC] = 1.0 if omm.ANALYTIC_SLOPES else 0.0
     cpar, cmap = compressor.pack(P, M_DE_MIN)
     geo, lp = OL.pack(P.osh, P.valves.A_OCV, model.T_triple_CO2, M_DE_MIN)
     vb = vle.default_table().buffer if cv.co2_vle == "real" else np.zeros(1)
@@ -236,8 +234,7 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     dM, dU, dMox = omm_kernel.balances(m_ox, h_3, m_i, g_iox, h_4, m_r, g_deox, h_e1, m_s, g_sox,
                                        h_s)
     dp_b, dT_b, dg, st = omm_kernel.state_derivatives(bO, bC, bW, MO, MC, MW, p_b, T_b, g_sox,
-                                                      par[P_V_B], dM, dU, dMox,
-                                                      par[P_OMM_ANALYTIC] != 0.0)
+                                                      par[P_V_B], dM, dU, dMox)
     if st != 0:
         return _fail(ST_OMM + st)
     # ---- shafts and controller states ---------------------------------------------------------
@@ -257,8 +254,7 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     if st != 0:
         return _fail(ST_G_DEOX + st)
     dp_c, Mws0, st = separator_kernel.pressure_rate(bO, bC, bW, MO, MC, MW, p_c, T_ws, g_deox, p_w,
-                                                    par[P_V_WS], dMws, dg_deox, u[U_DT_E_DT],
-                                                    par[P_ANALYTIC] != 0.0)
+                                                    par[P_V_WS], dMws, dg_deox, u[U_DT_E_DT])
     if st != 0:
         return _fail(ST_WS_PRESSURE + st)
     y = np.empty(N_X + N_Q)

@@ -9,7 +9,8 @@ parameter array of the coil (:data:`HEAD` and :func:`cryothermal.plant.evaporato
 and numbers:
 
 * :func:`lox_saturation`, the saturated O2 at ``p_so`` and the slope of its vapour
-  density (central difference, eq. 10.1);
+  density (eq. 10.1; the analytic derivative of the table's interpolant,
+  :func:`cryothermal.properties.kernels.saturation_slopes`);
 * :func:`coil`, the two films and the wall (Nusselt's condensing film, Incropera
   eqs 10.41 and 10.46; Cooper's nucleate boiling), with :func:`brentq`, the
   Brent-Dekker method as SciPy's ``brentq`` (C code by C. Harris) iterates it, so
@@ -83,15 +84,10 @@ def lox_saturation(bO, p_so):
     u = math.log(p_so)
     T_v, h_v, rho_v, _, s1 = K.saturation(bO, K.H_SATP, u, False)
     _, h_l, rho_l, _, s2 = K.saturation(bO, K.H_SATP, u, True)
-    dp = 1e-4 * p_so  # central difference
-    p_hi, p_lo = p_so + dp, p_so - dp
-    if not p_lo > 0.0:
+    _, _, drho, s3 = K.saturation_slopes(bO, u, False)
+    if s1 + s2 + s3 != 0:
         return nan, nan, nan, nan, nan, nan, nan, OUTSIDE
-    _, _, r_hi, _, s3 = K.saturation(bO, K.H_SATP, math.log(p_hi), False)
-    _, _, r_lo, _, s4 = K.saturation(bO, K.H_SATP, math.log(p_lo), False)
-    if s1 + s2 + s3 + s4 != 0:
-        return nan, nan, nan, nan, nan, nan, nan, OUTSIDE
-    return T_v, h_v, h_l, h_v - h_l, (r_hi - r_lo) / (2.0 * dp), rho_l, rho_v, OK
+    return T_v, h_v, h_l, h_v - h_l, drho, rho_l, rho_v, OK
 
 
 @njit(cache=True)

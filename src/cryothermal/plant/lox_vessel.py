@@ -7,6 +7,13 @@ vessel (VLOX open) and by the heat leak, and leaves to the OSH:
 * vapour mass (10.1): ``dM_oxg/dt = m_ox_evap - m_ox``, ``M_oxg = rho_v,sat(p_so) V_v``
 * ``m_ox_evap = (Q_ev + Q_ox_s) / h_fg(p_so)``.
 
+so ``dp_so/dt = (m_ox_evap - m_ox) / (V_v drho_v,sat/dp)``, with the analytic slope
+of the saturated vapour density along the saturation line
+(``Fluids.saturation_p_slopes``): on the tables the derivative of the tables'
+interpolant of ``ln rho_v(ln p)`` (consistent with the density they give), on the
+exact path CoolProp's saturation derivative of HEOS (Clausius-Clapeyron).  A
+central difference of the density (step 1e-4 p_so) was used before.
+
 As for the CO2 vessel, the ullage volume is fixed (the liquid level fall over
 a mission is not modelled; it would lower the vapour produced per unit of
 heat by rho_v/rho_l = 0.5 %).
@@ -61,17 +68,15 @@ def saturation(fl: Fluids, p_so: float, compiled: bool = True) -> LOXState:
     On the tables (`fl` with ``buffers``) and with `compiled`, from the compiled
     :func:`.evaporator_kernel.lox_saturation` (the same operations); the Python below
     is the reference, and the path for the exact properties and states outside the tables.
+    ``drho_v_dp`` is the analytic slope of the saturated vapour's density.
     """
     if compiled and getattr(fl, "buffers", None) is not None:
         T_so, h_v, h_l, h_fg, drho, _, _, st = kernel.lox_saturation(fl.buffers["O2"], float(p_so))
         if st == kernel.OK:
             return state_record(T_so, h_v, h_l, h_fg, drho)
-    v = fl.saturation_p("O2", p_so, "vapour", BLOCK)
+    v, _, _, drho = fl.saturation_p_slopes("O2", p_so, "vapour", BLOCK)
     l_ = fl.saturation_p("O2", p_so, "liquid", BLOCK)
-    dp = 1e-4 * p_so  # central difference
-    v_hi = fl.saturation_p("O2", p_so + dp, "vapour", BLOCK)
-    v_lo = fl.saturation_p("O2", p_so - dp, "vapour", BLOCK)
-    return LOXState(v.T, v.h, l_.h, v.h - l_.h, (v_hi.rho - v_lo.rho) / (2.0 * dp))
+    return LOXState(v.T, v.h, l_.h, v.h - l_.h, drho)
 
 
 def evaporation(Q_ev: float, Q_ox_s: float, h_fg: float) -> float:

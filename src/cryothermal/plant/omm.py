@@ -11,36 +11,37 @@ g_sox, h_s).  Balances (paper eqs. 2.1-2.3):
 with ``M_b = rho(p_b, T_b, g_sox) V_b``, ``U_b = M_b (h - p/rho)`` (Dalton
 mixture, real gases) and ``M_ox = g_sox M_b``.  The three time derivatives of
 (p_b, T_b, g_sox) follow from these through the 3x3 Jacobian of
-(M_b, U_b, M_ox) with respect to (p_b, T_b, g_sox): central differences of the
-inventories (solved by LAPACK here, by Gaussian elimination with partial
-pivoting written out in the compiled twin, :func:`~.omm_kernel.solve3`: the two
-agree to rounding), or with ``analytic=True`` its analytic form from the
-property slopes of the two species (:func:`dry_gas_slopes`), where the O2 row is
-``g_sox`` times the mass row plus ``M_b`` in its ``g_sox`` column: ``dg_sox/dt``
-first, then a 2x2 by Cramer's rule.  The differences stay the default
-(:data:`ANALYTIC_SLOPES`): the analytic slopes move the stored reference run by
-at most 2.5e-8 of a quadrature's scale (its states by 6e-10 at most), but they
-call ``Fluids.gas_slopes``, a property call that the tables-vs-HEOS test of the
-recorded calls (``tests/test_property_tables.py``) does not know yet (there
-dh/dp of the near-ideal O2 differs by 1e-3 relative between the two paths).
+(M_b, U_b, M_ox) with respect to (p_b, T_b, g_sox), written with the analytic
+slopes of the gas (:func:`dry_gas_slopes`: the species' ``Fluids.gas_slopes``
+combined by Dalton's rule).  Its O2 row is ``g_sox`` times the mass row plus
+``M_b`` in its ``g_sox`` column, so ``dg_sox/dt`` comes first and (dp_b/dt,
+dT_b/dt) solve the 2x2 system of the mass and energy rows by Cramer's rule
+(:func:`solve_rates`).
+
+The slopes are each path's own: on the tables the derivatives of the tables'
+interpolants (so the integrated inventories stay consistent with the densities
+and enthalpies the tables give), on the exact path CoolProp's analytic partial
+derivatives of HEOS.  Central differences of the inventories (steps 1e-4 p_b,
+1e-4 T_b, 1e-6 in g_sox) were used before; the tests compare the two
+(``tests/test_slopes.py``).  The change (with the separator's and the LOX vessel's)
+moved the stored reference (``tests/data/reference_outputs.json``, written again)
+by the differences' truncation error: its stationary points by rounding (below
+7e-13: slopes do not enter a stationary balance), its short run's states by at most
+4e-9 of their scales and its OMM O2 quadrature ``I_box``, a net amount of 9e-8 kg,
+by 7.7e-6 of itself (7e-13 kg).
 
 On the tables (:class:`~cryothermal.properties.tables.TableFluids`) the
-functions call their compiled twins in :mod:`.omm_kernel` (the same operations,
-the 3x3 solve apart: within 1e-12 relative); the Python here is the reference and
-the exact-property path.
+functions call their compiled twins in :mod:`.omm_kernel` (the same operations:
+within 1e-12 relative); the Python here is the reference and the exact-property path.
 """
 
 from __future__ import annotations
 
-import numpy as np
-
 from ..properties import Fluids
-from ..properties import mixtures as mx
+from ..properties.fluids import P_IDEAL
 from . import omm_kernel as kernel
 
 BLOCK = "OMM"
-#: the OMM's state derivatives from the analytic slopes of its inventories (else differences)
-ANALYTIC_SLOPES = False
 
 
 def balances(m_ox: float, h_3: float, m_i: float, g_iox: float, h_4: float,
@@ -54,11 +55,13 @@ def balances(m_ox: float, h_3: float, m_i: float, g_iox: float, h_4: float,
 
 
 def dry_gas_slopes(fl: Fluids, T: float, p: float, g: float, where: str = BLOCK) -> tuple:
-    """A dry O2/CO2 gas of O2 mass fraction `g` [-] (0 < g < 1) at `T` [K], `p` [Pa] and its slopes.
+    """A dry O2/CO2 gas of O2 mass fraction `g` [-] (0 <= g <= 1) at `T` [K], `p` [Pa] and its slopes.
 
     Dalton's rule on the species' states at their partial pressures ``y_i p``
     (as :func:`cryothermal.properties.mixtures.gas`), differentiated with the
-    species' analytic slopes (``Fluids.gas_slopes``).
+    species' analytic slopes (``Fluids.gas_slopes``).  A species absent from the
+    gas (`g` 0 or 1) enters the ``d/dg`` slopes by its zero-pressure limit, its
+    ``drho/dp`` and ``h`` taken at ``P_IDEAL`` (1 Pa: an ideal gas within 1e-7).
 
     Returns
     -------
@@ -74,11 +77,10 @@ def dry_gas_slopes(fl: Fluids, T: float, p: float, g: float, where: str = BLOCK)
     tot = nO + nC
     yO, yC = nO / tot, nC / tot
     dy = (nC / MO + nO / MC) / (tot * tot)       # d y_O2 / dg = - d y_CO2 / dg
-    sO, hTO, hpO, rTO, rpO = fl.gas_slopes("O2", T, yO * p, where)
-    sC, hTC, hpC, rTC, rpC = fl.gas_slopes("CO2", T, yC * p, where)
-    hO, hC = sO.h, sC.h
+    hO, rO, hTO, hpO, rTO, rpO = _species(fl, "O2", T, yO * p, where)
+    hC, rC, hTC, hpC, rTC, rpC = _species(fl, "CO2", T, yC * p, where)
     h = 0.0 + wO * hO + wC * hC
-    rho = 0.0 + sO.rho + sC.rho
+    rho = 0.0 + rO + rC
     rho_p = yO * rpO + yC * rpC
     rho_T = rTO + rTC
     rho_g = p * dy * (rpO - rpC)
@@ -88,43 +90,34 @@ def dry_gas_slopes(fl: Fluids, T: float, p: float, g: float, where: str = BLOCK)
     return rho, h, rho_p, rho_T, rho_g, h_p, h_T, h_g
 
 
+def _species(fl: Fluids, sp: str, T: float, p_i: float, where: str) -> tuple:
+    """h, rho, dh/dT, dh/dp, drho/dT, drho/dp of species `sp` at its partial pressure `p_i`;
+    at ``p_i = 0`` the zero-pressure limit: rho and drho/dT 0, h and drho/dp (the ideal gas's
+    1/(R_i T) of the species' equation of state) at P_IDEAL (within 1e-7 of the limit)."""
+    if p_i > 0.0:
+        s, hT, hp, rT, rp = fl.gas_slopes(sp, T, p_i, where)
+        return s.h, s.rho, hT, hp, rT, rp
+    s, _, _, _, rp = fl.gas_slopes(sp, T, P_IDEAL, where)
+    return s.h, 0.0, 0.0, 0.0, 0.0, rp
+
+
 #: dp/dt, dT/dt, dg/dt of a dry-gas volume from its balances and slopes: arithmetic only, so
 #: the compiled function serves both paths (:func:`.omm_kernel.solve_rates`)
 solve_rates = kernel.solve_rates
 
 
-def _inventory(fl: Fluids, p: float, T: float, g: float, V: float) -> np.ndarray:
-    st = mx.gas(fl, T, p, mx.dry(g), BLOCK)
-    M = st.rho * V
-    return np.array([M, M * (st.h - p / st.rho), g * M])
-
-
 def state_derivatives(fl: Fluids, p_b: float, T_b: float, g_sox: float, V_b: float,
-                      dM: float, dU: float, dMox: float, compiled: bool = True,
-                      analytic: bool | None = None) -> tuple[float, float, float]:
-    """dp_b/dt [Pa/s], dT_b/dt [K/s], dg_sox/dt [1/s] from the balances.
+                      dM: float, dU: float, dMox: float,
+                      compiled: bool = True) -> tuple[float, float, float]:
+    """dp_b/dt [Pa/s], dT_b/dt [K/s], dg_sox/dt [1/s] from the balances (eqs. 2.1-2.3).
 
-    Central differences of the inventories, or their analytic slopes with `analytic`
-    (default :data:`ANALYTIC_SLOPES`; a pure gas, ``g_sox`` not strictly between 0 and
-    1, takes the differences).  `compiled` False runs the Python reference on the tables too.
+    The inventories' analytic slopes (:func:`dry_gas_slopes`) and :func:`solve_rates`.
+    `compiled` False runs the Python reference on the tables too.
     """
-    if analytic is None:
-        analytic = ANALYTIC_SLOPES
     a = getattr(fl, "mixture_args", None)
     if compiled and a is not None:
-        dp, dT, dg, st = kernel.state_derivatives(*a, p_b, T_b, g_sox, V_b, dM, dU, dMox,
-                                                  analytic)
+        dp, dT, dg, st = kernel.state_derivatives(*a, p_b, T_b, g_sox, V_b, dM, dU, dMox)
         if st == 0:
             return dp, dT, dg
-    if analytic and 0.0 < g_sox < 1.0:
-        s = dry_gas_slopes(fl, T_b, p_b, g_sox, BLOCK)
-        return solve_rates(g_sox, V_b, *s, dM, dU, dMox)
-    x0 = np.array([p_b, T_b, g_sox])
-    steps = np.array([1e-4 * p_b, 1e-4 * T_b, 1e-6])
-    Jm = np.empty((3, 3))
-    for k in range(3):  # central differences
-        hi, lo = x0.copy(), x0.copy()
-        hi[k] += steps[k]
-        lo[k] -= steps[k]
-        Jm[:, k] = (_inventory(fl, *hi, V_b) - _inventory(fl, *lo, V_b)) / (2.0 * steps[k])
-    return tuple(float(v) for v in np.linalg.solve(Jm, np.array([dM, dU, dMox])))
+    s = dry_gas_slopes(fl, T_b, p_b, g_sox, BLOCK)
+    return solve_rates(g_sox, V_b, *s, dM, dU, dMox)

@@ -28,16 +28,15 @@ paper's simplification, its footnote 2); the only state is the pressure:
 * energy (quasi-static): ``Q_wc = m_e h_ex - m_e1 h_e1 - m_H2O h_w,liq``.
 
 The pressure equation (:func:`pressure_rate`) needs the slopes of the inventory
-``M_gsc(p_c, g_deox, T_ws)``: one-sided differences of it (steps 1e-5 p_c,
-1e-6 in g_deox, 1e-3 K), or with ``analytic=True`` its analytic slopes (the
-species' property slopes by Dalton's rule,
-:func:`cryothermal.plant.omm.dry_gas_slopes`, and the slope of the water
-saturation line).  The differences stay the default (:data:`ANALYTIC_SLOPES`):
-the analytic slopes remove their truncation error, which moves the stored
-reference run (``tests/data/reference_outputs.json``, with the OMM's analytic
-slopes too) by 2e-10 to 4e-9 of its states and by 7e-6 of its OMM O2
-quadrature ``I_box`` (a net amount of 9e-8 kg, tolerance 1e-6), so choosing them
-means writing that reference again.  On the tables
+``M_gsc(p_c, g_deox, T_ws)``: its analytic slopes, the species' property slopes
+by Dalton's rule (:func:`cryothermal.plant.omm.dry_gas_slopes`) and the slope of
+the water saturation line (``Fluids.saturation_p_slopes``).  On the tables these
+are the derivatives of the tables' interpolants (consistent with the densities
+the tables give), on the exact path CoolProp's analytic derivatives of HEOS.
+One-sided differences of the inventory (steps 1e-5 p_c, 1e-6 in g_deox, 1e-3 K)
+were used before; ``tests/test_slopes.py`` compares the two, and the change
+moved the stored reference run (``tests/data/reference_outputs.json``, written
+again with it) by the differences' truncation error (:mod:`.omm`).  On the tables
 (:class:`~cryothermal.properties.tables.TableFluids`) the functions call their
 compiled twins in :mod:`.separator_kernel` (the same operations); the Python
 here is the reference and the exact-property path.
@@ -53,8 +52,6 @@ from . import separator_kernel as kernel
 from .omm import dry_gas_slopes
 
 BLOCK = "water separator"
-#: the separator's pressure equation with the analytic slopes of its inventory (else differences)
-ANALYTIC_SLOPES = False
 
 
 @dataclass(frozen=True)
@@ -117,54 +114,31 @@ def separate(fl: Fluids, m_e: float, w_e: dict, h_ex: float, p_c: float, T_ws: f
     return SeparatorResult(T_ws, g_deox, m_dry, m_H2O, m_dh, h_e1, Q_wc, p_w)
 
 
-def inventory(fl: Fluids, p_c: float, T_ws: float, g_deox: float, p_w: float, V_ws: float) -> float:
-    """Dry-gas mass in the separator [kg]."""
-    return mx.gas(fl, T_ws, p_c - p_w, mx.dry(g_deox), BLOCK).rho * V_ws
-
-
 def pressure_rate(fl: Fluids, p_c: float, T_ws: float, g_deox: float, p_w: float, V_ws: float,
-                  dMws: float, dg_deox: float, dT_ws_dt: float, compiled: bool = True,
-                  analytic: bool | None = None) -> tuple[float, float]:
+                  dMws: float, dg_deox: float, dT_ws_dt: float,
+                  compiled: bool = True) -> tuple[float, float]:
     """dp_c/dt [Pa/s] from the dry-gas mass balance (eq. 3.1), and that mass M_ws [kg].
 
     ``dM_ws/dt = dMws`` [kg/s] with the inventory ``M_ws = rho(T_ws, p_c - p_w(T_ws), g_deox)
     V_ws`` moving also with its composition (rate `dg_deox` [1/s]) and temperature
     (rate `dT_ws_dt` [K/s], the water vapour at its saturation pressure p_w [Pa]):
-    ``dp_c/dt = (dMws - dM/dg dg_deox/dt - dM/dT dT_ws/dt) / (dM/dp_c)``.  The slopes are
-    one-sided differences of the inventory, or its analytic slopes with `analytic`
-    (default :data:`ANALYTIC_SLOPES`; a pure gas, `g_deox` not strictly between 0 and 1,
-    takes the differences).  `compiled` False runs the Python reference on the tables too.
+    ``dp_c/dt = (dMws - dM/dg dg_deox/dt - dM/dT dT_ws/dt) / (dM/dp_c)``, with the analytic
+    slopes of the inventory (``dM/dT`` along the water's saturation line, ``dp_w/dT =
+    1 / (dT_sat/dp)``).  `compiled` False runs the Python reference on the tables too.
     """
-    if analytic is None:
-        analytic = ANALYTIC_SLOPES
     a = getattr(fl, "mixture_args", None)
     if compiled and a is not None:
         rate, Mws0, st = kernel.pressure_rate(*a, p_c, T_ws, g_deox, p_w, V_ws, dMws, dg_deox,
-                                              dT_ws_dt, analytic)
+                                              dT_ws_dt)
         if st == 0:
             return rate, Mws0
-    if analytic and 0.0 < g_deox < 1.0:
-        rho, h, rho_p, rho_T, rho_g, h_p, h_T, h_g = dry_gas_slopes(fl, T_ws, p_c - p_w, g_deox, BLOCK)
-        Mws0 = rho * V_ws
-        dMws_dp = rho_p * V_ws
-        rate_other = 0.0
-        if dg_deox != 0.0:
-            rate_other += rho_g * V_ws * dg_deox
-        if dT_ws_dt != 0.0:
-            dTdp = fl.saturation_p_slopes("H2O", p_w, "vapour", BLOCK)[1]
-            rate_other += (rho_T - rho_p / dTdp) * V_ws * dT_ws_dt
-        return (dMws - rate_other) / dMws_dp, Mws0
-    Mws0 = inventory(fl, p_c, T_ws, g_deox, p_w, V_ws)
-    Mws1 = inventory(fl, p_c * (1 + 1e-5), T_ws, g_deox, p_w, V_ws)
-    dMws_dp = (Mws1 - Mws0) / (1e-5 * p_c)
+    rho, h, rho_p, rho_T, rho_g, h_p, h_T, h_g = dry_gas_slopes(fl, T_ws, p_c - p_w, g_deox, BLOCK)
+    Mws0 = rho * V_ws
+    dMws_dp = rho_p * V_ws
     rate_other = 0.0
     if dg_deox != 0.0:
-        dgs = 1e-6
-        Mg = inventory(fl, p_c, T_ws, g_deox + dgs, p_w, V_ws)
-        rate_other += (Mg - Mws0) / dgs * dg_deox
+        rate_other += rho_g * V_ws * dg_deox
     if dT_ws_dt != 0.0:
-        dTs = 1e-3
-        p_w1 = fl.p_sat("H2O", T_ws + dTs, BLOCK)
-        MT = inventory(fl, p_c, T_ws + dTs, g_deox, p_w1, V_ws)
-        rate_other += (MT - Mws0) / dTs * dT_ws_dt
+        dTdp = fl.saturation_p_slopes("H2O", p_w, "vapour", BLOCK)[1]
+        rate_other += (rho_T - rho_p / dTdp) * V_ws * dT_ws_dt
     return (dMws - rate_other) / dMws_dp, Mws0

@@ -5,7 +5,9 @@ The functions repeat, operation for operation, the Python of
 :func:`cryothermal.plant.separator.separate`, of the separator step of
 :mod:`cryothermal.wiring` (with the recirculated gas density), of
 :func:`cryothermal.plant.separator.pressure_rate` (the separator pressure
-equation 3.1 with the analytic slopes of its dry-gas inventory) and of
+equation 3.1 with the analytic slopes of its dry-gas inventory: the derivatives of
+the tables' interpolants, :func:`.omm_kernel.dry_gas_slopes` and the water
+saturation line's :func:`cryothermal.properties.kernels.saturation_slopes`) and of
 :func:`cryothermal.plant.bypass.pipe_flow`, so that the tables path returns the
 same numbers (``tests/test_engine_kernel.py``).  Arguments ``bO, bC, bW`` and
 ``MO, MC, MW``: the species' table buffers and molar masses.  A status is
@@ -77,42 +79,8 @@ def step(bO, bC, bW, MO, MC, MW, m_e, w_O2, w_H2O, h_ex, p_c, T_ws):
 
 
 @njit(cache=True)
-def _inventory(bO, bC, bW, MO, MC, MW, p_c, T_ws, g_deox, p_w, V_ws):
-    """Dry-gas mass [kg] in the separator (:func:`.separator.inventory`), status."""
-    _, _, rho, _, st = MK.gas(bO, bC, bW, MO, MC, MW, g_deox, 1.0 - g_deox, 0.0, T_ws, p_c - p_w)
-    return rho * V_ws, st
-
-
-@njit(cache=True)
-def _rate_differences(bO, bC, bW, MO, MC, MW, p_c, T_ws, g_deox, p_w, V_ws, dMws, dg_deox, dT_ws_dt):
-    """:func:`pressure_rate` with one-sided differences of the inventory."""
-    Mws0, st0 = _inventory(bO, bC, bW, MO, MC, MW, p_c, T_ws, g_deox, p_w, V_ws)
-    Mws1, st1 = _inventory(bO, bC, bW, MO, MC, MW, p_c * (1 + 1e-5), T_ws, g_deox, p_w, V_ws)
-    if st0 != 0 or st1 != 0:
-        return 0.0, 0.0, 1
-    dMws_dp = (Mws1 - Mws0) / (1e-5 * p_c)
-    rate_other = 0.0
-    if dg_deox != 0.0:
-        dgs = 1e-6
-        Mg, st = _inventory(bO, bC, bW, MO, MC, MW, p_c, T_ws, g_deox + dgs, p_w, V_ws)
-        if st != 0:
-            return 0.0, 0.0, st
-        rate_other += (Mg - Mws0) / dgs * dg_deox
-    if dT_ws_dt != 0.0:
-        dTs = 1e-3
-        lp = K.sat_first(bW, K.H_SATT, T_ws + dTs)
-        if lp != lp:
-            return 0.0, 0.0, 1
-        MT, st = _inventory(bO, bC, bW, MO, MC, MW, p_c, T_ws + dTs, g_deox, math.exp(lp), V_ws)
-        if st != 0:
-            return 0.0, 0.0, st
-        rate_other += (MT - Mws0) / dTs * dT_ws_dt
-    return (dMws - rate_other) / dMws_dp, Mws0, 0
-
-
-@njit(cache=True)
-def _rate_analytic(bO, bC, bW, MO, MC, p_c, T_ws, g_deox, p_w, V_ws, dMws, dg_deox, dT_ws_dt):
-    """:func:`pressure_rate` with the analytic slopes of the inventory."""
+def _rate(bO, bC, bW, MO, MC, p_c, T_ws, g_deox, p_w, V_ws, dMws, dg_deox, dT_ws_dt):
+    """:func:`pressure_rate` past its checks of the inputs."""
     rho, h, rho_p, rho_T, rho_g, h_p, h_T, h_g, st = dry_gas_slopes(bO, bC, MO, MC, T_ws,
                                                                     p_c - p_w, g_deox)
     if st != 0:
@@ -133,20 +101,14 @@ def _rate_analytic(bO, bC, bW, MO, MC, p_c, T_ws, g_deox, p_w, V_ws, dMws, dg_de
 
 
 @njit(cache=True)
-def pressure_rate(bO, bC, bW, MO, MC, MW, p_c, T_ws, g_deox, p_w, V_ws, dMws, dg_deox, dT_ws_dt,
-                  analytic):
-    """dp_c/dt [Pa/s] of the separator (eq. 3.1, :func:`.separator.pressure_rate`), its dry-gas
-    mass M_ws [kg] and the status; `analytic` the slopes of the inventory instead of its
-    one-sided differences."""
+def pressure_rate(bO, bC, bW, MO, MC, MW, p_c, T_ws, g_deox, p_w, V_ws, dMws, dg_deox, dT_ws_dt):
+    """dp_c/dt [Pa/s] of the separator (eq. 3.1, :func:`.separator.pressure_rate`, with the
+    analytic slopes of its inventory), its dry-gas mass M_ws [kg] and the status."""
     if not (math.isfinite(dMws) and math.isfinite(dg_deox) and math.isfinite(dT_ws_dt)
             and math.isfinite(V_ws) and math.isfinite(p_w) and math.isfinite(p_c)
             and math.isfinite(T_ws) and math.isfinite(g_deox)):
         return 0.0, 0.0, ST_PYTHON
-    if analytic:
-        return _rate_analytic(bO, bC, bW, MO, MC, p_c, T_ws, g_deox, p_w, V_ws, dMws, dg_deox,
-                              dT_ws_dt)
-    return _rate_differences(bO, bC, bW, MO, MC, MW, p_c, T_ws, g_deox, p_w, V_ws, dMws, dg_deox,
-                             dT_ws_dt)
+    return _rate(bO, bC, bW, MO, MC, p_c, T_ws, g_deox, p_w, V_ws, dMws, dg_deox, dT_ws_dt)
 
 
 @njit(cache=True)
