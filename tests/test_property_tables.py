@@ -4,6 +4,10 @@ Limits from the speed issue, fixed before looking at the tables: |dh| <= 0.1 J/k
 rho and cp within 1e-5 relative on the states the model asks for and across the CO2
 dew line; every output of a stationary point within 1e-6 relative on both paths, the
 same points failing for the same reason; a short simulation's end state within 1e-6.
+The calls with slopes (``gas_slopes``, ``saturation_p_slopes``: the OMM's, the separator's
+and the LOX vessel's inventories) are recorded too: their states within the same limits,
+their slopes' differences from HEOS reported, and the tables' slopes checked against
+central differences of the tables' own values (what the inventories' conservation needs).
 """
 
 import math
