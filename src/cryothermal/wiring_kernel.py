@@ -35,15 +35,18 @@ kernel, clear this file's cache (in its ``__pycache__``).
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 
+from . import auxiliaries as outputs
 from . import o2_line_kernel as OL
 from .o2_line import WARM_KEYS
 from .plant import co2_vessel_kernel as VK
 from .plant import compressor, engine_kernel, evaporator, omm, omm_kernel, separator, separator_kernel
 from .plant import compressor_kernel as CK
 from .plant import evaporator_kernel as EK
+from .plant import osh_kernel as OK_
 from .properties import vle
 from .properties.kernels import njit
 from .wiring import M_DE_MIN, engine_buffer
@@ -51,6 +54,9 @@ from .wiring import M_DE_MIN, engine_buffer
 #: the integrators use the compiled right-hand side (False: the Python evaluate everywhere,
 #: e.g. to time or check the reference)
 ENABLED = True
+#: the time series' rows take their auxiliaries from the kernel too (:func:`aux_dict`; False:
+#: from the Python evaluate, e.g. to time or check them)
+ROWS = True
 #: number of state derivatives and of quadrature integrands
 N_X, N_Q = 12, 14
 N_WARM = len(WARM_KEYS)
@@ -69,6 +75,44 @@ N_P = 26
 #: statuses: each block's own status plus its offset (the block named in a failure)
 ST_ENGINE, ST_SEPARATOR, ST_PIPE, ST_COLD, ST_GAS, ST_COMPRESSOR = 100, 200, 300, 400, 500, 600
 ST_O2_LINE, ST_VENT, ST_VESSEL, ST_OMM, ST_G_DEOX, ST_WS_PRESSURE = 700, 800, 900, 1000, 1100, 1200
+
+# -- the auxiliaries array (rhs's `aux`; aux_dict) ------------------------------------------
+#: what each block's kernel returned, in the kernels' orders: the engine step's 17 numbers, the
+#: separator's 8, the cold end's 13, the vapour space's first 9, the compressor step's 23, the
+#: O2 line's, the OSH's profile figures (:func:`rhs`: solved again at the line's flow), the vent
+#: valve's and the flows of the vessels, the OMM and the separator; the first entry is the
+#: status of the auxiliaries (0: all there; else the row is ``evaluate``'s)
+AUX_NAMES = (
+    ("aux_status",)
+    + ("n_map", "C_m", "P_engine", "m_fuel", "h_s", "s_s", "rho_s", "cp_s", "m_s", "m_e", "w_O2_ex",
+       "w_CO2_ex", "w_H2O_ex", "T_ex", "h_ex", "Q_cool", "lambda_ox")
+    + ("g_deox", "m_e1_ws", "m_H2O", "m_H2O_dh", "h_e1", "Q_wc", "p_w", "rho_r")
+    + ("m_r",)
+    + ("T_so", "h_v_so", "h_l_so", "h_fg_so", "drho_v_dp", "Q_ox_s", "Q_cd_s", "Q_ev_open",
+       "T_wall_coil", "T_wall_coil_in", "h_coil_cond", "h_coil_boil", "n_range_coil")
+    + ("p_pcd", "y_iox", "g_iox", "h_4", "h_lcd", "R_v", "gamma_v", "x_O2l", "w_O2l")
+    + tuple(f"comp_{k}" for k in range(CK.N_STEP))
+    + ("x_OCV", "m_ox", "m_osh", "Q_osh_line", "T_3", "h_3", "h_cs", "dp_osh_cold", "ox_slope")
+    + ("T_cs", "x_liq_osh", "T_dew", "dT_min_osh", "T_wall_min_osh", "UA_osh", "n_range_osh")
+    + ("y_iox_set", "x0_VI", "p_sc_set", "x_VI", "m_i")
+    + ("g_r", "vlox", "Q_ev", "E", "A_CO2", "A_O2", "m_lcd", "m_O2l", "m_ox_evap", "dM", "dU", "dMox",
+       "m_e1", "dMws", "dg_deox", "Mws0"))
+N_AUX = len(AUX_NAMES)
+A_STATUS, A_ENG = 0, 1
+A_SEP = A_ENG + 17
+A_M_R = A_SEP + 8
+A_COLD = A_M_R + 1
+A_GAS = A_COLD + 13
+A_COMP = A_GAS + 9
+A_LINE = A_COMP + CK.N_STEP
+A_OSH = A_LINE + 9
+A_VENT = A_OSH + 7
+A_FLOWS = A_VENT + 5
+#: the auxiliaries' statuses: no compressed gas (the OSH without duty), the OSH solved again
+#: leaving the tables (its status added)
+AUX_NO_GAS, AUX_OSH = 1, 10
+#: the integrators' calls: no auxiliaries
+_NO_AUX = np.empty(0)
 
 
 def pack_parameters(model) -> tuple:
@@ -140,7 +184,7 @@ def _fail(st):
 
 
 @njit(cache=True)
-def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, warm):
+def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, warm, aux):
     """The 12 state derivatives and the 14 quadrature integrands at state `x` and inputs `u`.
 
     Parameters
@@ -155,6 +199,10 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
         :func:`pack_inputs`.
     warm : ndarray
         :func:`pack_warm`: the O2 line's and the compressor's warm start (NaN where absent).
+    aux : ndarray
+        Empty (the integrators), or :data:`N_AUX` long: filled with the blocks' numbers of
+        :data:`AUX_NAMES` (:func:`aux_dict` makes ``evaluate``'s auxiliaries of them), its
+        first entry the auxiliaries' status.
 
     Returns
     -------
@@ -177,7 +225,7 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     C_m, P_engine, m_fuel, h_s, rho_s, m_s = ev[1], ev[2], ev[3], ev[4], ev[6], ev[8]
     # ---- separator and recirculation -------------------------------------------------------
     T_ws = u[U_T_E] + par[P_DT_WS]
-    g_deox, m_e1_ws, m_H2O, _, h_e1, _, p_w, rho_r, st = separator_kernel.step(
+    g_deox, m_e1_ws, m_H2O, m_dh, h_e1, Q_wc, p_w, rho_r, st = separator_kernel.step(
         bO, bC, bW, MO, MC, MW, ev[9], ev[10], ev[12], ev[14], p_c, T_ws)
     if st != 0:
         return _fail(ST_SEPARATOR + st)
@@ -185,7 +233,8 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     if st != 0:
         return _fail(ST_PIPE + st)
     # ---- LOX vessel, CO2 vessel gas, compressor and motor ------------------------------------
-    (T_so, h_v, _, h_fg, drho_v, Q_ox_s, Q_cd_s, Q_ev_open, _, _, _, _, _, st) = EK.cold_end(
+    (T_so, h_v, h_l, h_fg, drho_v, Q_ox_s, Q_cd_s, Q_ev_open, T_wo, T_wi, h_o, h_i, n_rc,
+     st) = EK.cold_end(
         bO, bC, coil, p_so, T_sc, par[P_UA_OX], par[P_UA_CD], par[P_T_AMB])
     if st != 0:
         return _fail(ST_COLD + st)
@@ -205,13 +254,14 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     sat_ox = (x_u >= 1.0 and e_ox > 0) or (x_u <= 0.0 and e_ox < 0)
     x_ocv = _clip(x_u, 0.0, 1.0)
     has_warm = warm[1] == warm[1]
-    m_ox, _, _, T_3, h_3, h_cs, dp_cold, slope, st = OL.solve(
+    m_ox, m_osh, Q_osh, T_3, h_3, h_cs, dp_cold, slope, st = OL.solve(
         bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1, g_deox, T_so, h_v,
         has_warm, warm[0], warm[1], warm[2], warm[3], math.nan)
     if st != 0:
         return _fail(ST_O2_LINE + st)
-    _, _, _, _, m_i, st = VK.vent(vb, MO, MC, gas, p_sc, p_b, T_sc, m_de, g_deox, u[U_F_SET],
-                                  u[U_Y_IOX_SET], u[U_X0_VI], math.nan, par[P_A_VI], par[P_KP_SC])
+    y_set, x0_vi, p_sc_set, x_vi, m_i, st = VK.vent(vb, MO, MC, gas, p_sc, p_b, T_sc, m_de, g_deox,
+                                                    u[U_F_SET], u[U_Y_IOX_SET], u[U_X0_VI], math.nan,
+                                                    par[P_A_VI], par[P_KP_SC])
     if st != 0:
         return _fail(ST_VENT + st)
     # ---- evaporator, vessels ------------------------------------------------------------------
@@ -271,6 +321,42 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     y[23], y[24], y[25] = Mws0 * dg_deox, P_engine, cv[CK.S_P_COMP]
     w = np.empty(N_WARM)
     w[0], w[1], w[2], w[3], w[4] = m_ox, T_3, dp_cold, slope, dp_hot
+    if aux.shape[0] < N_AUX:
+        return y, w, 0
+    # ---- the auxiliaries: what the blocks returned ------------------------------------------------
+    aux[A_STATUS] = 0.0
+    aux[A_ENG:A_SEP] = ev[:17]
+    aux[A_SEP], aux[A_SEP + 1], aux[A_SEP + 2], aux[A_SEP + 3] = g_deox, m_e1_ws, m_H2O, m_dh
+    aux[A_SEP + 4], aux[A_SEP + 5], aux[A_SEP + 6], aux[A_SEP + 7] = h_e1, Q_wc, p_w, rho_r
+    aux[A_M_R] = m_r
+    aux[A_COLD], aux[A_COLD + 1], aux[A_COLD + 2], aux[A_COLD + 3] = T_so, h_v, h_l, h_fg
+    aux[A_COLD + 4], aux[A_COLD + 5], aux[A_COLD + 6] = drho_v, Q_ox_s, Q_cd_s
+    aux[A_COLD + 7], aux[A_COLD + 8], aux[A_COLD + 9] = Q_ev_open, T_wo, T_wi
+    aux[A_COLD + 10], aux[A_COLD + 11], aux[A_COLD + 12] = h_o, h_i, n_rc
+    aux[A_GAS:A_COMP] = gas[:9]
+    aux[A_COMP:A_LINE] = cv[:CK.N_STEP]
+    aux[A_LINE], aux[A_LINE + 1], aux[A_LINE + 2], aux[A_LINE + 3] = x_ocv, m_ox, m_osh, Q_osh
+    aux[A_LINE + 4], aux[A_LINE + 5], aux[A_LINE + 6] = T_3, h_3, h_cs
+    aux[A_LINE + 7], aux[A_LINE + 8] = dp_cold, slope
+    aux[A_VENT], aux[A_VENT + 1], aux[A_VENT + 2] = y_set, x0_vi, p_sc_set
+    aux[A_VENT + 3], aux[A_VENT + 4] = x_vi, m_i
+    f = A_FLOWS
+    aux[f], aux[f + 1], aux[f + 2], aux[f + 3], aux[f + 4], aux[f + 5] = g_r, vlox, Q_ev, E, A_CO2, A_O2
+    aux[f + 6], aux[f + 7], aux[f + 8], aux[f + 9], aux[f + 10] = m_lcd, m_O2l, m_ox_evap, dM, dU
+    aux[f + 11], aux[f + 12], aux[f + 13], aux[f + 14], aux[f + 15] = dMox, m_e1, dMws, dg_deox, Mws0
+    # the OSH's profile figures (the O2 line keeps only what the derivatives use): the OSH
+    # solved once more at the flow the line took (OL.solve's last solution, or its step between
+    # two), from its first pass
+    if not m_de > lp[4]:
+        aux[A_STATUS] = AUX_NO_GAS
+        return y, w, 0
+    st, v, n_rs, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, m_osh, p_so,
+                                        T_so, h_v, lp[3], math.nan)
+    if st != 0:
+        aux[A_STATUS] = AUX_OSH + st
+        return y, w, 0
+    aux[A_OSH], aux[A_OSH + 1], aux[A_OSH + 2], aux[A_OSH + 3] = v[3], v[5], v[6], v[7]
+    aux[A_OSH + 4], aux[A_OSH + 5], aux[A_OSH + 6] = v[8], v[9], n_rs
     return y, w, 0
 
 
@@ -287,6 +373,7 @@ class CompiledRHS:
         self.args = model.fl.mixture_args
         self.packed = pack_parameters(model)
         self.status = 0
+        self.aux_status = 0
 
     @staticmethod
     def for_model(model) -> CompiledRHS | None:
@@ -310,11 +397,74 @@ class CompiledRHS:
         if xx.shape[0] != N_X:
             self.status = -1
             return None
-        y, w_new, st = rhs(*self.args, *self.packed, np.ascontiguousarray(xx), uu, w)
+        y, w_new, st = rhs(*self.args, *self.packed, np.ascontiguousarray(xx), uu, w, _NO_AUX)
         self.status = st
         if st != 0:
             return None
         return y, w_new
+
+    def auxiliaries(self, model, x, u, warm: dict | None = None) -> tuple[dict, np.ndarray] | None:
+        """(``evaluate``'s auxiliaries from the kernel, :func:`aux_dict`; the warm vector) at
+        state `x` and inputs `u` of `model`, or None where ``evaluate`` is to answer: the
+        Python's case (:attr:`status`) or a row the kernel has not every auxiliary of
+        (:attr:`aux_status`, :data:`AUX_NO_GAS`, :data:`AUX_OSH`)."""
+        uu = pack_inputs(u)
+        w = pack_warm(warm)
+        xx = np.asarray(x, dtype=float)[:N_X]
+        if uu is None or w is None or xx.shape[0] != N_X:
+            self.status = -1
+            return None
+        aux = np.empty(N_AUX)
+        xx = np.ascontiguousarray(xx)
+        y, w_new, st = rhs(*self.args, *self.packed, xx, uu, w, aux)
+        self.status = st
+        self.aux_status = int(aux[A_STATUS]) if st == 0 else -1
+        if st != 0 or self.aux_status != 0:
+            return None
+        return aux_dict(model, xx.tolist(), u, aux.tolist(), y), w_new
+
+
+def aux_dict(model, x, u, aux, y: np.ndarray) -> dict:
+    """``evaluate``'s auxiliaries (every scalar, in its order, with ``"dxdt"`` and ``"dydt"``)
+    from the kernel's `aux` (:data:`AUX_NAMES`, a list) and derivatives `y` of :func:`rhs`.
+
+    The blocks' records are built of the kernel's numbers and given to the same
+    :func:`cryothermal.auxiliaries.record` as ``evaluate``'s (what it computes of them, with
+    the two properties it reads, is that function's); the scaled ``"balances"`` are not
+    made (the stationary solver's, not a time series').
+    """
+    ns = SimpleNamespace
+    e = aux[A_ENG:A_SEP]
+    eng = ns(C_m=e[1], P_engine=e[2], m_fuel=e[3], st_b=ns(h=e[4], rho=e[6]), m_s=e[8],
+             ex=ns(m_e=e[9], g_eox=e[10], T_ex=e[13], Q_cool=e[15], lambda_ox=e[16]))
+    s = aux[A_SEP:A_M_R]
+    T_ws = u.T_e + model.p.separator.dT_ws
+    sep = ns(T_ws=T_ws, g_deox=s[0], ws=ns(m_e1=s[1], m_H2O=s[2], m_H2O_dh=s[3], h_e1=s[4],
+                                           Q_wc=s[5], p_w=s[6]))
+    c = aux[A_COLD:A_GAS]
+    ce = ns(so=ns(T_so=c[0], h_v=c[1], h_l=c[2], h_fg=c[3], drho_v_dp=c[4]), Q_ox_s=c[5],
+            Q_cd_s=c[6], Q_ev_open=c[7],
+            coil=ns(Q=c[7], T_wo=c[8], T_wi=c[9], h_o=c[10], h_i=c[11], n_range=int(c[12])))
+    g = aux[A_GAS:A_COMP]
+    gas = ns(p_pcd=g[0], y_iox=g[1], g_iox=g[2], h_4=g[3], h_l=g[4], R=g[5], gamma=g[6], x_l=g[7],
+             w_l=g[8])
+    v = aux[A_COMP:A_LINE]
+    comp = compressor._result(v[CK.S_N_C:CK.S_P_SHAFT])
+    cp = dict(T_1=v[CK.S_T_1], m_de=v[CK.S_M_DE], dp_hot=v[CK.S_DP_HOT], p_1=v[CK.S_P_1],
+              m_ref=v[CK.S_M_REF], comp=comp, C_rc=comp.C_rc, P_shaft=v[CK.S_P_SHAFT],
+              V_c=v[CK.S_V_C], C_mc=v[CK.S_C_MC], P_comp=v[CK.S_P_COMP], h_1=v[CK.S_H_1],
+              Q_pc=v[CK.S_Q_PC])
+    L, o = aux[A_LINE:A_OSH], aux[A_OSH:A_VENT]
+    sh = ns(Q=L[3], T_3=L[4], h_3=L[5], h_cs=L[6], T_cs=o[0], x_liq=o[1], T_dew=o[2], dT_min=o[3],
+            T_wall_min=o[4], UA=o[5], n_range=int(o[6]))
+    ox = dict(m_ox=L[1], m_osh=L[2], sh=sh, dp_cold=L[7], slope=L[8], x_ocv=L[0])
+    vent = dict(zip(("y_set", "x0_vi", "p_sc_set", "x_vi", "m_i"), aux[A_VENT:A_FLOWS]))
+    fl = dict(zip(AUX_NAMES[A_FLOWS + 1:], aux[A_FLOWS + 1:]))
+    fl["g_deox"] = s[0]
+    a = outputs.record(model, x, u, eng, sep, aux[A_M_R], ce, gas, cp, ox, vent, aux[A_FLOWS], fl)
+    a["dxdt"] = y[:N_X].copy()
+    a["dydt"] = y
+    return a
 
 
 def warm_dict(w: np.ndarray) -> dict:

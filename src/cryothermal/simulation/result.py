@@ -277,13 +277,15 @@ def frame_row(ode: PlantODE, params: Parameters, t: float, y, valve_code: float,
 
     `valve_code` is the recorded LOX valve (1 open, 0 shut, NaN averaged).  The
     quadratures start at zero with the run, so their values are the amounts
-    since the start (also for a run resumed from a saved state).
+    since the start (also for a run resumed from a saved state).  Auxiliaries not
+    captured are :meth:`PlantODE.auxiliaries` (on the tables from the compiled
+    right-hand side, else ``evaluate``).
     """
     valve = bool(valve_code == 1.0) if np.isfinite(valve_code) else True
     if aux is None:
         progress, ode.progress = ode.progress, None
         try:
-            aux = ode.evaluate(float(t), y, valve, bool(left))
+            aux = ode.auxiliaries(float(t), y, valve, bool(left))
         finally:
             ode.progress = progress
     u = ode.schedule.at(float(t), bool(left))

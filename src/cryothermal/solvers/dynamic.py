@@ -53,7 +53,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from .. import events
+from .. import events, wiring_kernel
 from ..errors import CryothermalError
 from ..events import ENGINE_STOPS, LIMITS, QUAD_NAMES, QUADRATURES, SPEED_MARGIN
 from ..model import WARM_KEYS, CryothermalModel, Inputs
@@ -226,6 +226,25 @@ class PlantODE:
                     self.warm = warm_dict(w)
                 return dydt
         return self.evaluate(t, y, valve, left)["dydt"]
+
+    def auxiliaries(self, t: float, y, valve: bool, left: bool = False) -> dict:
+        """:meth:`evaluate`'s auxiliaries for a row of the time series, with its warm start.
+
+        On the tables (and :data:`cryothermal.wiring_kernel.ROWS`) from the compiled
+        right-hand side (:meth:`~cryothermal.wiring_kernel.CompiledRHS.auxiliaries`: the same
+        keys and numbers, the same warm start handed on); where it has not every auxiliary,
+        and for what it leaves to the Python, :meth:`evaluate` itself.
+        """
+        c = CompiledRHS.for_model(self.model) if wiring_kernel.ROWS else None
+        if c is not None:
+            r = c.auxiliaries(self.model, y, self.inputs(t, valve, left), self.warm)
+            if r is not None:
+                self.n_eval += 1
+                a, w = r
+                if math.isfinite(w[0]) and math.isfinite(w[1]):
+                    self.warm = warm_dict(w)
+                return a
+        return self.evaluate(t, y, valve, left)
 
     # ---- events: valve switching, stall, overspeed -----------------------------------
     def valve_event(self, t: float, y, valve: bool, left: bool = False) -> float:
