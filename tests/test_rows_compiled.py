@@ -22,31 +22,20 @@ from cryothermal.simulation import simulate
 from cryothermal.solvers import dynamic as dy
 from cryothermal.states import index
 
-#: the OSH's profile figures the O2 line's kernel does not hand on: the kernel solves the OSH
-#: once more at the line's flow, which the Python had solved from a nearby solution or
-#: interpolated between two (both to the OSH's tolerance); measured largest relative
-#: difference 5e-11 (dT_min_osh), every other auxiliary bit for bit
-RESOLVED = ("T_cs", "x_liq_osh", "dT_min_osh", "T_wall_min_osh", "UA_osh")
-RESOLVED_RTOL = 1e-9
-
 
 def _scalars(a: dict) -> dict:
     return {k: v for k, v in a.items() if isinstance(v, (int, float, np.floating))}
 
 
-def _worst(kernel: dict, ref: dict) -> float:
-    """Assert the same scalar keys in the same order, every value but :data:`RESOLVED` equal;
-    return the largest relative difference of those."""
+def _same(kernel: dict, ref: dict) -> None:
+    """The same scalar keys in the same order, every value equal (NaN where NaN), the same
+    derivatives."""
     a, b = _scalars(kernel), _scalars(ref)
     assert list(a) == list(b)
-    worst = 0.0
     for k, v in b.items():
-        if k in RESOLVED:
-            worst = max(worst, abs(a[k] - v) / max(abs(v), 1e-300))
-        else:
-            assert a[k] == v or (v != v and a[k] != a[k]), (k, a[k], v)
+        assert a[k] == v or (v != v and a[k] != a[k]), (k, a[k], v)
     np.testing.assert_array_equal(kernel["dxdt"], ref["dxdt"])
-    return worst
+    np.testing.assert_array_equal(kernel["dydt"][:12], ref["dxdt"])
 
 
 def test_aux_of_random_states(model, sample_points):
@@ -54,7 +43,7 @@ def test_aux_of_random_states(model, sample_points):
     of ``test_wiring_kernel``; the warm vector handed on is evaluate's."""
     rng = np.random.default_rng(9)
     c = WK.CompiledRHS.for_model(model)
-    worst, n = 0.0, 0
+    n = 0
     for pt in sample_points:
         warm0 = dict(zip(WARM_KEYS, _python(model, pt.x, pt.inputs, None)[1]))
         for y in _random_states(pt, rng, 6):
@@ -64,10 +53,9 @@ def test_aux_of_random_states(model, sample_points):
                     assert r is not None, (c.status, c.aux_status)
                     ref = model.evaluate(y, u, warm=warm)
                     np.testing.assert_array_equal(r[1], [ref[k] for k in WARM_KEYS])
-                    worst = max(worst, _worst(r[0], ref))
+                    _same(r[0], ref)
                     n += 1
     assert n >= 300
-    assert worst <= RESOLVED_RTOL, f"largest relative difference {worst:.3g}"
 
 
 def _short_run() -> Scenario:
@@ -99,9 +87,6 @@ def _same_frames(a, b):
     for col in a.columns:
         if col == "side":
             assert list(a[col]) == list(b[col]), col
-        elif col in RESOLVED:
-            np.testing.assert_allclose(a[col].to_numpy(float), b[col].to_numpy(float),
-                                       rtol=RESOLVED_RTOL, atol=0.0, err_msg=col)
         else:
             np.testing.assert_array_equal(a[col].to_numpy(float), b[col].to_numpy(float), err_msg=col)
 
@@ -120,7 +105,8 @@ def test_row_keeps_the_integrators_warm_start(model, max_point):
 
 
 def test_rows_fall_back_to_evaluate(model, max_point, monkeypatch):
-    """An actuator override, an auxiliaries' status, a kernel's status: evaluate's whole row."""
+    """An actuator override, a kernel's status, the flag off: evaluate's whole row; a stopped
+    compressor (the OSH without duty): the kernel's, evaluate's numbers."""
     calls = []
     real = dy.PlantODE.evaluate
     monkeypatch.setattr(dy.PlantODE, "evaluate", lambda *a, **k: calls.append(1) or real(*a, **k))
@@ -130,16 +116,14 @@ def test_rows_fall_back_to_evaluate(model, max_point, monkeypatch):
     ode = dy.PlantODE(model, dy.Schedule(ua), "average")
     a = ode.auxiliaries(0.0, y, True)
     assert calls == [1] and a["x_OCV"] == 0.5 and "balances" in a
-    # no compressed gas: the kernel leaves the OSH's figures (and the row) to evaluate
+    # no compressed gas: the OSH without duty, from the kernel
     c = WK.CompiledRHS.for_model(model)
     y0 = y.copy()
     y0[index("n_c")] = 0.0
     u = max_point.inputs
-    if c(y0, u) is not None:
-        assert c.auxiliaries(model, y0, u) is None and c.aux_status == WK.AUX_NO_GAS
-        ode = dy.PlantODE(model, dy.Schedule(u), "average")
-        a = ode.auxiliaries(0.0, y0, True)
-        assert calls == [1, 1] and "balances" in a
+    r = c.auxiliaries(model, y0, u)
+    assert r is not None and r[0]["m_de"] == 0.0 and r[0]["UA_osh"] == 0.0
+    _same(r[0], model.evaluate(y0[:12], u))
     # a kernel's status (a state outside the tables): the Python's own error
     y1 = y.copy()
     y1[index("T_sc")] = 150.0

@@ -12,7 +12,9 @@ heats :func:`cryothermal.properties.mixture_kernels.gamma_ideal`.  Of the OSH
 result the line keeps what the right-hand side uses: the duty ``Q``, the O2
 outlet ``T_3``, ``h_3`` and the gas outlet enthalpy ``h_cs`` (and the gas outlet
 temperature ``T_cs``, where the next solution's root search starts when the flows are
-within :data:`~cryothermal.o2_line.NEAR` of each other, as in ``o2_line._osh``).
+within :data:`~cryothermal.o2_line.NEAR` of each other, as in ``o2_line._osh``); given a
+`fig` array, also the OSH's profile figures (:data:`FIGURES`) of the solution it takes,
+for the time series' rows.
 
 The Python stays the reference (and the exact-property path); the compiled
 right-hand side (:mod:`cryothermal.wiring_kernel`) calls :func:`solve`.  Status
@@ -47,6 +49,9 @@ OSH_STATUS = 10
 #: the O2 line's numbers in the cold-side array of :func:`pack`: the OSH geometry tuple's
 #: ten entries, then the O2 side's flow area [m2] and hydraulic diameter [m]
 N_LINE = 4
+#: the OSH's profile figures :func:`solve` hands on in its `fig` (the fields of
+#: :class:`cryothermal.plant.osh.OSHResult` the derivatives do not use)
+FIGURES = ("T_cs", "x_liq", "T_dew", "dT_min", "T_wall_min", "UA", "n_range")
 
 
 def pack(geo, A_OCV: float, T_floor: float, m_de_min: float) -> tuple[tuple, np.ndarray]:
@@ -89,28 +94,34 @@ def valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, dp_cold, T_3):
 
 @njit(cache=True)
 def osh(bO, bC, MO, MC, geo, T_floor, m_de_min, m_de, g_deox, T_1, p_1, h_1, m_osh, p_so, T_so,
-        h_v, T_near):
+        h_v, T_near, fig):
     """The OSH step (:func:`cryothermal.o2_line._osh`): Q [W], T_3 [K], h_3 [J/kg], T_cs [K],
     h_cs [J/kg] and the status; with no compressed gas (`m_de` <= `m_de_min`) no duty
     (:func:`cryothermal.wiring.osh_step`).  A finite `T_near` [K] starts the root search
     there (:func:`cryothermal.plant.osh.solve_osh_near`: where that search leaves the
-    tables, the whole solution from the first pass, as there)."""
+    tables, the whole solution from the first pass, as there).  A non-empty `fig` gets the
+    OSH's profile figures (:data:`FIGURES`)."""
     if m_de > m_de_min:
         st = OK_.OUTSIDE
         if math.isfinite(T_near):
-            st, v, _, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, m_osh,
+            st, v, n_range, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, m_osh,
                                              p_so, T_so, h_v, T_floor, T_near)
         if st == OK_.OUTSIDE:
-            st, v, _, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, m_osh,
-                                             p_so, T_so, h_v, T_floor, math.nan)
+            st, v, n_range, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1,
+                                                   m_osh, p_so, T_so, h_v, T_floor, math.nan)
         if st != 0:
             return 0.0, 0.0, 0.0, 0.0, 0.0, OSH_STATUS + st
+        if fig.shape[0] > 0:
+            fig[0], fig[1], fig[2], fig[3], fig[4], fig[5] = v[3], v[5], v[6], v[7], v[8], v[9]
+            fig[6] = n_range
         return v[0], v[1], v[2], v[3], v[4], 0
     if not 0.0 < g_deox < 1.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, OUTSIDE
     T_dew = MK.dew_point(bC, MO, MC, p_1, g_deox)       # the Python computes it (its domain)
     if T_dew != T_dew:
         return 0.0, 0.0, 0.0, 0.0, 0.0, OUTSIDE
+    if fig.shape[0] > 0:
+        fig[0], fig[1], fig[2], fig[3], fig[4], fig[5], fig[6] = T_1, 0.0, T_dew, T_1 - T_so, T_so, 0.0, 0
     return 0.0, T_so, h_v, T_1, h_1, 0
 
 
@@ -138,7 +149,7 @@ def first_guess(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, has_warm, w_m, 
 
 @njit(cache=True)
 def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1, g_deox, T_so,
-          h_v, has_warm, w_m, w_T3, w_dp, w_slope, m_guess):
+          h_v, has_warm, w_m, w_T3, w_dp, w_slope, m_guess, fig):
     """The O2 line (:func:`cryothermal.o2_line.solve`) at OCV opening `x_ocv` [-].
 
     Parameters
@@ -156,6 +167,9 @@ def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1
         The warm start (``m_ox`` [kg/s], ``T_3`` [K], ``dp_osh_cold`` [Pa], ``ox_slope`` [-]).
     m_guess : float
         First guess of the flow [kg/s] without a warm start (NaN: none).
+    fig : ndarray
+        Empty, or filled with the OSH's :data:`FIGURES` of the solution taken (interpolated
+        between two solutions as :func:`cryothermal.o2_line._interpolate` does).
 
     Returns
     -------
@@ -170,6 +184,8 @@ def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
     have_prev = False
     pm = pG = pQ = pT3 = pTcs = phcs = pdp = 0.0   # the previous OSH solution
+    nf = fig.shape[0]
+    cur, prv = np.empty(nf), np.empty(nf)       # the OSH's figures of this and that solution
     G = m_osh = Q = T_3 = h_3 = T_cs = h_cs = dp_cold = 0.0
     for _ in range(40):
         m_osh = max(m, M_OX_MIN)
@@ -180,13 +196,14 @@ def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1
         if have_prev and m_de > m_de_min and pm > M_OX_MIN and abs(m_osh - pm) <= NEAR * pm:
             T_near = pTcs
         Q, T_3, h_3, T_cs, h_cs, st = osh(bO, bC, MO, MC, geo, T_floor, m_de_min, m_de, g_deox, T_1,
-                                          p_1, h_1, m_osh, p_so, T_so, h_v, T_near)
+                                          p_1, h_1, m_osh, p_so, T_so, h_v, T_near, cur)
         if st != 0:
             return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
         G, st = valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, dp_cold, T_3)
         if st != 0:
             return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
         if abs(G - m) <= TOL_M_OX_ABS + TOL_M_OX * m:
+            fig[:] = cur
             return G, m_osh, Q, T_3, h_3, h_cs, dp_cold, slope, 0
         if have_prev and abs(m - pm) > SECANT_MIN * m_osh:
             s_new = (G - pG) / (m - pm)
@@ -207,9 +224,14 @@ def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1
                     if st != 0:
                         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
                     if not abs(Gi - mn) > TOL_M_OX_ABS + TOL_M_OX * mn:
+                        if nf > 0:                  # o2_line._interpolate, field by field
+                            fig[:nf - 1] = prv[:nf - 1] + w * (cur[:nf - 1] - prv[:nf - 1])
+                            fig[nf - 1] = cur[nf - 1] if w >= 0.5 else prv[nf - 1]
                         return Gi, mn, Qi, T3i, h3i, hcsi, dpi, slope, 0
         have_prev = True
         pm, pG, pQ, pT3, pTcs, phcs, pdp = m, G, Q, T_3, T_cs, h_cs, dp_cold
+        prv[:] = cur
         nxt = m + (G - m) / (1.0 - slope)
         m = nxt if nxt >= 0.0 else G
+    fig[:] = cur
     return G, m_osh, Q, T_3, h_3, h_cs, dp_cold, slope, 0

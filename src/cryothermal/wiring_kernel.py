@@ -14,6 +14,12 @@ own kernel, called and not copied: :mod:`.plant.engine_kernel`,
 the glue between them repeats the Python's operations in its order, so that the
 numbers are the Python's (``tests/test_wiring_kernel.py``).
 
+The time series' rows take their auxiliaries from the same kernel: with an `aux`
+array it also hands on what each block computed (:data:`AUX_NAMES`), and
+:func:`aux_dict` gives those to the same :func:`cryothermal.auxiliaries.record` as
+``evaluate`` (every key in its order, the same numbers: ``tests/test_rows_compiled.py``);
+the integrators' calls pass an empty array and pay nothing for it.
+
 What it does not cover goes to the Python ``evaluate``, which stays the reference:
 the actuator override ``Inputs.actuators``, the exact-property path, and every
 non-zero status (a state outside a table, a case the Python raises on: the O2
@@ -46,7 +52,6 @@ from .plant import co2_vessel_kernel as VK
 from .plant import compressor, engine_kernel, evaporator, omm, omm_kernel, separator, separator_kernel
 from .plant import compressor_kernel as CK
 from .plant import evaporator_kernel as EK
-from .plant import osh_kernel as OK_
 from .properties import vle
 from .properties.kernels import njit
 from .wiring import M_DE_MIN, engine_buffer
@@ -79,9 +84,9 @@ ST_O2_LINE, ST_VENT, ST_VESSEL, ST_OMM, ST_G_DEOX, ST_WS_PRESSURE = 700, 800, 90
 # -- the auxiliaries array (rhs's `aux`; aux_dict) ------------------------------------------
 #: what each block's kernel returned, in the kernels' orders: the engine step's 17 numbers, the
 #: separator's 8, the cold end's 13, the vapour space's first 9, the compressor step's 23, the
-#: O2 line's, the OSH's profile figures (:func:`rhs`: solved again at the line's flow), the vent
-#: valve's and the flows of the vessels, the OMM and the separator; the first entry is the
-#: status of the auxiliaries (0: all there; else the row is ``evaluate``'s)
+#: O2 line's and its OSH's profile figures (``o2_line_kernel.FIGURES``), the vent valve's and
+#: the flows of the vessels, the OMM and the separator; the first entry is the status of the
+#: auxiliaries (0: all there; else the row is ``evaluate``'s)
 AUX_NAMES = (
     ("aux_status",)
     + ("n_map", "C_m", "P_engine", "m_fuel", "h_s", "s_s", "rho_s", "cp_s", "m_s", "m_e", "w_O2_ex",
@@ -108,9 +113,6 @@ A_LINE = A_COMP + CK.N_STEP
 A_OSH = A_LINE + 9
 A_VENT = A_OSH + 7
 A_FLOWS = A_VENT + 5
-#: the auxiliaries' statuses: no compressed gas (the OSH without duty), the OSH solved again
-#: leaving the tables (its status added)
-AUX_NO_GAS, AUX_OSH = 1, 10
 #: the integrators' calls: no auxiliaries
 _NO_AUX = np.empty(0)
 
@@ -256,7 +258,7 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     has_warm = warm[1] == warm[1]
     m_ox, m_osh, Q_osh, T_3, h_3, h_cs, dp_cold, slope, st = OL.solve(
         bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1, g_deox, T_so, h_v,
-        has_warm, warm[0], warm[1], warm[2], warm[3], math.nan)
+        has_warm, warm[0], warm[1], warm[2], warm[3], math.nan, aux[A_OSH:A_VENT])
     if st != 0:
         return _fail(ST_O2_LINE + st)
     y_set, x0_vi, p_sc_set, x_vi, m_i, st = VK.vent(vb, MO, MC, gas, p_sc, p_b, T_sc, m_de, g_deox,
@@ -344,19 +346,6 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     aux[f], aux[f + 1], aux[f + 2], aux[f + 3], aux[f + 4], aux[f + 5] = g_r, vlox, Q_ev, E, A_CO2, A_O2
     aux[f + 6], aux[f + 7], aux[f + 8], aux[f + 9], aux[f + 10] = m_lcd, m_O2l, m_ox_evap, dM, dU
     aux[f + 11], aux[f + 12], aux[f + 13], aux[f + 14], aux[f + 15] = dMox, m_e1, dMws, dg_deox, Mws0
-    # the OSH's profile figures (the O2 line keeps only what the derivatives use): the OSH
-    # solved once more at the flow the line took (OL.solve's last solution, or its step between
-    # two), from its first pass
-    if not m_de > lp[4]:
-        aux[A_STATUS] = AUX_NO_GAS
-        return y, w, 0
-    st, v, n_rs, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, m_osh, p_so,
-                                        T_so, h_v, lp[3], math.nan)
-    if st != 0:
-        aux[A_STATUS] = AUX_OSH + st
-        return y, w, 0
-    aux[A_OSH], aux[A_OSH + 1], aux[A_OSH + 2], aux[A_OSH + 3] = v[3], v[5], v[6], v[7]
-    aux[A_OSH + 4], aux[A_OSH + 5], aux[A_OSH + 6] = v[8], v[9], n_rs
     return y, w, 0
 
 
@@ -407,7 +396,7 @@ class CompiledRHS:
         """(``evaluate``'s auxiliaries from the kernel, :func:`aux_dict`; the warm vector) at
         state `x` and inputs `u` of `model`, or None where ``evaluate`` is to answer: the
         Python's case (:attr:`status`) or a row the kernel has not every auxiliary of
-        (:attr:`aux_status`, :data:`AUX_NO_GAS`, :data:`AUX_OSH`)."""
+        (:attr:`aux_status` non-zero)."""
         uu = pack_inputs(u)
         w = pack_warm(warm)
         xx = np.asarray(x, dtype=float)[:N_X]

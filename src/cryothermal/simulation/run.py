@@ -216,8 +216,9 @@ def _open_stream(out_dir, resume: bool, scenario: Scenario, params: Parameters):
 def _stream_row(stream: SeriesStream, ode: PlantODE, params: Parameters, rec, k: int) -> None:
     """Hand row `k` of the recorder to the stream, with the run's state at it.
 
-    A row whose auxiliaries were not captured is evaluated with the stream's own
-    warm start, so that evaluating rows never changes the integration.
+    A row whose auxiliaries were not captured is evaluated (``PlantODE.auxiliaries``: the
+    compiled right-hand side on the tables) with the stream's own warm start, so that
+    evaluating rows never changes the integration.
     """
     t = rec.t[k]
     run_warm, n_eval = ode.warm, ode.n_eval
