@@ -31,8 +31,10 @@ CPU time, one run, with the table kernels of this commit): ``evaluate`` 0.52 ms,
 kernel 0.32 ms: two OSH solutions of about 0.19 ms each (one when the warm start is at
 the same state) and 12 us for the rest of the right-hand side; the OSH bounds it.
 One simulated hour after a torque step: BDF 0.594 -> 0.518 s, CVODE 0.504 -> 0.457 s
-(min of 4; the time series' rows, which call ``evaluate``, are about half of it); a 240 h
+(min of 4; the time series' rows, which called ``evaluate``, were about half of it); a 240 h
 mission: BDF 66.2 -> 46.1 s, CVODE 31.3 -> 23.8 s, with the same counts of evaluations.
+The rows from this kernel (:data:`ROWS`; CPU time, one run, min of 3): a row 0.72 -> 0.49 ms,
+the hour CVODE 0.464 -> 0.399 s, BDF 0.504 -> 0.425 s; the integrators' call unchanged.
 
 Numba's cache checks the source of this file only: after a change to any block
 kernel, clear this file's cache (in its ``__pycache__``).
