@@ -1,7 +1,8 @@
-"""The inventories' analytic slopes (OMM, separator, LOX vessel) against central differences.
+"""The inventories' analytic slopes (OMM, separator, LOX and CO2 vessels) against central differences.
 
 The plant's pressure and temperature equations divide the balances by the slopes of
-its inventories (``plant/omm.py``, ``plant/separator.py``, ``plant/lox_vessel.py``);
+its inventories (``plant/omm.py``, ``plant/separator.py``, ``plant/lox_vessel.py``,
+``plant/co2_vessel.py`` in ideal mode);
 they are the analytic slopes of each property path (the tables' interpolants, HEOS's
 partial derivatives).  Here they are compared, on both paths, with central differences
 of the same path's inventories, to the differences' truncation error: relative steps of
@@ -9,13 +10,16 @@ of the same path's inventories, to the differences' truncation error: relative s
 (ln p, T over a few hundred K) leave an error of order 1e-8 relative, rounding of order
 eps / 1e-4 = 2e-12, the limit 1e-6 keeps a margin for the tables' cell boundaries (where
 the second derivative jumps; the difference then errs by its step times that jump).
+The CO2 vessel's saturated vapour varies faster: ``rho_v,sat`` on a scale ``T^2 / B`` of
+about 25 K (``B = L / R`` of about 2000 K, Clausius-Clapeyron), a tenth of T, so the
+difference of step 1e-4 T errs by about ``(1e-3)^2 / 6 = 2e-7`` relative, inside the same limit.
 """
 
 import numpy as np
 import pytest
 
 import cryothermal as ct
-from cryothermal.plant import lox_vessel, omm, omm_kernel, separator
+from cryothermal.plant import co2_vessel, lox_vessel, omm, omm_kernel, separator
 from cryothermal.properties import mixtures as mx
 
 RTOL = 1e-6
@@ -84,6 +88,47 @@ def test_lox_vapour_density_slope_matches_central_difference(model, p_so):
     for compiled in (True, False):
         assert lox_vessel.saturation(fl, p_so, compiled=compiled).drho_v_dp == pytest.approx(
             ref, rel=RTOL)
+
+
+CO2_STATES = [(218.0, 9e5), (230.0, 20e5), (250.3, 30e5), (262.0, 45e5)]
+
+
+@pytest.mark.parametrize("T_sc", [t for t, _ in CO2_STATES])
+def test_co2_saturation_slopes_match_central_differences(model, T_sc):
+    fl, dT = model.fl, 1e-4 * T_sc
+    hi, lo = (fl.saturation_T("CO2", T_sc + s, "vapour") for s in (dT, -dT))
+    drho, dp = co2_vessel.saturation_T_slopes(fl, T_sc, fl.saturation_T("CO2", T_sc, "vapour"))
+    assert drho == pytest.approx((hi.rho - lo.rho) / (2.0 * dT), rel=RTOL)
+    assert dp == pytest.approx((hi.p - lo.p) / (2.0 * dT), rel=RTOL)
+
+
+def _co2_vessel_differences(fl, par, T, p, E, A_CO2, A_O2):
+    """Ideal mode's (dT_sc/dt, dp_sc/dt, m_lcd) by central differences of the vessel's inventory
+    (the former method: steps 1e-4 T_sc, 1e-4 p_O2 (1e-4 p_sc here, the same order))."""
+    def inv(T, p):
+        return np.array(co2_vessel.inventory(fl, par, T, p, "ideal", compiled=False))
+
+    dT, dp = 1e-4 * T, 1e-4 * p
+    M_T = (inv(T + dT, p) - inv(T - dT, p)) / (2.0 * dT)      # (dM_O2/dT, dM_CO2/dT) at p_sc
+    M_p = (inv(T, p + dp) - inv(T, p - dp)) / (2.0 * dp)
+    sat_v, sat_l = (fl.saturation_T("CO2", T, ph) for ph in ("vapour", "liquid"))
+    p_O2 = p - sat_v.p
+    o2 = fl.gas("O2", T, p_O2)
+    u_v, u_O2 = sat_v.h - sat_v.p / sat_v.rho, o2.h - p_O2 / o2.rho
+    C = par.M_l * sat_l.cp + par.C_wall
+    dTdt = (E - sat_l.h * A_CO2 - u_O2 * A_O2) / (C + (u_v - sat_l.h) * M_T[1])
+    return dTdt, (A_O2 - M_T[0] * dTdt) / M_p[0], A_CO2 - M_T[1] * dTdt
+
+
+@pytest.mark.parametrize("T_sc, p_sc", CO2_STATES)
+def test_co2_vessel_ideal_rates_match_central_differences(model, T_sc, p_sc):
+    fl, par = model.fl, model.p.co2_vessel
+    E, A_CO2, A_O2 = 3e3, 0.02, 0.004
+    ref = _co2_vessel_differences(fl, par, T_sc, p_sc, E, A_CO2, A_O2)
+    for compiled in (True, False):
+        gas = co2_vessel.vapour_space(fl, T_sc, p_sc, "ideal", compiled=compiled)
+        got = co2_vessel.derivatives(fl, par, T_sc, p_sc, gas, E, A_CO2, A_O2)
+        np.testing.assert_allclose(got, ref, rtol=RTOL)
 
 
 def test_pure_gas_takes_the_limit_of_the_mixture(model):

@@ -35,6 +35,16 @@ space's internal energy enters the transient term only through its CO2
 condensing (about 2 % of the vessel's heat capacity neglected); in real mode
 ``M_v = rho_v(T_sc, p_sc) V_g`` and ``U_v = M_v u_v`` with every term kept.
 
+The balances are divided by the analytic slopes of these inventories (:func:`derivatives`).
+Ideal mode: ``drho_v,sat/dT`` and ``dp_sat/dT`` along CO2's saturation line
+(:func:`saturation_T_slopes`) and the O2 gas's ``drho/dp``, ``drho/dT``
+(``Fluids.gas_slopes``), so ``dM_vO2/dT = V_g (drho/dT - drho/dp dp_sat/dT)`` at
+constant ``p_sc`` (``p_O2 = p_sc - p_sat(T_sc)``); on the tables the derivatives of the
+tables' interpolants (consistent with the values they give), on the exact path
+CoolProp's analytic derivatives of HEOS.  Central differences (steps 1e-4 T_sc, 1e-4
+p_O2) were used before (``tests/test_slopes.py`` compares the two).  Real mode: the
+equilibrium table's analytic slopes (:func:`vessel_matrix`).
+
 At steady state the two species balances with ``m_de = f m_lcd / (1 - g_deox)``
 (eqs. 1-2 with ``m_lcd`` the CO2 formed) give the generalised eq. 3::
 
@@ -67,7 +77,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
-from ..properties import Fluids, vle
+from ..properties import Fluids, SatState, vle
 from ..properties import mixtures as mx
 from . import co2_vessel_kernel as kernel
 
@@ -327,7 +337,10 @@ def derivatives(fl: Fluids, par, T_sc: float, p_sc: float, gas: VesselGas, E: fl
         Net CO2 and O2 inflows (in - vent) [kg/s].
 
     A vapour space from the compiled path (``gas.k``) on the property tables is
-    continued in the compiled kernel (the same numbers).
+    continued in the compiled kernel (the same numbers).  Ideal mode (module docstring):
+    ``C dT_sc/dt + (u_v - h_l) V_g drho_v,sat/dT dT_sc/dt = E - h_l A_CO2 - u_O2 A_O2``, then
+    ``dp_sc/dt = (A_O2 - dM_vO2/dT dT_sc/dt) / (V_g drho_O2/dp)`` and ``m_lcd = A_CO2 -
+    V_g drho_v,sat/dT dT_sc/dt``, with the analytic slopes; real mode: :func:`vessel_matrix`.
     """
     if gas.k is not None and getattr(fl, "buffers", None) is not None:
         b = fl.buffers
@@ -339,27 +352,39 @@ def derivatives(fl: Fluids, par, T_sc: float, p_sc: float, gas: VesselGas, E: fl
     if gas.eq is not None:
         return _derivatives_real(fl, par, T_sc, gas, E, A_CO2, A_O2)
     V = par.V_g
-    dT = 1e-4 * T_sc  # central differences: second-order accurate slopes
-    rv0 = fl.saturation_T("CO2", T_sc, "vapour", BLOCK)
-    rv_hi = fl.saturation_T("CO2", T_sc + dT, "vapour", BLOCK)
-    rv_lo = fl.saturation_T("CO2", T_sc - dT, "vapour", BLOCK)
-    drho_v = (rv_hi.rho - rv_lo.rho) / (2.0 * dT)
+    sat_v = fl.saturation_T("CO2", T_sc, "vapour", BLOCK)
     sat_l = fl.saturation_T("CO2", T_sc, "liquid", BLOCK)
-    u_v = rv0.h - rv0.p / rv0.rho
+    drho_v, dp_sat = saturation_T_slopes(fl, T_sc, sat_v)  # along the saturation line
+    u_v = sat_v.h - sat_v.p / sat_v.rho
     p_O2 = p_sc - gas.p_pcd
-    o2 = fl.gas("O2", T_sc, p_O2, BLOCK)
+    o2, _, _, rho_T, rho_p = fl.gas_slopes("O2", T_sc, p_O2, BLOCK)
     u_O2 = o2.h - p_O2 / o2.rho
     C = par.M_l * sat_l.cp + par.C_wall
     dTdt = (E - gas.h_l * A_CO2 - u_O2 * A_O2) / (C + (u_v - gas.h_l) * V * drho_v)
-    dp = 1e-4 * p_O2
-    rho_p = (fl.gas("O2", T_sc, p_O2 + dp, BLOCK).rho - fl.gas("O2", T_sc, p_O2 - dp, BLOCK).rho)
-    rho_T = (fl.gas("O2", T_sc + dT, p_sc - rv_hi.p, BLOCK).rho
-             - fl.gas("O2", T_sc - dT, p_sc - rv_lo.p, BLOCK).rho)
-    dM_dp = V * rho_p / (2.0 * dp)
-    dM_dT = V * rho_T / (2.0 * dT)  # along constant p_sc (p_pcd moves with T)
+    dM_dp = V * rho_p
+    dM_dT = V * (rho_T - rho_p * dp_sat)  # along constant p_sc (p_O2 = p_sc - p_sat(T_sc))
     dpdt = (A_O2 - dM_dT * dTdt) / dM_dp
     m_lcd = A_CO2 - V * drho_v * dTdt
     return dTdt, dpdt, m_lcd
+
+
+def saturation_T_slopes(fl: Fluids, T_sc: float, sat_v: SatState) -> tuple[float, float]:
+    """drho_v,sat/dT [kg/(m3 K)] and dp_sat/dT [Pa/K] of CO2 along its saturation line at `T_sc` [K].
+
+    `sat_v` is ``fl.saturation_T("CO2", T_sc, "vapour")``.  On the property tables the
+    derivatives of the interpolants on T that give ``rho_v,sat`` and ``p_sat``
+    (:func:`.co2_vessel_kernel.saturation_T_slopes`), consistent with the values the
+    inventory takes; on the exact path (and outside the table) the backend's saturation
+    slopes in p (``Fluids.saturation_p_slopes``, CoolProp's for HEOS: Clausius-Clapeyron)
+    at ``p_sat``: ``drho/dT = (drho/dp) / (dT/dp)``, ``dp_sat/dT = 1 / (dT/dp)``.
+    """
+    b = getattr(fl, "buffers", None)
+    if b is not None:
+        dlp, dlr, status = kernel.saturation_T_slopes(b["CO2"], float(T_sc))
+        if status == kernel.OK:
+            return sat_v.rho * dlr, sat_v.p * dlp
+    _, dTdp, _, drho = fl.saturation_p_slopes("CO2", sat_v.p, "vapour", BLOCK)
+    return drho / dTdp, 1.0 / dTdp
 
 
 def vessel_matrix(fl: Fluids, par, T_sc: float, gas: VesselGas) -> np.ndarray:

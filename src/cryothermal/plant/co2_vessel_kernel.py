@@ -8,8 +8,11 @@ of the vent loop of :meth:`cryothermal.model.CryothermalModel._vent`, written as
 (:mod:`cryothermal.properties.kernels`), the equilibrium table's buffer
 (:mod:`cryothermal.properties.vle_kernel`) and numbers, operation for operation
 in the Python's order (the 3 x 3 solve of the real-mode balances is NumPy's
-LAPACK ``gesv`` in both).  The Python stays the reference and the exact-property
-path; on the tables it dispatches here.
+LAPACK ``gesv`` in both).  The ideal-mode balances take the analytic slopes of the
+tables' interpolants (:func:`saturation_T_slopes` for CO2's saturation line on T,
+:func:`cryothermal.properties.kernels.gas_slopes` for the O2), as the Python does.
+The Python stays the reference and the exact-property path; on the tables it
+dispatches here.
 
 The vapour space is returned as one array (layout ``G_*`` below; the equilibrium
 values and slopes from ``G_EQ`` on in :func:`.vle_kernel.state`'s layout), which
@@ -148,6 +151,22 @@ def inventory(bO, bC, vb, V, T_sc, p_sc, real):
 
 # -- the balances (co2_vessel.derivatives, vessel_matrix) --------------------------------------
 @njit(cache=True)
+def saturation_T_slopes(bC, T):
+    """d ln p_sat/dT [1/K] and d ln rho_v,sat/dT [1/K] of CO2 at `T` [K], and the status.
+
+    The derivatives of the interpolants of the saturation table on T that give
+    ``p_sat`` and ``rho_v,sat`` (:func:`cryothermal.properties.kernels.saturation` at
+    ``H_SATT``; ``exp`` of the columns ln p and ln rho_v), so consistent with those values
+    (the ideal-mode inventory of :func:`inventory`).
+    """
+    o, v = K._at1(bC, K.H_SATT, K.Q_SAT, T)
+    if o < 0:
+        return 0.0, 0.0, OUTSIDE
+    d0, d1, d2, d3 = v[4], v[5], v[6], v[7]
+    return K._dot4(bC, o, K.Q_SAT, d0, d1, d2, d3), K._dot4(bC, o + 4, K.Q_SAT, d0, d1, d2, d3), OK
+
+
+@njit(cache=True)
 def vessel_matrix(bC, V, M_l, C_wall, T_sc, g):
     """The real-mode balances' matrix (:func:`.co2_vessel.vessel_matrix`) and the status."""
     w = g[G_W]
@@ -184,38 +203,27 @@ def derivatives(bO, bC, V, M_l, C_wall, T_sc, p_sc, g, E, A_CO2, A_O2):
         b[0], b[1], b[2] = A_O2, A_CO2, E
         r = np.linalg.solve(A, b)
         return r[0], r[1], r[2] * (1.0 - g[G_W]), OK
-    dT = 1e-4 * T_sc
     lp0, h0, rho0, _, s1 = K.saturation(bC, K.H_SATT, T_sc, False)
-    lp_hi, _, rho_hi, _, s2 = K.saturation(bC, K.H_SATT, T_sc + dT, False)
-    lp_lo, _, rho_lo, _, s3 = K.saturation(bC, K.H_SATT, T_sc - dT, False)
-    _, _, _, cp_l, s4 = K.saturation(bC, K.H_SATT, T_sc, True)
-    if s1 + s2 + s3 + s4 != 0:
+    _, _, _, cp_l, s2 = K.saturation(bC, K.H_SATT, T_sc, True)
+    dlp, dlr, s3 = saturation_T_slopes(bC, T_sc)
+    if s1 + s2 + s3 != 0:
         return 0.0, 0.0, 0.0, OUTSIDE
-    if dT == 0.0:
-        return 0.0, 0.0, 0.0, ARITH
-    drho_v = (rho_hi - rho_lo) / (2.0 * dT)
-    u_v = h0 - math.exp(lp0) / rho0
+    p_v = math.exp(lp0)
+    drho_v = rho0 * dlr                  # along the saturation line
+    dp_sat = p_v * dlp
+    u_v = h0 - p_v / rho0
     p_O2 = p_sc - g[G_PPCD]
-    h_o, _, rho_o, _, s1 = K.gas(bO, T_sc, p_O2)
-    if s1 != 0:
+    h_o, _, rho_o, _, _, _, rho_T, rho_p, s4 = K.gas_slopes(bO, T_sc, p_O2)
+    if s4 != 0:
         return 0.0, 0.0, 0.0, OUTSIDE
     u_O2 = h_o - p_O2 / rho_o
     C = M_l * cp_l + C_wall
     den = C + (u_v - g[G_HL]) * V * drho_v
-    dp = 1e-4 * p_O2
-    r_hi = K.gas(bO, T_sc, p_O2 + dp)
-    r_lo = K.gas(bO, T_sc, p_O2 - dp)
-    t_hi = K.gas(bO, T_sc + dT, p_sc - math.exp(lp_hi))
-    t_lo = K.gas(bO, T_sc - dT, p_sc - math.exp(lp_lo))
-    if r_hi[4] + r_lo[4] + t_hi[4] + t_lo[4] != 0:
-        return 0.0, 0.0, 0.0, OUTSIDE
-    if den == 0.0 or dp == 0.0:
+    if den == 0.0:
         return 0.0, 0.0, 0.0, ARITH
     dTdt = (E - g[G_HL] * A_CO2 - u_O2 * A_O2) / den
-    rho_p = r_hi[2] - r_lo[2]
-    rho_T = t_hi[2] - t_lo[2]
-    dM_dp = V * rho_p / (2.0 * dp)
-    dM_dT = V * rho_T / (2.0 * dT)
+    dM_dp = V * rho_p
+    dM_dT = V * (rho_T - rho_p * dp_sat)
     if dM_dp == 0.0:
         return 0.0, 0.0, 0.0, ARITH
     dpdt = (A_O2 - dM_dT * dTdt) / dM_dp
