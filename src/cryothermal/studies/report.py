@@ -37,6 +37,7 @@ from __future__ import annotations
 import base64
 import functools
 import html
+import threading
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -468,7 +469,11 @@ def render_figures(res: StudyResults, executor: Executor | str | int | None = "s
     Each is rendered to PNG (embedded in the report) and to `fmt` at `dpi`.
     An interrupt keeps the figures drawn so far.
     """
-    items = figure_items(res)
+    return _render(figure_items(res), executor, fmt, dpi)
+
+
+def _render(items: list[tuple], executor, fmt: str, dpi: int) -> tuple[list[figs.RenderedFigure], bool]:
+    """The figures of `items` (:func:`figure_items`) drawn on `executor`; see :func:`render_figures`."""
     got: dict[int, figs.RenderedFigure] = {}
     own = not isinstance(executor, Executor)
     ex = make_executor(executor)
@@ -486,15 +491,53 @@ def render_figures(res: StudyResults, executor: Executor | str | int | None = "s
     return [got[i] for i in sorted(got)], interrupted
 
 
+class _Aside(threading.Thread):
+    """`fn()` in a thread of its own; :meth:`result` waits for it and returns or raises what it did.
+
+    The report writes its small files while the figures are drawn by the
+    executor's workers: this process mostly waits for them meanwhile.
+    """
+
+    def __init__(self, fn):
+        super().__init__(name="report-files", daemon=True)
+        self._fn, self._out, self._exc = fn, None, None
+        self.start()
+
+    def run(self):
+        try:
+            self._out = self._fn()
+        except BaseException as exc:  # noqa: BLE001 (handed to the caller in result())
+            self._exc = exc
+
+    def result(self):
+        self.join()
+        if self._exc is not None:
+            raise self._exc
+        return self._out
+
+
+def _side_files(out: Path, res: StudyResults) -> tuple[list[Claim], str]:
+    """Write claims.csv, calibration.csv and co2_vle.csv; (the claims, the HTML of the CO2-O2 section)."""
+    claims = res.claims()
+    atomic_write_text(out / "claims.csv", claims_frame(claims).to_csv(index=False, lineterminator="\n"))
+    atomic_write_text(out / "calibration.csv",
+                      calibration_table(res.params).to_csv(index=False, lineterminator="\n"))
+    vle_df = vle_comparison(res.params)
+    atomic_write_text(out / "co2_vle.csv", vle_df.to_csv(index=False, lineterminator="\n"))
+    return claims, vle_html(vle_df, res.params.co2_vessel.co2_vle)
+
+
 def write_report(out_dir: str | Path, res: StudyResults, title: str | None = None,
                  executor: Executor | str | int | None = "serial", fmt: str = "png",
                  dpi: int = figs.DPI) -> Path:
     """Write the report, the tables, the claims and the figures into `out_dir`; returns report.html.
 
     The tables are written first, then the figures are drawn (on `executor`,
-    serially by default); an interrupt while drawing still writes the report
-    with the figures drawn so far.  Every file is written atomically
-    (:mod:`cryothermal.io`): an interruption leaves the old file or the new one.
+    serially by default) while a thread of this process evaluates the claims
+    and writes ``claims.csv``, ``calibration.csv`` and ``co2_vle.csv``; an
+    interrupt while drawing still writes the report with the figures drawn so
+    far.  Every file is written atomically (:mod:`cryothermal.io`): an
+    interruption leaves the old file or the new one.
     The figure files are in `fmt` (png, svg or pdf) at `dpi`.
     """
     t_start = time.perf_counter()
@@ -505,21 +548,21 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
         write_table(df, out / f"{key}.csv")
         columns += list(df.columns)
     write_units(columns, out / "units.csv")
-    claims = res.claims()
-    atomic_write_text(out / "claims.csv", claims_frame(claims).to_csv(index=False, lineterminator="\n"))
-    atomic_write_text(out / "calibration.csv",
-                      calibration_table(res.params).to_csv(index=False, lineterminator="\n"))
-    rendered, fig_interrupted = render_figures(res, executor, fmt, dpi)
+    items = figure_items(res)  # (copies of the tables: the thread below reads the tables themselves)
+    aside = _Aside(functools.partial(_side_files, out, res))
+    try:
+        rendered, fig_interrupted = _render(items, executor, fmt, dpi)
+    except BaseException:
+        aside.join()
+        raise
+    claims, vle_section = aside.result()
     figs.write_figures(rendered, out / "figures")
     title = title or f"cryothermal: stationary analysis of '{res.params.case.name}'"
     prov = provenance(res.params, res.seconds + time.perf_counter() - t_start,
                       **study_times(res.tables.values()))
     write_provenance(out, res.params, prov["wall_time_s"], **study_times(res.tables.values()))
-    vle_df = vle_comparison(res.params)
-    atomic_write_text(out / "co2_vle.csv", vle_df.to_csv(index=False, lineterminator="\n"))
     path = out / "report.html"
-    atomic_write_text(path, _html(res, claims, rendered, title, fig_interrupted, prov,
-                                  vle_html(vle_df, res.params.co2_vessel.co2_vle)))
+    atomic_write_text(path, _html(res, claims, rendered, title, fig_interrupted, prov, vle_section))
     return path
 
 

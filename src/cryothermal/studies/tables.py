@@ -80,14 +80,17 @@ def build_frame(tasks: Sequence[PointTask], results: Sequence[PointResult | None
     tail = [c for c in ("error_type", "seconds") if c in df.columns]
     cols = order + [c for c in sym + rest if c not in order] + tail
     cols += [c for c in df.columns if c not in cols]
-    df = df.reindex(columns=cols)
-    for c in df.columns:
-        if c not in ("case", "study", "point", "status", "error", "error_type"):
-            df[c] = pd.to_numeric(df[c], errors="coerce")
-    df["error"] = df["error"].fillna("")
-    if "error_type" in df.columns:
-        df["error_type"] = df["error_type"].fillna("")
-    df = df.copy()  # one block per dtype (the columns were converted one by one): faster selections
+    # every column converted, then one frame built from them (setting the columns one by one cost
+    # more than the rest of the table); the frame holds one block per dtype: faster selections
+    data = {}
+    for c in cols:
+        col = df[c]
+        if c in ("error", "error_type"):
+            col = col.fillna("")
+        elif c not in LABELS:
+            col = pd.to_numeric(col, errors="coerce")
+        data[c] = col
+    df = pd.DataFrame(data, index=df.index, columns=cols).copy()
     df.attrs["interrupted"] = any(r is None for r in results)
     df.attrs["units"] = {c: unit(c) for c in df.columns}
     return df
