@@ -115,3 +115,56 @@ def test_ctrl_c_still_writes_the_table(tmp_path):
     st = set(m["status"])
     assert "ok" in st and "interrupted" in st
     assert (out / "figures" / "fig19_CLF.png").exists()
+
+
+def _html_without_times(path):
+    text = path.read_text(encoding="utf-8")
+    text = re.sub(r"computed \d{4}-\d\d-\d\d \d\d:\d\d UTC", "computed", text)
+    return re.sub(r"this run took [\d.]+ s of wall time, its points [\d.]+ s", "", text)
+
+
+def test_figures_drawn_ahead_are_those_drawn_after_the_run(params, tmp_path):
+    from cryothermal.studies import report as rp
+    from cryothermal.studies.executor import ProcessExecutor
+    grid = dict(f=[1.2, 1.4], points=["max_power"], speeds=[1500.0, 3000.0], torque_count=2,
+                progress="never")
+    with ProcessExecutor(2) as ex:
+        ahead = rp.figures_ahead(ex)
+        assert isinstance(ahead, rp.FiguresAhead)
+        res = rp.run_studies(params, executor=ex, on_table=ahead.on_table, **grid)
+        # every table was handed over as it was complete, with the rows of the final table
+        assert set(ahead._tables) == set(res.tables)
+        for k, df in res.tables.items():
+            assert ahead._tables[k].drop(columns="seconds").equals(rp._plain(df).drop(columns="seconds"))
+        a = rp.write_report(tmp_path / "a", res, executor=ex, ahead=ahead)
+        b = rp.write_report(tmp_path / "b", res, executor="serial")
+    figs_a = {p.name: p.read_bytes() for p in (tmp_path / "a" / "figures").iterdir()}
+    figs_b = {p.name: p.read_bytes() for p in (tmp_path / "b" / "figures").iterdir()}
+    assert len(figs_a) == 32 and figs_a == figs_b
+    assert _html_without_times(a) == _html_without_times(b)
+    for name in ("claims.csv", "calibration.csv", "co2_vle.csv", "map_design.csv"):
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name
+
+
+def test_a_figure_that_fails_ahead_is_drawn_again_and_its_error_raised(params, tmp_path, monkeypatch):
+    from cryothermal.studies import figures as figs
+    from cryothermal.studies import report as rp
+    res = rp.run_studies(params, variant=None, f=[1.2, 1.4], points=["max_power"], speeds=[3000.0],
+                         torque_count=2, executor="serial", progress="never")
+    ahead = rp.FiguresAhead()
+    broken = type("F", (), {"cancelled": lambda self: False, "cancel": lambda self: False,
+                            "result": lambda self: (_ for _ in ()).throw(RuntimeError("lost"))})()
+    for it in rp.figure_items(res):
+        ahead._futures[rp._item_id(it)] = broken
+    path = rp.write_report(tmp_path, res, ahead=ahead)  # every figure drawn again here
+    assert len(list((tmp_path / "figures").iterdir())) == 15
+    assert path.exists()
+
+    def fail(*a, **k):
+        raise ValueError("cannot draw")
+    monkeypatch.setattr(figs, "render_item", fail)
+    ahead = rp.FiguresAhead()
+    for it in rp.figure_items(res):
+        ahead._futures[rp._item_id(it)] = broken
+    with pytest.raises(ValueError, match="cannot draw"):
+        rp.write_report(tmp_path / "again", res, ahead=ahead)

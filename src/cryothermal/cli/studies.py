@@ -251,7 +251,7 @@ def cmd_map(args) -> int:
 @_options
 def cmd_report(args) -> int:
     from ..studies.defaults import REPORT_F_COUNT
-    from ..studies.report import CHECKPOINT, make_variant, run_studies, write_report
+    from ..studies.report import CHECKPOINT, figures_ahead, make_variant, run_studies, write_report
     fig = figure_options(args)
     params = _params(args.params)
     variant = _variant(args)
@@ -260,9 +260,16 @@ def cmd_report(args) -> int:
     kw = dict(variant=variant, **_grid_sweep(args, REPORT_F_COUNT), **_grid_map(args))
     out, cp = _output(args, CHECKPOINT)
     with _executor(args) as ex:
-        res = run_studies(params, executor=ex, progress=args.progress, **kw, **cp)
-        _tell_checkpoint(next(iter(res.tables.values())))
-        path = write_report(out, res, executor=ex, **fig)
+        # the figures of the tables already complete are drawn here while the workers compute the rest
+        ahead = figures_ahead(ex, **fig)
+        try:
+            res = run_studies(params, executor=ex, progress=args.progress,
+                              on_table=None if ahead is None else ahead.on_table, **kw, **cp)
+            _tell_checkpoint(next(iter(res.tables.values())))
+            path = write_report(out, res, executor=ex, ahead=ahead, **fig)
+        finally:
+            if ahead is not None:
+                ahead.close()
     from ..studies.claims import headline
     claims = res.claims()
     print(f"report of '{params.case.name}': {path}  ({res.seconds:.1f} s of studies)")

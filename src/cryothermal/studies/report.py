@@ -37,9 +37,11 @@ from __future__ import annotations
 import base64
 import functools
 import html
+import multiprocessing as mp
+import os
 import threading
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
@@ -56,7 +58,7 @@ from .calibration import calibration_table
 from .checkpoint import path_for as checkpoint_path
 from .claims import Claim, claims_frame, evaluate_claims, headline
 from .defaults import DEFAULT_VARIANT, OUR_VARIANT_CHANGES, PAPER_VARIANT_CHANGES, REPORT_F_COUNT
-from .executor import Executor, make_executor
+from .executor import Executor, ProcessExecutor, make_executor
 from .sweeps import (
     F_MAX,
     F_MIN,
@@ -139,7 +141,8 @@ def run_studies(params: Parameters | None = None, *, variant: Mapping | None = D
                 torque_fractions: Sequence[float] | None = None, torques: Sequence[float] | None = None,
                 executor: Executor | str | int | None = None,
                 progress: bool | str | None = None, checkpoint: str | Path | None = None,
-                resume: bool = False, retry_failed: bool = False, ours: bool = True) -> StudyResults:
+                resume: bool = False, retry_failed: bool = False, ours: bool = True,
+                on_table: Callable[[str, pd.DataFrame], None] | None = None) -> StudyResults:
     """Both studies for the design case and (unless `variant` is None) the variant.
 
     With `ours` (and a variant) the map of our second variant is computed too
@@ -152,7 +155,8 @@ def run_studies(params: Parameters | None = None, *, variant: Mapping | None = D
     it is skipped and the reason kept in ``variant_error``.  `checkpoint`,
     `resume` and `retry_failed` are those of :func:`~cryothermal.studies.sweeps.run_plans`:
     every point is kept in the checkpoint file as it is finished, and a resumed
-    run computes only the points it lacks.
+    run computes only the points it lacks.  `on_table` is that of
+    :func:`~cryothermal.studies.sweeps.run_plans` (e.g. :meth:`FiguresAhead.on_table`).
     """
     t0 = time.perf_counter()
     params = design_case() if params is None else params
@@ -175,7 +179,7 @@ def run_studies(params: Parameters | None = None, *, variant: Mapping | None = D
                 plans["map_variant_ours"] = plan_map(make_variant(params, ours_changes(variant)), speeds,
                                                      case="variant_ours", **map_kw)
     tables = run_plans(plans, executor, progress, "report", checkpoint=checkpoint, resume=resume,
-                       retry_failed=retry_failed)
+                       retry_failed=retry_failed, on_table=on_table)
     grid = {"f": sorted({t.f for t in plans["sweep_f_design"]}),
             "speeds": sorted({t.n for t in plans["map_design"]}),
             "torque levels": len(plans["map_design"]) // max(1, len({t.n for t in plans["map_design"]})),
@@ -445,8 +449,12 @@ def _plain(df: pd.DataFrame | None) -> pd.DataFrame | None:
 
 def figure_items(res: StudyResults) -> list[tuple]:
     """Descriptions of every figure of the report (see :func:`figures.render_item`)."""
+    return _items({k: _plain(df) for k, df in res.tables.items()})
+
+
+def _items(tables: Mapping[str, pd.DataFrame | None]) -> list[tuple]:
+    """The figure items of `tables` (copies by :func:`_plain`); those of a missing table are left out."""
     items = []
-    tables = {k: _plain(df) for k, df in res.tables.items()}
     for key, df in tables.items():
         if df is None or counts(df)["ok"] == 0 or key == "map_variant_ours":
             continue
@@ -462,6 +470,84 @@ def figure_items(res: StudyResults) -> list[tuple]:
     return items
 
 
+def _item_id(item: tuple) -> tuple:
+    """What a figure item draws, without its tables: ``(kind, figure, case or symbol, section)``."""
+    return (item[0], item[2], item[3], item[4]) if item[0] == "draw" else (item[0], item[3], item[4])
+
+
+class FiguresAhead:
+    """The figures of the tables already complete, drawn by a process of their own during the run.
+
+    A point that takes long (one that loads the exact property path: seconds)
+    leaves a worker with nothing to do at the end of the points, and the
+    figures wait for the last point.  Passed as ``on_table`` to
+    :func:`run_studies` (:meth:`on_table`), this object has one more process
+    (forked from this one, like the workers) draw the figures of every table
+    whose last point is in; :func:`write_report` (``ahead=``) takes those it
+    has drawn or is drawing and has the executor draw the rest.  A figure is
+    drawn from the same rows either way, so it is the same figure.  A figure
+    whose drawing ahead failed is drawn again by :func:`write_report`, which
+    reports the error.
+    """
+
+    def __init__(self, fmt: str = "png", dpi: int = figs.DPI):
+        self.fmt, self.dpi = fmt, dpi
+        self._tables: dict[str, pd.DataFrame] = {}
+        self._futures: dict = {}
+        self._pool = None
+        self._closed = False
+
+    def on_table(self, name: str, table: pd.DataFrame) -> None:
+        """A table is complete: draw the figures that it (with the tables before it) makes possible."""
+        if self._closed:
+            return
+        try:
+            self._tables[name] = _plain(table)
+            new = [it for it in _items(self._tables) if _item_id(it) not in self._futures]
+            if not new:
+                return
+            if self._pool is None:
+                from concurrent.futures import ProcessPoolExecutor
+
+                from .executor import _worker_init
+                self._pool = ProcessPoolExecutor(1, mp_context=mp.get_context("fork"),
+                                                 initializer=_worker_init, initargs=(os.getpid(),))
+            fn = functools.partial(figs.render_item, fmt=self.fmt, dpi=self.dpi)
+            for it in new:
+                self._futures[_item_id(it)] = self._pool.submit(fn, it)
+        except Exception:  # noqa: BLE001 (drawing ahead only saves time: write_report draws the figure)
+            self.close()
+
+    def close(self) -> None:
+        """Start no further figure; the one being drawn is finished (see :meth:`drawn`)."""
+        self._closed = True
+        for f in self._futures.values():
+            f.cancel()
+        if self._pool is not None:
+            # its process finishes the figure it is drawing, then exits
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
+
+    def taken(self) -> set:
+        """Ids (:func:`_item_id`) of the figures drawn or being drawn; call after :meth:`close`."""
+        return {k for k, f in self._futures.items() if not f.cancelled()}
+
+    def drawn(self) -> tuple[dict, bool]:
+        """({id: figure} of every figure drawn, interrupted); waits for the one being drawn."""
+        self.close()
+        out, interrupted = {}, False
+        try:
+            for k, f in self._futures.items():
+                if not f.cancelled():
+                    try:
+                        out[k] = f.result()
+                    except Exception:  # noqa: BLE001 (drawn again by write_report, which raises)
+                        pass
+        except KeyboardInterrupt:
+            interrupted = True
+        return out, interrupted
+
+
 def render_figures(res: StudyResults, executor: Executor | str | int | None = "serial",
                    fmt: str = "png", dpi: int = figs.DPI) -> tuple[list[figs.RenderedFigure], bool]:
     """Every figure of the report, in report order; (figures, interrupted).
@@ -469,11 +555,12 @@ def render_figures(res: StudyResults, executor: Executor | str | int | None = "s
     Each is rendered to PNG (embedded in the report) and to `fmt` at `dpi`.
     An interrupt keeps the figures drawn so far.
     """
-    return _render(figure_items(res), executor, fmt, dpi)
+    got, interrupted = _render(figure_items(res), executor, fmt, dpi)
+    return [got[i] for i in sorted(got)], interrupted
 
 
-def _render(items: list[tuple], executor, fmt: str, dpi: int) -> tuple[list[figs.RenderedFigure], bool]:
-    """The figures of `items` (:func:`figure_items`) drawn on `executor`; see :func:`render_figures`."""
+def _render(items: list[tuple], executor, fmt: str, dpi: int) -> tuple[dict[int, figs.RenderedFigure], bool]:
+    """The figures of `items` (:func:`figure_items`) on `executor`: ({position: figure}, interrupted)."""
     got: dict[int, figs.RenderedFigure] = {}
     own = not isinstance(executor, Executor)
     ex = make_executor(executor)
@@ -488,6 +575,36 @@ def _render(items: list[tuple], executor, fmt: str, dpi: int) -> tuple[list[figs
     finally:
         if own:
             ex.close()
+    return got, interrupted
+
+
+def _render_with(items: list[tuple], executor, fmt: str, dpi: int,
+                 ahead: FiguresAhead | None) -> tuple[list[figs.RenderedFigure], bool]:
+    """As :func:`render_figures` for `items`; those of `ahead` (drawn or being drawn) taken from it."""
+    if ahead is not None and (ahead.fmt, ahead.dpi) != (fmt, dpi):
+        ahead.close()
+        ahead = None
+    if ahead is None:
+        got, interrupted = _render(items, executor, fmt, dpi)
+        return [got[i] for i in sorted(got)], interrupted
+    ahead.close()
+    taken = ahead.taken()
+    rest = [i for i, it in enumerate(items) if _item_id(it) not in taken]
+    try:
+        part, interrupted = _render([items[i] for i in rest], executor, fmt, dpi)
+    finally:
+        before, stopped = ahead.drawn()
+    interrupted = interrupted or stopped
+    got = {rest[j]: f for j, f in part.items()}
+    for i, it in enumerate(items):
+        f = before.get(_item_id(it))
+        if f is not None:
+            got[i] = f
+    missing = [i for i in range(len(items)) if i not in got]
+    if missing and not interrupted:
+        # a figure whose drawing ahead failed (or its process died): drawn again, which raises its error
+        again, interrupted = _render([items[i] for i in missing], executor, fmt, dpi)
+        got.update({missing[j]: f for j, f in again.items()})
     return [got[i] for i in sorted(got)], interrupted
 
 
@@ -529,7 +646,7 @@ def _side_files(out: Path, res: StudyResults) -> tuple[list[Claim], str]:
 
 def write_report(out_dir: str | Path, res: StudyResults, title: str | None = None,
                  executor: Executor | str | int | None = "serial", fmt: str = "png",
-                 dpi: int = figs.DPI) -> Path:
+                 dpi: int = figs.DPI, ahead: FiguresAhead | None = None) -> Path:
     """Write the report, the tables, the claims and the figures into `out_dir`; returns report.html.
 
     The tables are written first, then the figures are drawn (on `executor`,
@@ -538,7 +655,9 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
     interrupt while drawing still writes the report with the figures drawn so
     far.  Every file is written atomically (:mod:`cryothermal.io`): an
     interruption leaves the old file or the new one.
-    The figure files are in `fmt` (png, svg or pdf) at `dpi`.
+    The figure files are in `fmt` (png, svg or pdf) at `dpi`.  With `ahead`
+    (the :class:`FiguresAhead` given to :func:`run_studies`) the figures it
+    has drawn or is drawing are not drawn again.
     """
     t_start = time.perf_counter()
     out = output_dir(out_dir)
@@ -551,7 +670,7 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
     items = figure_items(res)  # (copies of the tables: the thread below reads the tables themselves)
     aside = _Aside(functools.partial(_side_files, out, res))
     try:
-        rendered, fig_interrupted = _render(items, executor, fmt, dpi)
+        rendered, fig_interrupted = _render_with(items, executor, fmt, dpi, ahead)
     except BaseException:
         aside.join()
         raise
@@ -582,16 +701,27 @@ def report(out_dir: str | Path, params: Parameters | None = None, *,
     out = output_dir(out_dir)
     own = not isinstance(executor, Executor)
     ex = make_executor(executor)
+    ahead = figures_ahead(ex)
     try:
         res = run_studies(params, executor=ex, progress=progress,
                           checkpoint=checkpoint_path(out, CHECKPOINT), resume=resume,
-                          retry_failed=retry_failed, **kw)
-        return write_report(out, res, title, ex), res
+                          retry_failed=retry_failed, on_table=None if ahead is None else ahead.on_table, **kw)
+        return write_report(out, res, title, ex, ahead=ahead), res
     finally:
+        if ahead is not None:
+            ahead.close()
         if own:
             ex.close()
 
 
-__all__ = ["CHECKPOINT", "DEFAULT_VARIANT", "REPORT_F_COUNT", "StudyResults", "figure_items", "make_variant",
+def figures_ahead(executor: Executor, fmt: str = "png", dpi: int = figs.DPI) -> FiguresAhead | None:
+    """A :class:`FiguresAhead` if `executor` is a local pool of forked processes (else None)."""
+    if isinstance(executor, ProcessExecutor) and executor.start_method == "fork":
+        return FiguresAhead(fmt, dpi)
+    return None
+
+
+__all__ = ["CHECKPOINT", "DEFAULT_VARIANT", "REPORT_F_COUNT", "FiguresAhead", "StudyResults", "figure_items",
+           "figures_ahead", "make_variant",
            "render_figures", "report", "run_studies",
            "variant_diagnosis", "write_report"]

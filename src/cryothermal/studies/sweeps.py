@@ -26,7 +26,7 @@ core busy across studies; the report does so.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -255,7 +255,8 @@ def open_checkpoint(checkpoint: str | Path | Checkpoint | None, resume: bool = F
 
 def run_tasks(tasks: Sequence[PointTask], executor: Executor | str | int | None = None,
               progress: bool | str | None = None, label: str = "points",
-              checkpoint: Checkpoint | None = None, fn=solve_task) -> tuple[list, bool]:
+              checkpoint: Checkpoint | None = None, fn=solve_task,
+              on_result: Callable[[int, PointResult], None] | None = None) -> tuple[list, bool]:
     """Solve every task; returns (results aligned with `tasks`, None where not computed; interrupted).
 
     A KeyboardInterrupt stops the run and is reported as ``interrupted = True``
@@ -265,7 +266,9 @@ def run_tasks(tasks: Sequence[PointTask], executor: Executor | str | int | None 
     point is recorded in it as soon as it is finished; ``checkpoint.stats``
     then counts the points reused and computed.  `fn` computes one task (a
     picklable module-level function returning a PointResult; default
-    :func:`~cryothermal.studies.executor.solve_task`).
+    :func:`~cryothermal.studies.executor.solve_task`).  `on_result(position,
+    result)` is called in this thread with every result as it is in (those
+    reused from the checkpoint first); it must not raise.
     """
     tasks = list(tasks)
     results: list[PointResult | None] = [None] * len(tasks)
@@ -276,6 +279,10 @@ def run_tasks(tasks: Sequence[PointTask], executor: Executor | str | int | None 
         if checkpoint is not None:
             results = checkpoint.start(tasks)
         todo = [i for i, r in enumerate(results) if r is None]
+        if on_result is not None:
+            for i, r in enumerate(results):
+                if r is not None:
+                    on_result(i, r)
         if not todo:
             return results, False
         items = [tasks[i] for i in todo]
@@ -299,6 +306,8 @@ def run_tasks(tasks: Sequence[PointTask], executor: Executor | str | int | None 
                     if checkpoint is not None:
                         checkpoint.record(t, r)
                     bar.update(r.status != OK)
+                    if on_result is not None:
+                        on_result(pos, r)
             finally:
                 close = getattr(it, "close", None)
                 if close is not None:
@@ -323,7 +332,8 @@ def run_tasks(tasks: Sequence[PointTask], executor: Executor | str | int | None 
 def run_plans(plans: Mapping[str, Sequence[PointTask]], executor: Executor | str | int | None = None,
               progress: bool | str | None = None, label: str = "points", *,
               checkpoint: str | Path | Checkpoint | None = None, resume: bool = False,
-              retry_failed: bool = False, fn=solve_task) -> dict[str, pd.DataFrame]:
+              retry_failed: bool = False, fn=solve_task,
+              on_table: Callable[[str, pd.DataFrame], None] | None = None) -> dict[str, pd.DataFrame]:
     """Run several plans as one batch; one DataFrame per plan name.
 
     If the run is interrupted every table has ``attrs["interrupted"] = True``
@@ -333,11 +343,16 @@ def run_plans(plans: Mapping[str, Sequence[PointTask]], executor: Executor | str
     others computed (`retry_failed`: the failed ones too); see
     :mod:`~cryothermal.studies.checkpoint`.  What was reused and computed is in
     ``attrs["checkpoint"]`` (a dict of :class:`~cryothermal.studies.checkpoint.ResumeStats`).
+    `on_table(name, table)` is called with the table of a plan as soon as its
+    last point is in, while the other plans are still computed (the report
+    draws its figures meanwhile); it must not raise.  The tables returned are
+    built again at the end, with the same rows.
     """
     cp = open_checkpoint(checkpoint, resume, retry_failed)
     names = list(plans)
     flat = [t for k in names for t in plans[k]]
-    results, interrupted = run_tasks(flat, executor, progress, label, cp, fn)
+    hook = None if on_table is None else _table_hook(plans, on_table)
+    results, interrupted = run_tasks(flat, executor, progress, label, cp, fn, hook)
     out, i = {}, 0
     for k in names:
         m = len(plans[k])
@@ -347,6 +362,27 @@ def run_plans(plans: Mapping[str, Sequence[PointTask]], executor: Executor | str
         out[k] = df
         i += m
     return out
+
+
+def _table_hook(plans: Mapping[str, Sequence[PointTask]], on_table) -> Callable[[int, PointResult], None]:
+    """An ``on_result`` for :func:`run_tasks` that calls ``on_table(name, table)`` when a plan is complete."""
+    spans, start = [], 0
+    for k, tasks in plans.items():
+        spans.append((k, start, len(tasks)))
+        start += len(tasks)
+    owner = [j for j, (_, _, m) in enumerate(spans) for _ in range(m)]
+    left = [m for _, _, m in spans]
+    got: list[PointResult | None] = [None] * start
+
+    def hook(pos: int, result: PointResult) -> None:
+        got[pos] = result
+        j = owner[pos]
+        left[j] -= 1
+        if left[j] == 0:
+            k, i, m = spans[j]
+            on_table(k, build_frame(plans[k], got[i:i + m]))
+
+    return hook
 
 
 def resume_stats(df: pd.DataFrame) -> ResumeStats | None:
