@@ -692,7 +692,9 @@ def report(out_dir: str | Path, params: Parameters | None = None, *,
     """Run the studies (options of :func:`run_studies`) and write the report.
 
     One executor (a process pool on all cores by default) computes the points
-    and then draws the figures.  Every point is kept as it is finished in
+    and then draws the figures; with a local pool of forked processes the
+    figures of the tables complete before the last point are drawn meanwhile
+    by one more process (:class:`FiguresAhead`).  Every point is kept as it is finished in
     ``out_dir/report.checkpoint.jsonl`` (:data:`CHECKPOINT`); with `resume`
     the points already there for the same parameters are reused and only the
     rest computed (`retry_failed`: the failed ones too).  Returns (path of
