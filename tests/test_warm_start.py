@@ -8,7 +8,7 @@ the integrators see a deterministic function (and their Jacobians stay valid).
 import numpy as np
 import pytest
 
-from cryothermal import o2_line, wiring
+from cryothermal import o2_line
 from cryothermal.model import WARM_KEYS
 from cryothermal.states import index
 
@@ -51,8 +51,8 @@ def test_warm_start_at_the_same_state_needs_one_osh_solution(model, max_point, m
     y = _moved(max_point.x)
     first = model.evaluate(y, u)
     calls = []
-    real = wiring.osh_step
-    monkeypatch.setattr(wiring, "osh_step", lambda *a: calls.append(1) or real(*a))
+    real = o2_line._osh   # every OSH solution of the O2 line (from scratch or warm-started)
+    monkeypatch.setattr(o2_line, "_osh", lambda *a: calls.append(1) or real(*a))
     again = model.evaluate(y, u, warm=_warm(first))
     assert len(calls) == 1
     assert again["m_ox"] == pytest.approx(first["m_ox"], rel=3.0 * o2_line.TOL_M_OX, abs=0.0)

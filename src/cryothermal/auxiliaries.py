@@ -48,6 +48,7 @@ def record(model, x, u, eng, sep, m_r, ce, gas, cp, ox, vent, g_r, fl: dict) -> 
         Q_ic=comp.Q_ic * m_de / cp["m_ref"],
         Q_pc=cp["Q_pc"], w_iso=comp.w_iso, P_iso=m_de * comp.w_iso,
         p_1=cp["p_1"], T_1=cp["T_1"], h_1=cp["h_1"], T_dew=sh.T_dew, T_cs=sh.T_cs, h_cs=sh.h_cs,
+        T_cs_coarse=sh.T_coarse,
         x_liq_osh=sh.x_liq, Q_osh=sh.Q * m_ox / ox["m_osh"], UA_osh=sh.UA, dT_min_osh=sh.dT_min,
         T_wall_min_osh=sh.T_wall_min, T_3=sh.T_3, h_3=sh.h_3, dp_osh_hot=cp["dp_hot"],
         dp_osh_cold=ox["dp_cold"],

@@ -152,6 +152,7 @@ SYMBOLS: dict[str, Symbol] = {s.name: s for s in [
     _one("y_iox_set", "O2 mole fraction of the vent-loop set point law", "internal"),
     _one("x0_VI", "bias (feed-forward opening) of the vent P loop", "internal"),
     _one("ox_slope", "slope of the O2-line fixed-point iteration", "internal"),
+    _K("T_cs_coarse", "OSH hot outlet of the first (coarse-grid) root search", "internal"),
     _kgs("dM_b_dt", "OMM net gas inflow", "internal"),
     _kgs("dM_box_dt", "OMM net O2 inflow", "internal"),
     _kgs("dM_ws_dt", "separator net dry-gas inflow", "internal"),

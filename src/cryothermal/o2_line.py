@@ -13,14 +13,17 @@ Tolerance chain, outer to inner.  The integrators hold the states to ``rtol``
 finite-difference Jacobians step each state by 1e-6 of its scale, so a
 right-hand side that is deterministic to :data:`TOL_M_OX` = 1e-11 of ``m_ox``
 gives columns good to about 1e-5 and a Jacobian that stays valid over many
-steps.  The OSH's own root search (1e-10 K on ``T_cs``, polished to rounding on
-the tables, about 1e-13 of ``T_3``) is finer still.  The stationary solver
-checks its balances to 1e-8.  The second and later OSH solutions of one fixed
-point start their root search from the previous solution's outlet
-(:func:`_osh`), which gives the same result to rounding from fewer residuals.
+steps.  The OSH's own root searches (its coarse pass and ``T_cs``, 1e-10 K,
+polished to rounding on the tables, about 1e-13 of ``T_3``) are finer still.  The
+stationary solver checks its balances to 1e-8.  Every OSH solution but a cold
+start's first starts both its root searches from a nearby solution's roots
+(:func:`_osh`: the previous solution's in the fixed point, the previous
+evaluation's for the first), which gives the same result to rounding from about
+a fifth of the residuals (:func:`cryothermal.plant.osh.solve_osh_near`).
 
 Warm start.  The previous evaluation (in time: the last accepted or trial
-state) hands over its flow, ``T_3``, drop and slope (:data:`WARM_KEYS`); the
+state) hands over its flow, ``T_3``, drop and slope, and the OSH's two roots
+(``T_cs``, ``T_cs_coarse``; :data:`WARM_KEYS`); the
 first guess is the fixed point of the valve equation linearised about it,
 ``m_0 = (V_w - s m_w) / (1 - s)``, which is converged after one OSH solution
 when only states the OSH does not see have changed.  After two OSH solutions
@@ -63,7 +66,7 @@ SLOPE_GUESS = 0.05
 #: 0.1-20 K from light to full load)
 DT_3_GUESS = 7.0
 #: what an evaluation hands the next one as its warm start
-WARM_KEYS = ("m_ox", "T_3", "dp_osh_cold", "ox_slope", "dp_osh_hot")
+WARM_KEYS = ("m_ox", "T_3", "dp_osh_cold", "ox_slope", "dp_osh_hot", "T_cs", "T_cs_coarse")
 #: an OSH solution's root search starts from the previous one's outlet when the flows differ
 #: by less than this fraction [-] (the outlet moves by about 10 K per unit of it)
 NEAR = 1.0e-3
@@ -147,10 +150,13 @@ def solve(model, x_ocv: float, p_b: float, p_so: float, cp: dict, g_deox: float,
     T_3_guess = T_1 - DT_3_GUESS if m_de > wiring.M_DE_MIN else so.T_so
     m, slope = first_guess(model, x_ocv, p_b, p_so, m_ox_guess, warm, T_3_guess)
     prev = None  # (m, G(m), OSH result, drop) of the previous OSH solution
+    hint = math.nan, math.nan  # the previous evaluation's OSH roots (T_cs, T_cs_coarse)
+    if warm is not None and "T_3" in warm:
+        hint = warm.get("T_cs", math.nan), warm.get("T_cs_coarse", math.nan)
     for _ in range(40):
         m_osh = max(m, M_OX_MIN)
         dp_cold = osh.cold_side_dp(model.fl, model.p.osh, m_osh, p_so, so.T_so)
-        sh = _osh(model, m_de, g_deox, T_1, p_1, h_1, m_osh, p_so, so, prev)
+        sh = _osh(model, m_de, g_deox, T_1, p_1, h_1, m_osh, p_so, so, prev, hint)
         G = _valve(model, x_ocv, p_b, p_so, dp_cold, sh.T_3)
         if abs(G - m) <= TOL_M_OX_ABS + TOL_M_OX * m:
             return dict(m_ox=G, m_osh=m_osh, sh=sh, dp_cold=dp_cold, slope=slope)
@@ -168,15 +174,25 @@ def solve(model, x_ocv: float, p_b: float, p_so: float, cp: dict, g_deox: float,
 
 
 def _osh(model, m_de: float, g_deox: float, T_1: float, p_1: float, h_1: float, m_osh: float,
-         p_so: float, so, prev) -> osh.OSHResult:
-    """The OSH at O2 flow `m_osh` [kg/s] (:func:`cryothermal.wiring.osh_step`); after a first
-    solution `prev` (m, G, result, drop) at a flow within :data:`NEAR` of it, its root
-    search starts from that solution's hot outlet (:func:`.osh.solve_osh_near`: the same
-    result to the OSH's tolerance, about 1e-12 of T_3)."""
-    if (prev is not None and m_de > wiring.M_DE_MIN and prev[0] > M_OX_MIN
-            and abs(m_osh - prev[0]) <= NEAR * prev[0]):
-        return osh.solve_osh_near(model.fl, model.p.osh, m_de, g_deox, T_1, p_1, m_osh, p_so,
-                                  so.T_so, so.h_v, model.T_triple_CO2, prev[2].T_cs)
+         p_so: float, so, prev, hint: tuple[float, float] = (math.nan, math.nan)) -> osh.OSHResult:
+    """The OSH at O2 flow `m_osh` [kg/s] (:func:`cryothermal.wiring.osh_step`).
+
+    Its two root searches start from the roots (hot outlet and first pass's root) of a
+    solution at nearby inputs (:func:`.osh.solve_osh_near`: the same result to rounding,
+    about 1e-13 of T_3, from a fifth of the residuals): after a first solution `prev`
+    (m, G, result, drop) at a flow within :data:`NEAR` of it, that solution's; for the
+    first solution, the previous evaluation's `hint` (T_cs, T_cs_coarse) [K] (NaN: none).
+    """
+    if m_de > wiring.M_DE_MIN:
+        T_near, T_near_coarse = math.nan, math.nan
+        if prev is not None:
+            if prev[0] > M_OX_MIN and abs(m_osh - prev[0]) <= NEAR * prev[0]:
+                T_near, T_near_coarse = prev[2].T_cs, prev[2].T_coarse
+        else:
+            T_near, T_near_coarse = hint
+        if math.isfinite(T_near) or math.isfinite(T_near_coarse):
+            return osh.solve_osh_near(model.fl, model.p.osh, m_de, g_deox, T_1, p_1, m_osh, p_so,
+                                      so.T_so, so.h_v, model.T_triple_CO2, T_near, T_near_coarse)
     return wiring.osh_step(model, m_de, g_deox, T_1, p_1, h_1, m_osh, p_so, so)
 
 

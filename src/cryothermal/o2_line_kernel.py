@@ -10,9 +10,10 @@ copied), the OCV the compiled orifice of
 :func:`cryothermal.plant.co2_vessel_kernel.flow`, the O2 gas's ratio of specific
 heats :func:`cryothermal.properties.mixture_kernels.gamma_ideal`.  Of the OSH
 result the line keeps what the right-hand side uses: the duty ``Q``, the O2
-outlet ``T_3``, ``h_3`` and the gas outlet enthalpy ``h_cs`` (and the gas outlet
-temperature ``T_cs``, where the next solution's root search starts when the flows are
-within :data:`~cryothermal.o2_line.NEAR` of each other, as in ``o2_line._osh``).
+outlet ``T_3``, ``h_3`` and the gas outlet enthalpy ``h_cs`` (and the OSH's two roots,
+``T_cs`` and its coarse pass's, where the next solution's root searches start when the
+flows are within :data:`~cryothermal.o2_line.NEAR` of each other, and which the next
+evaluation's first solution starts from, as in ``o2_line._osh``).
 
 The Python stays the reference (and the exact-property path); the compiled
 right-hand side (:mod:`cryothermal.wiring_kernel`) calls :func:`solve`.  Status
@@ -89,29 +90,30 @@ def valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, dp_cold, T_3):
 
 @njit(cache=True)
 def osh(bO, bC, MO, MC, geo, T_floor, m_de_min, m_de, g_deox, T_1, p_1, h_1, m_osh, p_so, T_so,
-        h_v, T_near):
+        h_v, T_near, T_near_coarse):
     """The OSH step (:func:`cryothermal.o2_line._osh`): Q [W], T_3 [K], h_3 [J/kg], T_cs [K],
-    h_cs [J/kg] and the status; with no compressed gas (`m_de` <= `m_de_min`) no duty
-    (:func:`cryothermal.wiring.osh_step`).  A finite `T_near` [K] starts the root search
-    there (:func:`cryothermal.plant.osh.solve_osh_near`: where that search leaves the
-    tables, the whole solution from the first pass, as there)."""
+    h_cs [J/kg], the first pass's root T_coarse [K] and the status; with no compressed gas
+    (`m_de` <= `m_de_min`) no duty (:func:`cryothermal.wiring.osh_step`).  A finite `T_near`
+    or `T_near_coarse` [K] starts the root searches there
+    (:func:`cryothermal.plant.osh.solve_osh_near`: where that solution leaves the tables,
+    the whole solution from the brackets, as there)."""
     if m_de > m_de_min:
         st = OK_.OUTSIDE
-        if math.isfinite(T_near):
+        if math.isfinite(T_near) or math.isfinite(T_near_coarse):
             st, v, _, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, m_osh,
-                                             p_so, T_so, h_v, T_floor, T_near)
+                                             p_so, T_so, h_v, T_floor, T_near, T_near_coarse)
         if st == OK_.OUTSIDE:
             st, v, _, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, m_osh,
-                                             p_so, T_so, h_v, T_floor, math.nan)
+                                             p_so, T_so, h_v, T_floor, math.nan, math.nan)
         if st != 0:
-            return 0.0, 0.0, 0.0, 0.0, 0.0, OSH_STATUS + st
-        return v[0], v[1], v[2], v[3], v[4], 0
+            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OSH_STATUS + st
+        return v[0], v[1], v[2], v[3], v[4], v[11], 0
     if not 0.0 < g_deox < 1.0:
-        return 0.0, 0.0, 0.0, 0.0, 0.0, OUTSIDE
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUTSIDE
     T_dew = MK.dew_point(bC, MO, MC, p_1, g_deox)       # the Python computes it (its domain)
     if T_dew != T_dew:
-        return 0.0, 0.0, 0.0, 0.0, 0.0, OUTSIDE
-    return 0.0, T_so, h_v, T_1, h_1, 0
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OUTSIDE
+    return 0.0, T_so, h_v, T_1, h_1, math.nan, 0
 
 
 @njit(cache=True)
@@ -137,8 +139,13 @@ def first_guess(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, has_warm, w_m, 
 
 
 @njit(cache=True)
+def _fail(st):
+    return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
+
+
+@njit(cache=True)
 def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1, g_deox, T_so,
-          h_v, has_warm, w_m, w_T3, w_dp, w_slope, m_guess):
+          h_v, has_warm, w_m, w_T3, w_dp, w_slope, m_guess, w_Tcs=math.nan, w_Tco=math.nan):
     """The O2 line (:func:`cryothermal.o2_line.solve`) at OCV opening `x_ocv` [-].
 
     Parameters
@@ -156,10 +163,14 @@ def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1
         The warm start (``m_ox`` [kg/s], ``T_3`` [K], ``dp_osh_cold`` [Pa], ``ox_slope`` [-]).
     m_guess : float
         First guess of the flow [kg/s] without a warm start (NaN: none).
+    w_Tcs, w_Tco : float
+        The warm start's OSH roots (``T_cs``, ``T_cs_coarse`` [K], NaN: none), where the
+        first OSH solution's root searches start (with `has_warm`).
 
     Returns
     -------
-    m_ox, m_osh [kg/s], Q [W], T_3 [K], h_3, h_cs [J/kg], dp_cold [Pa], slope [-], status
+    m_ox, m_osh [kg/s], Q [W], T_3 [K], h_3, h_cs [J/kg], dp_cold [Pa], slope [-], T_cs,
+    T_cs_coarse [K] (the OSH's roots, the next evaluation's warm start), status
     """
     A_OCV, A_c, Dh, T_floor, m_de_min = lp[0], lp[1], lp[2], lp[3], lp[4]
     n_tubes, L = geo[1], geo[5]
@@ -167,27 +178,32 @@ def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1
     m, slope, st = first_guess(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, has_warm, w_m, w_T3,
                                w_dp, w_slope, m_guess, T_3_guess)
     if st != 0:
-        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
+        return _fail(st)
     have_prev = False
-    pm = pG = pQ = pT3 = pTcs = phcs = pdp = 0.0   # the previous OSH solution
-    G = m_osh = Q = T_3 = h_3 = T_cs = h_cs = dp_cold = 0.0
+    pm = pG = pQ = pT3 = pTcs = pTco = phcs = pdp = 0.0   # the previous OSH solution
+    G = m_osh = Q = T_3 = h_3 = T_cs = T_co = h_cs = dp_cold = 0.0
     for _ in range(40):
         m_osh = max(m, M_OX_MIN)
         dp_cold, st = cold_side_dp(bO, n_tubes, L, A_c, Dh, m_osh, p_so, T_so)
         if st != 0:
-            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
-        T_near = math.nan                   # o2_line._osh: near the previous solution
-        if have_prev and m_de > m_de_min and pm > M_OX_MIN and abs(m_osh - pm) <= NEAR * pm:
-            T_near = pTcs
-        Q, T_3, h_3, T_cs, h_cs, st = osh(bO, bC, MO, MC, geo, T_floor, m_de_min, m_de, g_deox, T_1,
-                                          p_1, h_1, m_osh, p_so, T_so, h_v, T_near)
+            return _fail(st)
+        # o2_line._osh: the root searches start near the previous solution's, or the warm start's
+        T_near = T_near_coarse = math.nan
+        if have_prev:
+            if pm > M_OX_MIN and abs(m_osh - pm) <= NEAR * pm:
+                T_near, T_near_coarse = pTcs, pTco
+        elif has_warm:
+            T_near, T_near_coarse = w_Tcs, w_Tco
+        Q, T_3, h_3, T_cs, h_cs, T_co, st = osh(bO, bC, MO, MC, geo, T_floor, m_de_min, m_de, g_deox,
+                                                T_1, p_1, h_1, m_osh, p_so, T_so, h_v, T_near,
+                                                T_near_coarse)
         if st != 0:
-            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
+            return _fail(st)
         G, st = valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, dp_cold, T_3)
         if st != 0:
-            return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
+            return _fail(st)
         if abs(G - m) <= TOL_M_OX_ABS + TOL_M_OX * m:
-            return G, m_osh, Q, T_3, h_3, h_cs, dp_cold, slope, 0
+            return G, m_osh, Q, T_3, h_3, h_cs, dp_cold, slope, T_cs, T_co, 0
         if have_prev and abs(m - pm) > SECANT_MIN * m_osh:
             s_new = (G - pG) / (m - pm)
             if math.isfinite(s_new) and abs(s_new) < 0.9:
@@ -201,15 +217,17 @@ def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1
                     Qi = pQ + w * (Q - pQ)
                     T3i = pT3 + w * (T_3 - pT3)
                     hcsi = phcs + w * (h_cs - phcs)
+                    Tcsi = pTcs + w * (T_cs - pTcs)
+                    Tcoi = pTco + w * (T_co - pTco)
                     h3i = h_v + Qi / mn
                     dpi = pdp + w * (dp_cold - pdp)
                     Gi, st = valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, dpi, T3i)
                     if st != 0:
-                        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
+                        return _fail(st)
                     if not abs(Gi - mn) > TOL_M_OX_ABS + TOL_M_OX * mn:
-                        return Gi, mn, Qi, T3i, h3i, hcsi, dpi, slope, 0
+                        return Gi, mn, Qi, T3i, h3i, hcsi, dpi, slope, Tcsi, Tcoi, 0
         have_prev = True
-        pm, pG, pQ, pT3, pTcs, phcs, pdp = m, G, Q, T_3, T_cs, h_cs, dp_cold
+        pm, pG, pQ, pT3, pTcs, pTco, phcs, pdp = m, G, Q, T_3, T_cs, T_co, h_cs, dp_cold
         nxt = m + (G - m) / (1.0 - slope)
         m = nxt if nxt >= 0.0 else G
-    return G, m_osh, Q, T_3, h_3, h_cs, dp_cold, slope, 0
+    return G, m_osh, Q, T_3, h_3, h_cs, dp_cold, slope, T_cs, T_co, 0

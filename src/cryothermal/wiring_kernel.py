@@ -205,9 +205,9 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     sat_ox = (x_u >= 1.0 and e_ox > 0) or (x_u <= 0.0 and e_ox < 0)
     x_ocv = _clip(x_u, 0.0, 1.0)
     has_warm = warm[1] == warm[1]
-    m_ox, _, _, T_3, h_3, h_cs, dp_cold, slope, st = OL.solve(
+    m_ox, _, _, T_3, h_3, h_cs, dp_cold, slope, T_cs, T_co, st = OL.solve(
         bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1, g_deox, T_so, h_v,
-        has_warm, warm[0], warm[1], warm[2], warm[3], math.nan)
+        has_warm, warm[0], warm[1], warm[2], warm[3], math.nan, warm[5], warm[6])
     if st != 0:
         return _fail(ST_O2_LINE + st)
     _, _, _, _, m_i, st = VK.vent(vb, MO, MC, gas, p_sc, p_b, T_sc, m_de, g_deox, u[U_F_SET],
@@ -270,7 +270,7 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     y[20], y[21], y[22] = A_O2 - m_O2l, A_CO2 - m_lcd, m_ox_evap - m_ox
     y[23], y[24], y[25] = Mws0 * dg_deox, P_engine, cv[CK.S_P_COMP]
     w = np.empty(N_WARM)
-    w[0], w[1], w[2], w[3], w[4] = m_ox, T_3, dp_cold, slope, dp_hot
+    w[0], w[1], w[2], w[3], w[4], w[5], w[6] = m_ox, T_3, dp_cold, slope, dp_hot, T_cs, T_co
     return y, w, 0
 
 

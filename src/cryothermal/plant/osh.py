@@ -42,7 +42,10 @@ at the inlet state and used by the neighbouring blocks; along the exchanger
 the hot-side pressure is taken constant (its drop is about 1 % of p_sc).
 
 The outlet ``T_cs`` is the root of the transfer equation, found by
-bracketing; the states at the outlets are exact property evaluations, so the
+bracketing, first on a coarse grid of half the sections, then on the full grid
+from just below the coarse root; both roots to rounding (the fine grid depends
+on the coarse root, which must not depend on where its search started).  The
+states at the outlets are exact property evaluations, so the
 energy balance closes to rounding whatever the section count.
 
 On the property tables :func:`solve_osh` runs the same solution compiled
@@ -100,6 +103,9 @@ class OSHResult:
     h_hot : ndarray
         Hot-side coefficient at the same nodes, heat flux over ``T_hot - T_wall``
         [W/(m2 K)]: the gas's where the wall is dry, with the condensation where wet.
+    T_coarse : float
+        Root of the first (coarse) pass [K]: the fine grid starts 0.5 K below it; a
+        nearby solution's root search starts there (:func:`solve_osh_near`).
     """
 
     Q: float
@@ -117,6 +123,7 @@ class OSHResult:
     n_range: int = 0
     T_wall: np.ndarray = field(default_factory=lambda: np.empty(0))
     h_hot: np.ndarray = field(default_factory=lambda: np.empty(0))
+    T_coarse: float = math.nan
 
 
 #: Gnielinski's laminar-turbulent interpolation range of the Reynolds number [-]
@@ -254,7 +261,8 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     coarse = hot_grid(fl, geo, m_h, g_ox, p_1, T_1, T_dew, T_lo, max(4, N // 2))
     if ex.resid(T_lo, coarse) <= 0.0:
         raise _freezes(T_lo, T_floor)
-    T_est = brentq(ex.resid, T_lo, T_hi, args=(coarse,), xtol=1e-6)
+    # to rounding: the fine grid depends on this root (osh_kernel.solve starts it warm)
+    T_est = brentq(ex.resid, T_lo, T_hi, args=(coarse,), xtol=1e-10, rtol=1e-12)
     # second pass: all N sections between (just below) the outlet and the inlet
     T_a = max(T_lo, T_est - 0.5)
     fine = hot_grid(fl, geo, m_h, g_ox, p_1, T_1, T_dew, T_a, N)
@@ -278,7 +286,7 @@ def solve_osh(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float,
     dT = Th_s - Tc_s
     return OSHResult(Q, T_3, h_3, T_cs, out.h, out.x_liq, T_dew, Th_s, Tc_s, float(dT.min()),
                      float(T_wall.min()), Q / _lmtd_like(dT, q), fine[-1] + ex.cold[-1],
-                     T_wall, flux / (Th_s - T_wall))
+                     T_wall, flux / (Th_s - T_wall), T_est)
 
 
 def _saturated(T_dew: float, T_1: float, p_1: float) -> OperatingPointError:
@@ -295,16 +303,19 @@ def _freezes(T_lo: float, T_floor: float) -> OperatingPointError:
 
 def solve_osh_near(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: float, m_c: float,
                    p_so: float, T_so: float, h_c_in: float, T_floor: float,
-                   T_near: float) -> OSHResult:
-    """:func:`solve_osh` with the hot outlet `T_near` [K] of a solution at nearby inputs.
+                   T_near: float, T_near_coarse: float = math.nan) -> OSHResult:
+    """:func:`solve_osh` with the hot outlet `T_near` [K] and the first pass's root
+    `T_near_coarse` [K] (:attr:`OSHResult.T_coarse`) of a solution at nearby inputs.
 
-    On the property tables the kernel's fine root search starts there
-    (:func:`cryothermal.plant.osh_kernel.near_root`: the same outlet to the reference's
-    tolerance, from a quarter of its residuals); elsewhere, or where that search fails,
-    :func:`solve_osh` as it is.
+    On the property tables the kernel's root searches start there
+    (:func:`cryothermal.plant.osh_kernel.near_root`: the same roots to rounding, from
+    2-3 residuals each instead of brentq's 10-17; NaN: that search from its bracket);
+    elsewhere, or where a search fails, :func:`solve_osh` as it is.
     """
-    if getattr(fl, "buffers", None) is not None and math.isfinite(T_near):
-        r = _solve_compiled(fl, geo, m_h, g_ox, T_1, p_1, m_c, p_so, T_so, h_c_in, T_floor, T_near)
+    if getattr(fl, "buffers", None) is not None and (math.isfinite(T_near)
+                                                     or math.isfinite(T_near_coarse)):
+        r = _solve_compiled(fl, geo, m_h, g_ox, T_1, p_1, m_c, p_so, T_so, h_c_in, T_floor, T_near,
+                            T_near_coarse)
         if r is not None:
             return r
     return solve_osh(fl, geo, m_h, g_ox, T_1, p_1, m_c, p_so, T_so, h_c_in, T_floor)
@@ -312,17 +323,17 @@ def solve_osh_near(fl: Fluids, geo, m_h: float, g_ox: float, T_1: float, p_1: fl
 
 def _solve_compiled(fl, geo, m_h: float, g_ox: float, T_1: float, p_1: float, m_c: float,
                     p_so: float, T_so: float, h_c_in: float, T_floor: float,
-                    T_near: float = math.nan) -> OSHResult | None:
+                    T_near: float = math.nan, T_near_coarse: float = math.nan) -> OSHResult | None:
     """:func:`solve_osh` in the compiled kernel on the table buffers of `fl`; None when a
     state is outside the tables (the reference then falls back or raises as it does).
-    `T_near`: :func:`solve_osh_near`."""
+    `T_near`, `T_near_coarse`: :func:`solve_osh_near`."""
     b = fl.buffers
     g = (float(geo.n_sections), float(geo.n_tubes), geo.D_i, geo.D_o, geo.D_s, geo.L, geo.h_film,
          geo.k_wall, geo.htc_mult, nu_annulus(geo.D_o / geo.D_s))
     status, v, n_range, T_hot, T_cold, T_wall, h_hot = kernel.solve(
         b["O2"], b["CO2"], g, fl.M["O2"], fl.M["CO2"], float(m_h), float(g_ox), float(T_1),
         float(p_1), float(m_c), float(p_so), float(T_so), float(h_c_in), float(T_floor),
-        float(T_near))
+        float(T_near), float(T_near_coarse))
     if status == kernel.SATURATED:
         raise _saturated(v[6], T_1, p_1)
     if status == kernel.FREEZE:
@@ -331,7 +342,7 @@ def _solve_compiled(fl, geo, m_h: float, g_ox: float, T_1: float, p_1: float, m_
         return None
     Q, T_3, h_3, T_cs, h_cs, x_liq, T_dew, dT_min, T_wall_min, UA = (float(x) for x in v[:10])
     return OSHResult(Q, T_3, h_3, T_cs, h_cs, x_liq, T_dew, T_hot, T_cold, dT_min, T_wall_min, UA,
-                     int(n_range), T_wall, h_hot)
+                     int(n_range), T_wall, h_hot, float(v[11]))
 
 
 def cold_side(fl: Fluids, geo, m_c: float, p_so: float, T_so: float, T_1: float,

@@ -19,7 +19,20 @@ numbers, and return arrays and numbers:
   temperatures within 4e-13, the duty within 1e-12, h_hot within 2e-10, relative);
 * :func:`brentq`, the Brent-Dekker method as SciPy's ``brentq`` (C code by
   C. Harris) iterates it, so both paths visit the same trial outlets; the residuals at
-  the bracket's ends that the solve has already computed are handed to it.
+  the bracket's ends that the solve has already computed are handed to it.  Both passes
+  (the coarse grid's root, where the fine grid starts, and the outlet) converge to
+  rounding (1e-10 K with 1e-12 relative, polished), so the result is a function of the
+  inputs and not of the bracket or the start;
+* :func:`near_root`, secant steps from a solution at nearby inputs (the previous
+  evaluation's roots, or the previous solution's in the O2 line's fixed point), for both
+  passes: the same roots to rounding (measured: within 3e-14 K, every output within 1e-13
+  relative, ``tests/test_osh_warm.py``) from 2-3 residuals each instead of brentq's 19
+  (coarse) and 12 (fine); brentq where the secant does not converge (starts beyond
+  about 0.1-0.3 K).
+
+Cost at the design point of maximum power (CPU time, one run): from scratch about
+0.2 ms (grids 32 us, coarse brentq about 90 us, fine about 70 us), from a nearby
+solution's two roots about 80 us (grids, 5-7 residuals, the outlet states and profile).
 
 The kernel returns a status instead of raising: 0 solved, 1 the gas enters
 saturated, 2 CO2 would freeze, 3 a state outside the tables (or anything the
@@ -47,8 +60,6 @@ from . import osh_wall as wall
 OK, SATURATED, FREEZE, OUTSIDE = 0, 1, 2, 3
 RE_LAM, RE_TURB = 2300.0, 1.0e4      # as osh.RE_LAM, osh.RE_TURB
 PR_LO, PR_HI, RE_MAX = 0.1, 1000.0, 1.0e6
-#: SciPy's default relative tolerance of brentq, 4 machine epsilons
-RTOL_DEFAULT = 4.0 * np.finfo(float).eps
 #: :func:`near_root` ends at a step below this [K]
 STEP_TOL_NEAR = 1e-11
 
@@ -313,23 +324,26 @@ def _lmtd_like(dT, q):
 
 @njit(cache=True)
 def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_floor,
-          T_near=math.nan):
+          T_near=math.nan, T_near_coarse=math.nan):
     """The whole OSH (:func:`cryothermal.plant.osh.solve_osh`) on the tables.
 
     `bO`, `bC` the O2 and CO2 table buffers; `geo` (n_sections, n_tubes, D_i, D_o,
     D_s, L, h_film, k_wall, htc_mult, annulus Nu); molar masses [kg/mol]; the
     OSH's inputs as ``solve_osh``'s.  Returns (status, numbers, n_range, T_hot,
     T_cold, T_wall, h_hot) with numbers (Q, T_3, h_3, T_cs, h_cs, x_liq, T_dew,
-    dT_min, T_wall_min, UA, T_lo) and the status of the module docstring.
+    dT_min, T_wall_min, UA, T_lo, T_coarse) and the status of the module docstring
+    (``T_coarse`` [K] the first pass's root, where the fine grid starts).
 
-    `T_near` [K], the outlet of a solution at nearby inputs (NaN: none): the fine root
-    search is then :func:`near_root` from there, not :func:`brentq` from the first
-    pass's bracket (the same root to brentq's tolerance; brentq where it fails).  The
-    first pass and the grids are the same either way.
+    Both root searches converge to rounding (brentq to 1e-10 K with 1e-12 relative,
+    polished), so that the first pass's root, on which the fine grid depends, is a
+    function of the inputs and not of where its search started.  `T_near_coarse` and
+    `T_near` [K], the first pass's root and the outlet of a solution at nearby inputs
+    (NaN: none): the two searches are then :func:`near_root` from there, not
+    :func:`brentq` from the bracket (the same roots to rounding; brentq where it fails).
     """
     N, n_tubes, D_i, D_o, D_s, L, h_film, k_wall, htc, nu_ann = geo
     N = int(N)
-    out = np.full(11, math.nan)
+    out = np.full(12, math.nan)
     e = np.empty(0)
     T_dew = MK.dew_point(bC, M_O, M_C, p_1, g)
     out[6] = T_dew
@@ -356,9 +370,14 @@ def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_fl
         return OUTSIDE, out, 0, e, e, e, e
     if r_lo <= 0.0:
         return FREEZE, out, 0, e, e, e, e
-    T_est, st = brentq(T_lo, T_hi, 1e-6, RTOL_DEFAULT, coarse, ex, num, r_lo)
+    st = 1
+    if T_lo < T_near_coarse < T_hi:
+        T_est, st = near_root(T_near_coarse, T_lo, T_hi, coarse, ex, num)
+    if st != 0:
+        T_est, st = brentq(T_lo, T_hi, 1e-10, 1e-12, coarse, ex, num, r_lo, math.nan, True)
     if st != 0:
         return OUTSIDE, out, 0, e, e, e, e
+    out[11] = T_est
     T_a = max(T_lo, T_est - 0.5)
     Th, H, hg, gm, cpg, n_f, st = hot_grid(bO, bC, T_a, N, T_1, T_dew, p_1, g, m_h, n_tubes, D_i,
                                            htc, M_O, M_C)
