@@ -6,7 +6,8 @@ slope, the step between two OSH solutions taken without a third when the
 interpolated OSH is good to :data:`~cryothermal.o2_line.TOL_M_OX`), written as
 ``numba.njit(cache=True)`` functions of the species' table buffers and numbers.
 The OSH is the compiled :func:`cryothermal.plant.osh_kernel.solve` (called, not
-copied), the OCV the compiled orifice of
+copied; its :func:`~cryothermal.plant.osh_kernel.prepare` once per fixed point, as
+nothing it computes depends on the O2 flow), the OCV the compiled orifice of
 :func:`cryothermal.plant.co2_vessel_kernel.flow`, the O2 gas's ratio of specific
 heats :func:`cryothermal.properties.mixture_kernels.gamma_ideal`.  Of the OSH
 result the line keeps what the right-hand side uses: the duty ``Q``, the O2
@@ -90,21 +91,23 @@ def valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, dp_cold, T_3):
 
 @njit(cache=True)
 def osh(bO, bC, MO, MC, geo, T_floor, m_de_min, m_de, g_deox, T_1, p_1, h_1, m_osh, p_so, T_so,
-        h_v, T_near, T_near_coarse):
+        h_v, T_near, T_near_coarse, prep):
     """The OSH step (:func:`cryothermal.o2_line._osh`): Q [W], T_3 [K], h_3 [J/kg], T_cs [K],
     h_cs [J/kg], the first pass's root T_coarse [K] and the status; with no compressed gas
     (`m_de` <= `m_de_min`) no duty (:func:`cryothermal.wiring.osh_step`).  A finite `T_near`
     or `T_near_coarse` [K] starts the root searches there
     (:func:`cryothermal.plant.osh.solve_osh_near`: where that solution leaves the tables,
-    the whole solution from the brackets, as there)."""
+    the whole solution from the brackets, as there).  `prep`: the OSH's
+    :func:`~cryothermal.plant.osh_kernel.prepare` at these inputs (computed once per fixed
+    point: its grids do not depend on the O2 flow; the same numbers as computing them again)."""
     if m_de > m_de_min:
         st = OK_.OUTSIDE
         if math.isfinite(T_near) or math.isfinite(T_near_coarse):
-            st, v, _, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, m_osh,
-                                             p_so, T_so, h_v, T_floor, T_near, T_near_coarse)
+            st, v, _, _, _, _, _ = OK_.solve_on(prep, bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1,
+                                                m_osh, h_v, p_so, T_near, T_near_coarse)
         if st == OK_.OUTSIDE:
-            st, v, _, _, _, _, _ = OK_.solve(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, m_osh,
-                                             p_so, T_so, h_v, T_floor, math.nan, math.nan)
+            st, v, _, _, _, _, _ = OK_.solve_on(prep, bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1,
+                                                m_osh, h_v, p_so, math.nan, math.nan)
         if st != 0:
             return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, OSH_STATUS + st
         return v[0], v[1], v[2], v[3], v[4], v[11], 0
@@ -179,6 +182,11 @@ def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1
                                w_dp, w_slope, m_guess, T_3_guess)
     if st != 0:
         return _fail(st)
+    # the OSH's grids at these inputs, once (prepare's status is returned where solve would)
+    if m_de > m_de_min:
+        prep = OK_.prepare(bO, bC, geo, MO, MC, m_de, g_deox, T_1, p_1, p_so, T_so, h_v, T_floor)
+    else:
+        prep = OK_.prepare(bO, bC, geo, MO, MC, m_de, math.nan, T_1, p_1, p_so, T_so, h_v, T_floor)
     have_prev = False
     pm = pG = pQ = pT3 = pTcs = pTco = phcs = pdp = 0.0   # the previous OSH solution
     G = m_osh = Q = T_3 = h_3 = T_cs = T_co = h_cs = dp_cold = 0.0
@@ -196,7 +204,7 @@ def solve(bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1
             T_near, T_near_coarse = w_Tcs, w_Tco
         Q, T_3, h_3, T_cs, h_cs, T_co, st = osh(bO, bC, MO, MC, geo, T_floor, m_de_min, m_de, g_deox,
                                                 T_1, p_1, h_1, m_osh, p_so, T_so, h_v, T_near,
-                                                T_near_coarse)
+                                                T_near_coarse, prep)
         if st != 0:
             return _fail(st)
         G, st = valve(bO, bC, bW, MO, MC, MW, A_OCV, x_ocv, p_b, p_so, dp_cold, T_3)

@@ -33,6 +33,10 @@ numbers, and return arrays and numbers:
 Cost at the design point of maximum power (CPU time, one run): from scratch about
 0.2 ms (grids 32 us, coarse brentq about 90 us, fine about 70 us), from a nearby
 solution's two roots about 80 us (grids, 5-7 residuals, the outlet states and profile).
+:func:`solve` is :func:`prepare` (what does not depend on the O2 flow: the dew point,
+the O2 grid's properties, the saturation grid and the coarse hot grid, about 20 us)
+then :func:`solve_on`; the O2 line's fixed point, which solves the OSH at several flows
+with the same other inputs, prepares once (the same numbers as preparing again).
 
 The kernel returns a status instead of raising: 0 solved, 1 the gas enters
 saturated, 2 CO2 would freeze, 3 a state outside the tables (or anything the
@@ -109,8 +113,9 @@ def subset(n, j):
 
 # -- the exchanger (osh.cold_side, osh.hot_grid, osh._saturation_grid) ------------------
 @njit(cache=True)
-def cold_side(bO, N, T_so, T_1, p_so, h_c_in, m_c, n_tubes, D_o, D_s, htc_mult, nu_ann):
-    """O2 grid: T [K], h [J/kg], cp [J/(kg K)], film coefficient [W/(m2 K)], out of range, status."""
+def cold_properties(bO, N, T_so, T_1, p_so, h_c_in):
+    """O2 grid and its properties (those of :func:`cold_side` that do not depend on the flow):
+    T [K], h [J/kg], cp [J/(kg K)], mu [Pa s], k [W/(m K)], status."""
     s = linspace(0.0, 1.0, N + 1)
     Tc = np.empty(N + 1)
     hc = np.empty(N + 1)
@@ -131,15 +136,31 @@ def cold_side(bO, N, T_so, T_1, p_so, h_c_in, m_c, n_tubes, D_o, D_s, htc_mult, 
     mu = np.interp(Tc, Tc[sub], mu_s)
     k = np.interp(Tc, Tc[sub], k_s)
     hc[0] = h_c_in
+    return Tc, hc, cp, mu, k, st
+
+
+@njit(cache=True)
+def cold_coefficients(cp, mu, k, m_c, n_tubes, D_o, D_s, htc_mult, nu_ann):
+    """O2 film coefficient [W/(m2 K)] at the nodes of :func:`cold_properties` with the flow
+    `m_c` [kg/s], and the nodes out of range."""
+    n = cp.shape[0]
     A_c = math.pi / 4.0 * (D_s**2 - D_o**2)
     Dh = D_s - D_o
-    h_cold = np.empty(N + 1)
+    h_cold = np.empty(n)
     n_out = 0
-    for i in range(N + 1):
+    for i in range(n):
         Re = m_c / n_tubes * Dh / (A_c * mu[i])
         Pr = cp[i] * mu[i] / k[i]
         h_cold[i] = htc_mult * nu(Re, Pr, nu_ann) * k[i] / Dh
         n_out += _outside(Re, Pr)
+    return h_cold, n_out
+
+
+@njit(cache=True)
+def cold_side(bO, N, T_so, T_1, p_so, h_c_in, m_c, n_tubes, D_o, D_s, htc_mult, nu_ann):
+    """O2 grid: T [K], h [J/kg], cp [J/(kg K)], film coefficient [W/(m2 K)], out of range, status."""
+    Tc, hc, cp, mu, k, st = cold_properties(bO, N, T_so, T_1, p_so, h_c_in)
+    h_cold, n_out = cold_coefficients(cp, mu, k, m_c, n_tubes, D_o, D_s, htc_mult, nu_ann)
     return Tc, hc, cp, h_cold, n_out, st
 
 
@@ -323,6 +344,36 @@ def _lmtd_like(dT, q):
 
 
 @njit(cache=True)
+def prepare(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, p_so, T_so, h_c_in, T_floor):
+    """What :func:`solve` computes before it needs the O2 flow: the O2 line's fixed point
+    solves the OSH at several flows with the same other inputs, on these (:func:`solve_on`;
+    the same numbers as computing them again).
+
+    Returns (status, T_dew [K], T_lo [K], the O2 grid's properties (:func:`cold_properties`),
+    the saturation grid, the coarse hot grid (:func:`hot_grid`), its out-of-range count and
+    its status); status ``OK`` or that of :func:`solve` at this point.
+    """
+    N = int(geo[0])
+    n_tubes, D_i, htc = geo[1], geo[2], geo[8]
+    e = np.empty(0)
+    no5, no3 = (e, e, e, e, e), (e, e, e)
+    T_dew = MK.dew_point(bC, M_O, M_C, p_1, g)
+    if T_dew != T_dew or not 0.0 < g < 1.0:
+        return OUTSIDE, T_dew, math.nan, no5, no3, no5, 0, 0
+    if T_dew >= T_1:
+        return SATURATED, T_dew, math.nan, no5, no3, no5, 0, 0
+    T_lo = max(T_floor, T_so + 0.5)
+    Tc, hc, cp_c, mu_c, k_c, st = cold_properties(bO, N, T_so, T_1, p_so, h_c_in)
+    T_sat, ln_p, h_fg, s2 = saturation_grid(bC, T_floor, T_dew)
+    if st + s2 != 0:
+        return OUTSIDE, T_dew, T_lo, no5, no3, no5, 0, 0
+    Th, H, hg, gm, cpg, n_h, st = hot_grid(bO, bC, T_lo, max(4, N // 2), T_1, T_dew, p_1, g, m_h,
+                                           n_tubes, D_i, htc, M_O, M_C)
+    return (OK, T_dew, T_lo, (Tc, hc, cp_c, mu_c, k_c), (T_sat, ln_p, h_fg), (Th, H, hg, gm, cpg),
+            n_h, st)
+
+
+@njit(cache=True)
 def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_floor,
           T_near=math.nan, T_near_coarse=math.nan):
     """The whole OSH (:func:`cryothermal.plant.osh.solve_osh`) on the tables.
@@ -340,30 +391,34 @@ def solve(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, p_so, T_so, h_c_in, T_fl
     `T_near` [K], the first pass's root and the outlet of a solution at nearby inputs
     (NaN: none): the two searches are then :func:`near_root` from there, not
     :func:`brentq` from the bracket (the same roots to rounding; brentq where it fails).
+    :func:`prepare` then :func:`solve_on`.
     """
+    prep = prepare(bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, p_so, T_so, h_c_in, T_floor)
+    return solve_on(prep, bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, h_c_in, p_so, T_near,
+                    T_near_coarse)
+
+
+@njit(cache=True)
+def solve_on(prep, bO, bC, geo, M_O, M_C, m_h, g, T_1, p_1, m_c, h_c_in, p_so, T_near,
+             T_near_coarse):
+    """:func:`solve` on what :func:`prepare` computed with the same inputs but the O2 flow."""
     N, n_tubes, D_i, D_o, D_s, L, h_film, k_wall, htc, nu_ann = geo
     N = int(N)
     out = np.full(12, math.nan)
     e = np.empty(0)
-    T_dew = MK.dew_point(bC, M_O, M_C, p_1, g)
+    status, T_dew, T_lo, cold, sat, hot, n_h, st = prep
     out[6] = T_dew
-    if T_dew != T_dew or not 0.0 < g < 1.0:
-        return OUTSIDE, out, 0, e, e, e, e
-    if T_dew >= T_1:
-        return SATURATED, out, 0, e, e, e, e
-    T_lo = max(T_floor, T_so + 0.5)
     out[10] = T_lo
-    Tc, hc, cp_c, h_cold, n_c, st = cold_side(bO, N, T_so, T_1, p_so, h_c_in, m_c, n_tubes, D_o,
-                                              D_s, htc, nu_ann)
-    T_sat, ln_p, h_fg, s2 = saturation_grid(bC, T_floor, T_dew)
-    if st + s2 != 0:
-        return OUTSIDE, out, 0, e, e, e, e
+    if status != OK:
+        return status, out, 0, e, e, e, e
+    Tc, hc, cp_c, mu_c, k_c = cold
+    h_cold, n_c = cold_coefficients(cp_c, mu_c, k_c, m_c, n_tubes, D_o, D_s, htc, nu_ann)
+    T_sat, ln_p, h_fg = sat
     ex = (hc, Tc, cp_c, h_cold, T_sat, ln_p, h_fg)
     num = (T_dew, m_h, m_c, h_c_in, D_i * math.log(D_o / D_i) / (2.0 * k_wall), D_i / D_o, p_1,
            (1.0 - MK.mole_ox(g, M_O, M_C)) * p_1, htc * h_film, M_C, n_tubes * math.pi * D_i * L)
     T_hi = T_1 - 1e-6 * T_1
-    Th, H, hg, gm, cpg, n_h, st = hot_grid(bO, bC, T_lo, max(4, N // 2), T_1, T_dew, p_1, g, m_h,
-                                           n_tubes, D_i, htc, M_O, M_C)
+    Th, H, hg, gm, cpg = hot
     coarse = (Th, H, hg, gm, cpg, wall.work_array(Th.shape[0]))
     r_lo = resid(T_lo, coarse, ex, num)
     if st != 0 or r_lo != r_lo:
