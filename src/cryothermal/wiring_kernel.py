@@ -21,17 +21,19 @@ excess ratio, CO2 saturated or freezing in the OSH, ...), which
 :func:`CompiledRHS.__call__` answers with ``None``.
 
 Cost (measured at the design point of maximum power, warm-started one state step away,
-CPU time, min of interleaved runs, with the table kernels of this commit): ``evaluate``
-0.38 ms, this kernel 0.20 ms (0.34 ms before the OSH's root searches started from the
-warm start's roots): two OSH solutions of about 90 us each, both warm-started (the first
-from the previous evaluation's roots, the second from the first's; one solution when the
-warm start is at the same state), and 12 us for the rest of the right-hand side; the OSH
-bounds it (of a warm solution: its grids about 32 us, 5-7 residuals, the outlet states).
+CPU time, min of interleaved old-new runs, with the table kernels of this commit):
+``evaluate`` 0.33 ms, this kernel 0.18 ms (0.33 ms before the OSH's root searches started
+from the warm start's roots): two OSH solutions of about 80 us each, both warm-started
+(the first from the previous evaluation's roots, the second from the first's and on the
+first's grids that do not depend on the O2 flow; one solution when the warm start is at
+the same state), and 12 us for the rest of the right-hand side; the OSH bounds it (of a
+warm solution: its grids, about 32 us, 5-7 residuals, the outlet states and profile).
 In a simulated hour after a torque step 94 % of the O2-line solutions take two OSH
-solutions; the hour with CVODE ran in 0.82-0.91 of the time before in three old-vs-new
-pairs (0.351 vs 0.387 s on the least loaded).
-One simulated hour after a torque step: BDF 0.594 -> 0.518 s, CVODE 0.504 -> 0.457 s
-(min of 4; the time series' rows, which call ``evaluate``, are about half of it); a 240 h
+solutions.  One simulated hour with CVODE, old and new alternated on a loaded machine:
+new/old 0.52-1.27 in ten pairs, median about 0.8 (0.351 vs 0.387 s, 0.292 vs 0.465 s on
+the least loaded).  This kernel against the Python ``evaluate`` when it came (before
+the warm roots): one simulated hour BDF 0.594 -> 0.518 s, CVODE 0.504 -> 0.457 s (min of
+4; the time series' rows, which call ``evaluate``, are about half of it); a 240 h
 mission: BDF 66.2 -> 46.1 s, CVODE 31.3 -> 23.8 s, with the same counts of evaluations.
 
 Numba's cache checks the source of this file only: after a change to any block
