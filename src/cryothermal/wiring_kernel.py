@@ -27,11 +27,19 @@ excess ratio, CO2 saturated or freezing in the OSH, ...), which
 :func:`CompiledRHS.__call__` answers with ``None``.
 
 Cost (measured at the design point of maximum power, warm-started one state step away,
-CPU time, one run, with the table kernels of this commit): ``evaluate`` 0.52 ms, this
-kernel 0.32 ms: two OSH solutions of about 0.19 ms each (one when the warm start is at
-the same state) and 12 us for the rest of the right-hand side; the OSH bounds it.
-One simulated hour after a torque step: BDF 0.594 -> 0.518 s, CVODE 0.504 -> 0.457 s
-(min of 4; the time series' rows, which called ``evaluate``, were about half of it); a 240 h
+CPU time, min of interleaved old-new runs, with the table kernels of this commit):
+``evaluate`` 0.33 ms, this kernel 0.18 ms (0.33 ms before the OSH's root searches started
+from the warm start's roots): two OSH solutions of about 80 us each, both warm-started
+(the first from the previous evaluation's roots, the second from the first's and on the
+first's grids that do not depend on the O2 flow; one solution when the warm start is at
+the same state), and 12 us for the rest of the right-hand side; the OSH bounds it (of a
+warm solution: its grids, about 32 us, 5-7 residuals, the outlet states and profile).
+In a simulated hour after a torque step 94 % of the O2-line solutions take two OSH
+solutions.  One simulated hour with CVODE, old and new alternated on a loaded machine:
+new/old 0.52-1.27 in ten pairs, median about 0.8 (0.351 vs 0.387 s, 0.292 vs 0.465 s on
+the least loaded).  This kernel against the Python ``evaluate`` when it came (before
+the warm roots): one simulated hour BDF 0.594 -> 0.518 s, CVODE 0.504 -> 0.457 s (min of
+4; the time series' rows, which called ``evaluate``, were about half of it); a 240 h
 mission: BDF 66.2 -> 46.1 s, CVODE 31.3 -> 23.8 s, with the same counts of evaluations.
 The rows from this kernel (:data:`ROWS`; CPU time, one run, min of 3): a row 0.72 -> 0.49 ms,
 the hour CVODE 0.464 -> 0.399 s, BDF 0.504 -> 0.425 s; the integrators' call unchanged.
@@ -99,7 +107,8 @@ AUX_NAMES = (
        "T_wall_coil", "T_wall_coil_in", "h_coil_cond", "h_coil_boil", "n_range_coil")
     + ("p_pcd", "y_iox", "g_iox", "h_4", "h_lcd", "R_v", "gamma_v", "x_O2l", "w_O2l")
     + tuple(f"comp_{k}" for k in range(CK.N_STEP))
-    + ("x_OCV", "m_ox", "m_osh", "Q_osh_line", "T_3", "h_3", "h_cs", "dp_osh_cold", "ox_slope")
+    + ("x_OCV", "m_ox", "m_osh", "Q_osh_line", "T_3", "h_3", "h_cs", "dp_osh_cold", "ox_slope",
+       "T_cs_coarse")
     + ("T_cs", "x_liq_osh", "T_dew", "dT_min_osh", "T_wall_min_osh", "UA_osh", "n_range_osh")
     + ("y_iox_set", "x0_VI", "p_sc_set", "x_VI", "m_i")
     + ("g_r", "vlox", "Q_ev", "E", "A_CO2", "A_O2", "m_lcd", "m_O2l", "m_ox_evap", "dM", "dU", "dMox",
@@ -112,7 +121,7 @@ A_COLD = A_M_R + 1
 A_GAS = A_COLD + 13
 A_COMP = A_GAS + 9
 A_LINE = A_COMP + CK.N_STEP
-A_OSH = A_LINE + 9
+A_OSH = A_LINE + 10
 A_VENT = A_OSH + 7
 A_FLOWS = A_VENT + 5
 #: the integrators' calls: no auxiliaries
@@ -256,9 +265,10 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     sat_ox = (x_u >= 1.0 and e_ox > 0) or (x_u <= 0.0 and e_ox < 0)
     x_ocv = _clip(x_u, 0.0, 1.0)
     has_warm = warm[1] == warm[1]
-    m_ox, m_osh, Q_osh, T_3, h_3, h_cs, dp_cold, slope, st = OL.solve(
+    m_ox, m_osh, Q_osh, T_3, h_3, h_cs, dp_cold, slope, T_cs, T_co, st = OL.solve(
         bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1, g_deox, T_so, h_v,
-        has_warm, warm[0], warm[1], warm[2], warm[3], math.nan, aux[A_OSH:A_VENT])
+        has_warm, warm[0], warm[1], warm[2], warm[3], math.nan, warm[5], warm[6],
+        aux[A_OSH:A_VENT])
     if st != 0:
         return _fail(ST_O2_LINE + st)
     y_set, x0_vi, p_sc_set, x_vi, m_i, st = VK.vent(vb, MO, MC, gas, p_sc, p_b, T_sc, m_de, g_deox,
@@ -320,7 +330,7 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     y[20], y[21], y[22] = A_O2 - m_O2l, A_CO2 - m_lcd, m_ox_evap - m_ox
     y[23], y[24], y[25] = Mws0 * dg_deox, P_engine, cv[CK.S_P_COMP]
     w = np.empty(N_WARM)
-    w[0], w[1], w[2], w[3], w[4] = m_ox, T_3, dp_cold, slope, dp_hot
+    w[0], w[1], w[2], w[3], w[4], w[5], w[6] = m_ox, T_3, dp_cold, slope, dp_hot, T_cs, T_co
     if aux.shape[0] < N_AUX:
         return y, w, 0
     # ---- the auxiliaries: what the blocks returned ------------------------------------------------
@@ -337,7 +347,7 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     aux[A_COMP:A_LINE] = cv[:CK.N_STEP]
     aux[A_LINE], aux[A_LINE + 1], aux[A_LINE + 2], aux[A_LINE + 3] = x_ocv, m_ox, m_osh, Q_osh
     aux[A_LINE + 4], aux[A_LINE + 5], aux[A_LINE + 6] = T_3, h_3, h_cs
-    aux[A_LINE + 7], aux[A_LINE + 8] = dp_cold, slope
+    aux[A_LINE + 7], aux[A_LINE + 8], aux[A_LINE + 9] = dp_cold, slope, T_co
     aux[A_VENT], aux[A_VENT + 1], aux[A_VENT + 2] = y_set, x0_vi, p_sc_set
     aux[A_VENT + 3], aux[A_VENT + 4] = x_vi, m_i
     f = A_FLOWS
@@ -443,7 +453,7 @@ def aux_dict(model, x, u, aux, y: np.ndarray) -> dict:
               Q_pc=v[CK.S_Q_PC])
     L, o = aux[A_LINE:A_OSH], aux[A_OSH:A_VENT]
     sh = ns(Q=L[3], T_3=L[4], h_3=L[5], h_cs=L[6], T_cs=o[0], x_liq=o[1], T_dew=o[2], dT_min=o[3],
-            T_wall_min=o[4], UA=o[5], n_range=int(o[6]))
+            T_wall_min=o[4], UA=o[5], n_range=int(o[6]), T_coarse=L[9])
     ox = dict(m_ox=L[1], m_osh=L[2], sh=sh, dp_cold=L[7], slope=L[8], x_ocv=L[0])
     vent = dict(zip(("y_set", "x0_vi", "p_sc_set", "x_vi", "m_i"), aux[A_VENT:A_FLOWS]))
     fl = dict(zip(AUX_NAMES[A_FLOWS + 1:], aux[A_FLOWS + 1:]))
