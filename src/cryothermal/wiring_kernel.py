@@ -370,6 +370,11 @@ class CompiledRHS:
         self.args = model.fl.mixture_args
         self.packed = pack_parameters(model)
         self.status = 0
+        # the last inputs packed and the last warm start handed out (:meth:`warm_of`), with
+        # their arrays: a run asks again with the same Inputs (the Jacobian's columns at one
+        # t) and with the warm start the previous call returned (both immutable in use)
+        self._u, self._uu = None, None
+        self._warm, self._w = None, None
         self.aux_status = 0
 
     @staticmethod
@@ -383,10 +388,24 @@ class CompiledRHS:
             c = model._compiled_rhs = CompiledRHS(model)
         return c
 
+    def _packed(self, u, warm: dict | None) -> tuple:
+        """:func:`pack_inputs` of `u` and :func:`pack_warm` of `warm`, each reused when it is the
+        object of the last call (the Inputs are frozen; a warm dict of :meth:`warm_of` is not
+        changed by its users)."""
+        if u is not self._u:
+            self._u, self._uu = u, pack_inputs(u)
+        w = self._w if (warm is self._warm and warm is not None) else pack_warm(warm)
+        return self._uu, w
+
+    def warm_of(self, w: np.ndarray) -> dict:
+        """The warm start `w` of a call as :func:`warm_dict` gives it, remembered with its array
+        (the next call with this dict does not pack it again)."""
+        self._warm, self._w = warm_dict(w), w
+        return self._warm
+
     def __call__(self, x, u, warm: dict | None = None) -> tuple[np.ndarray, np.ndarray] | None:
         """(dx/dt and the quadratures' integrands, the warm vector), or None (the Python's case)."""
-        uu = pack_inputs(u)
-        w = pack_warm(warm)
+        uu, w = self._packed(u, warm)
         if uu is None or w is None:
             self.status = -1
             return None
@@ -405,8 +424,7 @@ class CompiledRHS:
         state `x` and inputs `u` of `model`, or None where ``evaluate`` is to answer: the
         Python's case (:attr:`status`) or a row the kernel has not every auxiliary of
         (:attr:`aux_status` non-zero)."""
-        uu = pack_inputs(u)
-        w = pack_warm(warm)
+        uu, w = self._packed(u, warm)
         xx = np.asarray(x, dtype=float)[:N_X]
         if uu is None or w is None or xx.shape[0] != N_X:
             self.status = -1

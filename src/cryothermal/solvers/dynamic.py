@@ -59,7 +59,7 @@ from ..events import ENGINE_STOPS, LIMITS, QUAD_NAMES, QUADRATURES, SPEED_MARGIN
 from ..model import WARM_KEYS, CryothermalModel, Inputs
 from ..plant import engine
 from ..states import N_STATES, SCALE_FLOORS, index
-from ..wiring_kernel import CompiledRHS, warm_dict
+from ..wiring_kernel import CompiledRHS
 from .integrators import FIXED_STEP, METHODS, get
 from .integrators.adaptive import ADAPTIVE, RESTART_STEP, integrate_adaptive
 from .integrators.common import Event, Trajectory, step_grid
@@ -231,7 +231,7 @@ class PlantODE:
                 self.n_eval += 1
                 dydt, w = r
                 if math.isfinite(w[0]) and math.isfinite(w[1]):
-                    self.warm = warm_dict(w)
+                    self.warm = c.warm_of(w)
                 return dydt
         return self.evaluate(t, y, valve, left)["dydt"]
 
@@ -250,7 +250,7 @@ class PlantODE:
                 self.n_eval += 1
                 a, w = r
                 if math.isfinite(w[0]) and math.isfinite(w[1]):
-                    self.warm = warm_dict(w)
+                    self.warm = c.warm_of(w)
                 return a
         return self.evaluate(t, y, valve, left)
 
