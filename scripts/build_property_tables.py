@@ -4,7 +4,10 @@ Run: ``python scripts/build_property_tables.py [--out FILE]`` (default: the pack
 ``src/cryothermal/properties/data/fluid_tables.npz``; about a minute).
 
 What is tabulated (ranges chosen from a record of every property call of the design
-points, an operating map, an f sweep and a simulated torque step, with margins):
+points, an operating map, an f sweep and a simulated torque step, with margins; the
+low-pressure ends from the report's variant sweep, whose ``min_power`` point at f = 1.05
+meets O2 gas at 2.3 kPa, CO2 gas at 11 kPa and liquid water at 19 kPa in the water
+separator, the recirculation and the OMM):
 
 * gas (Helmholtz EOS, gas phase imposed as in the exact path) of CO2, O2 and H2O:
   ``h, s, ln rho, cp, mu, k`` on (u = ln p, y = T - T_b(u)), where ``T_b`` is the
@@ -52,13 +55,20 @@ Y_FINE = _nodes((-3.0, 0.25), (10.0, 1.0), (40.0, 2.5), (100.0, 5.0), (300.0, 20
 #: water vapour is only met far from its dew line (engine exhaust, < 12 kPa)
 Y_H2O = _nodes((-3.0, 1.0), (40.0, 5.0), (100.0, 20.0), (660.0, 0))
 #: per fluid: saturation range [K] (T_lo, T_hi), T_b join temperature [K], gas p range [Pa],
-#: y nodes, ln p step of the gas table; ranges from the record of the model's calls
+#: y nodes, ln p step of the gas table; ranges from the record of the model's calls.  The
+#: lowest segments (CO2 from 1.6 kPa, O2 from 0.9 kPa; liquid water from 4.5 kPa below) were
+#: prepended later for the report's variant sweep (see the module docstring): whole steps
+#: before the former first node, so every former node, and every value between them, is
+#: unchanged.  Below the saturation table (CO2 under 180 K) T_b is the straight line in ln p:
+#: at 2 kPa it is 93 K, some 60 K under CO2's frost point there (about 155 K), so the grid
+#: starts colder than any CO2 gas the plant can have at such pressures.
 SPEC = {
     # ln p step 0.025 above 5 bar, where CO2 meets its dew line at up to 47 bar
     "CO2": dict(sat=(180.0, 298.0), join=295.0, y=Y_FINE[Y_FINE <= 720.0],
-                u=_nodes((math.log(2.0e4), 0.1), (math.log(5.0e5), 0.025), (math.log(6.5e6), 0))),
+                u=_nodes((math.log(2.0e4) - 2.5, 0.1), (math.log(2.0e4), 0.1), (math.log(5.0e5), 0.025),
+                         (math.log(6.5e6), 0))),
     "O2": dict(sat=(56.0, 150.0), join=125.0, y=Y_FINE,
-               u=_nodes((math.log(5.0e3), 0.1), (math.log(8.0e6), 0))),
+               u=_nodes((math.log(5.0e3) - 1.7, 0.1), (math.log(5.0e3), 0.1), (math.log(8.0e6), 0))),
     "H2O": dict(sat=(273.16, 420.0), join=400.0, y=Y_H2O,
                 u=_nodes((math.log(1.0e3), 0.25), (math.log(5.0e4), 0))),
 }
@@ -183,7 +193,9 @@ def gas_table(fluid, liquid=False):
     st = CP.AbstractState("HEOS", fluid)
     h0 = _h0(fluid)
     if liquid:
-        unodes = _nodes((math.log(2.0e4), 0.25), (math.log(1.0e6), 0))
+        # from 4.5 kPa: the separator's drain of the report's variant sweep is at 19 kPa
+        unodes = _nodes((math.log(2.0e4) - 1.5, 0.25), (math.log(2.0e4), 0.25),
+                        (math.log(1.0e6), 0))
         y = np.arange(274.0, 372.01, 2.0)
         Tb = lambda u: 0.0  # noqa: E731  plain temperature axis
         phase, q, tr = CP.iphase_liquid, 4, False

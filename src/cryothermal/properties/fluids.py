@@ -18,6 +18,7 @@ fixed composition are used).
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass
 from typing import Protocol
@@ -37,6 +38,21 @@ R_UNIVERSAL = 8314.462618
 T_REF = 298.15
 #: Pressure low enough to stand for the ideal-gas limit [Pa].
 P_IDEAL = 1.0
+
+
+#: the reason of the PropertyDomainError of a non-physical input (both property paths)
+NON_PHYSICAL = "non-physical input (T <= 0 K, p <= 0 Pa or not a number)"
+
+
+def physical(positive: tuple = (), finite: tuple = ()) -> bool:
+    """Whether a property call's inputs are physical: each of `positive` (temperatures [K],
+    pressures [Pa]) a positive finite number, each of `finite` (enthalpies [J/kg]) finite.
+
+    A solver's trial step can ask for T <= 0 K, p <= 0 Pa or NaN: no equation of state has
+    such a state, and both property paths raise :class:`PropertyDomainError` for it (CoolProp
+    itself answers some of them with numbers: saturation at T <= 0 K, liquid at p < 0 Pa).
+    """
+    return all(0.0 < v < math.inf for v in positive) and all(-math.inf < v < math.inf for v in finite)
 
 
 @dataclass(frozen=True)
@@ -138,9 +154,13 @@ class CoolPropFluids:
 
     # -- helpers ---------------------------------------------------------------
     def _update(self, fluid: str, inputs: int, a: float, b: float, where: str, state: tuple,
-                phase: int | None = None):
+                phase: int | None = None, positive: tuple = (), finite: tuple = ()):
         """Update the state of `fluid`; `state` is (format, *values) of its description, formatted
-        only for the error (formatting on every call costs more than the update)."""
+        only for the error (formatting on every call costs more than the update).  A non-physical
+        input (see :func:`physical`: `positive`, `finite`) raises before CoolProp is asked."""
+        if not physical(positive, finite):
+            raise PropertyDomainError(fluid, state[0].format(*state[1:]), where or "property layer",
+                                      NON_PHYSICAL)
         st = self._as[fluid]
         try:
             if phase is None:
@@ -158,7 +178,7 @@ class CoolPropFluids:
     def gas(self, fluid: str, T: float, p: float, where: str = "") -> GasState:
         """Gas (or supercritical) state at temperature `T` [K] and pressure `p` [Pa]."""
         st = self._update(fluid, CP.PT_INPUTS, p, T, where, ("T={:.6g} K, p={:.6g} Pa", T, p),
-                          CP.iphase_gas)
+                          CP.iphase_gas, (T, p))
         return GasState(st.hmass() - self._h0[fluid], st.smass(), st.rhomass(), st.cpmass())
 
     def gas_slopes(self, fluid: str, T: float, p: float, where: str = "") -> tuple:
@@ -177,7 +197,7 @@ class CoolPropFluids:
     def liquid(self, fluid: str, T: float, p: float, where: str = "") -> GasState:
         """Compressed-liquid state at `T` [K] and `p` [Pa]."""
         st = self._update(fluid, CP.PT_INPUTS, p, T, where,
-                          ("T={:.6g} K, p={:.6g} Pa (liquid)", T, p), CP.iphase_liquid)
+                          ("T={:.6g} K, p={:.6g} Pa (liquid)", T, p), CP.iphase_liquid, (T, p))
         return GasState(st.hmass() - self._h0[fluid], st.smass(), st.rhomass(), st.cpmass())
 
     def transport(self, fluid: str, T: float, p: float, where: str = "") -> tuple[float, float]:
@@ -186,6 +206,9 @@ class CoolPropFluids:
         Transport properties always come from the full equation of state
         (tabulated backends do not carry them).
         """
+        if not physical((T, p)):
+            raise PropertyDomainError(fluid, f"T={T:.6g} K, p={p:.6g} Pa", where or "transport",
+                                      NON_PHYSICAL)
         st = self._tr(fluid)
         try:
             st.specify_phase(CP.iphase_gas)
@@ -207,13 +230,15 @@ class CoolPropFluids:
     def saturation_T(self, fluid: str, T: float, phase: str, where: str = "") -> SatState:
         """Saturated ``phase`` (``"liquid"`` or ``"vapour"``) at temperature `T` [K]."""
         q = 0.0 if phase == "liquid" else 1.0
-        st = self._update(fluid, CP.QT_INPUTS, q, T, where, ("saturated {} at T={:.6g} K", phase, T))
+        st = self._update(fluid, CP.QT_INPUTS, q, T, where, ("saturated {} at T={:.6g} K", phase, T),
+                          positive=(T,))
         return self._sat(st, fluid)
 
     def saturation_p(self, fluid: str, p: float, phase: str, where: str = "") -> SatState:
         """Saturated ``phase`` (``"liquid"`` or ``"vapour"``) at pressure `p` [Pa]."""
         q = 0.0 if phase == "liquid" else 1.0
-        st = self._update(fluid, CP.PQ_INPUTS, p, q, where, ("saturated {} at p={:.6g} Pa", phase, p))
+        st = self._update(fluid, CP.PQ_INPUTS, p, q, where, ("saturated {} at p={:.6g} Pa", phase, p),
+                          positive=(p,))
         return self._sat(st, fluid)
 
     def saturation_p_slopes(self, fluid: str, p: float, phase: str, where: str = "") -> tuple:
@@ -226,16 +251,18 @@ class CoolPropFluids:
 
     def p_sat(self, fluid: str, T: float, where: str = "") -> float:
         """Saturation pressure [Pa] at `T` [K]."""
-        return self._update(fluid, CP.QT_INPUTS, 1.0, T, where, ("saturation at T={:.6g} K", T)).p()
+        return self._update(fluid, CP.QT_INPUTS, 1.0, T, where, ("saturation at T={:.6g} K", T),
+                            positive=(T,)).p()
 
     def T_sat(self, fluid: str, p: float, where: str = "") -> float:
         """Saturation temperature [K] at `p` [Pa]."""
-        return self._update(fluid, CP.PQ_INPUTS, p, 1.0, where, ("saturation at p={:.6g} Pa", p)).T()
+        return self._update(fluid, CP.PQ_INPUTS, p, 1.0, where, ("saturation at p={:.6g} Pa", p),
+                            positive=(p,)).T()
 
     def h_gas_from_h(self, fluid: str, h: float, p: float, where: str = "") -> float:
         """Temperature [K] of the gas with enthalpy `h` [J/kg] at pressure `p` [Pa]."""
         st = self._update(fluid, CP.HmassP_INPUTS, h + self._h0[fluid], p, where,
-                          ("h={:.6g} J/kg, p={:.6g} Pa", h, p))
+                          ("h={:.6g} J/kg, p={:.6g} Pa", h, p), positive=(p,), finite=(h,))
         return st.T()
 
 

@@ -22,6 +22,8 @@ Outside a table (or in a cell with a node HEOS could not compute) a call falls
 back to the exact path, which imports CoolProp then; each fall-back is counted
 in :attr:`TableFluids.fallbacks`.  With ``strict=True`` it raises
 :class:`~cryothermal.errors.PropertyDomainError` naming fluid, state and block.
+A non-physical input (T <= 0 K, p <= 0 Pa, NaN) raises that error on either
+setting, without loading the exact path, whose equation of state rejects it alike.
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ import numpy as np
 
 from ..errors import PropertyDomainError
 from . import kernels as K
-from .fluids import R_UNIVERSAL, SPECIES, GasState, SatState, _row
+from .fluids import NON_PHYSICAL, R_UNIVERSAL, SPECIES, GasState, SatState, _row, physical
 
 #: the shipped table file
 TABLE_FILE = "fluid_tables.npz"
@@ -143,8 +145,17 @@ class TableFluids:
         self.fallbacks: Counter = Counter()
         self._exact = None
 
-    def _outside(self, kind: str, fluid: str, state: str, where: str):
-        """The exact path for a call outside the tables (or PropertyDomainError when strict)."""
+    def _outside(self, kind: str, fluid: str, state: str, where: str, positive: tuple = (),
+                 finite: tuple = ()):
+        """The exact path for a call outside the tables (or PropertyDomainError when strict).
+
+        A non-physical input (a temperature [K] or pressure [Pa] in `positive` that is not
+        a positive number, or a NaN or infinite value in `finite`, such as a solver's trial
+        step can ask for) raises PropertyDomainError on both paths alike, without loading
+        the exact path: no equation of state has such a state.
+        """
+        if not physical(positive, finite):
+            raise PropertyDomainError(fluid, state, where or "property tables", NON_PHYSICAL)
         if self.strict:
             raise PropertyDomainError(fluid, state, where or "property tables",
                                       f"outside the {kind} table")
@@ -160,8 +171,8 @@ class TableFluids:
         h, s, rho, cp, st = K.gas(self.buffers[fluid], T, p)
         if st == 0:
             return GasState(h, s, rho, cp)
-        return self._outside("gas", fluid, f"T={T:.6g} K, p={p:.6g} Pa", where).gas(
-            fluid, T, p, where)
+        return self._outside("gas", fluid, f"T={T:.6g} K, p={p:.6g} Pa", where,
+                             (T, p)).gas(fluid, T, p, where)
 
     def gas_slopes(self, fluid: str, T: float, p: float, where: str = "") -> tuple:
         """Gas state and its slopes at (`T` [K], `p` [Pa]).
@@ -174,8 +185,8 @@ class TableFluids:
         h, s, rho, cp, hT, hp, rT, rp, st = K.gas_slopes(self.buffers[fluid], T, p)
         if st == 0:
             return GasState(h, s, rho, cp), hT, hp, rT, rp
-        return self._outside("gas", fluid, f"T={T:.6g} K, p={p:.6g} Pa", where).gas_slopes(
-            fluid, T, p, where)
+        return self._outside("gas", fluid, f"T={T:.6g} K, p={p:.6g} Pa", where,
+                             (T, p)).gas_slopes(fluid, T, p, where)
 
     def liquid(self, fluid: str, T: float, p: float, where: str = "") -> GasState:
         """Compressed-liquid state at `T` [K] and `p` [Pa]."""
@@ -183,7 +194,7 @@ class TableFluids:
         if st == 0:
             return GasState(h, s, rho, cp)
         return self._outside("liquid", fluid, f"T={T:.6g} K, p={p:.6g} Pa (liquid)",
-                             where).liquid(fluid, T, p, where)
+                             where, (T, p)).liquid(fluid, T, p, where)
 
     def transport(self, fluid: str, T: float, p: float, where: str = "") -> tuple[float, float]:
         """Dynamic viscosity [Pa s] and thermal conductivity [W/(m K)] of the gas."""
@@ -191,7 +202,7 @@ class TableFluids:
         if st == 0:
             return mu, k
         return self._outside("transport", fluid, f"T={T:.6g} K, p={p:.6g} Pa",
-                             where).transport(fluid, T, p, where)
+                             where, (T, p)).transport(fluid, T, p, where)
 
     # -- many states at once ---------------------------------------------------------
     def _many(self, res, st, scalar):
@@ -228,7 +239,7 @@ class TableFluids:
         if st == 0:
             return SatState(T, math.exp(lp), h, rho, cp)
         return self._outside("saturation", fluid, f"saturated {phase} at T={T:.6g} K",
-                             where).saturation_T(fluid, T, phase, where)
+                             where, (T,)).saturation_T(fluid, T, phase, where)
 
     def saturation_p(self, fluid: str, p: float, phase: str, where: str = "") -> SatState:
         """Saturated ``phase`` (``"liquid"`` or ``"vapour"``) at pressure `p` [Pa]."""
@@ -238,7 +249,7 @@ class TableFluids:
             if st == 0:
                 return SatState(T, p, h, rho, cp)
         return self._outside("saturation", fluid, f"saturated {phase} at p={p:.6g} Pa",
-                             where).saturation_p(fluid, p, phase, where)
+                             where, (p,)).saturation_p(fluid, p, phase, where)
 
     def saturation_p_slopes(self, fluid: str, p: float, phase: str, where: str = "") -> tuple:
         """Saturated ``phase`` at `p` [Pa] and the slopes dT/dp [K/Pa], dh/dp [J/(kg Pa)],
@@ -249,23 +260,23 @@ class TableFluids:
         if st == 0:
             return sat, dT, dh, drho
         return self._outside("saturation", fluid, f"saturated {phase} at p={p:.6g} Pa",
-                             where).saturation_p_slopes(fluid, p, phase, where)
+                             where, (p,)).saturation_p_slopes(fluid, p, phase, where)
 
     def p_sat(self, fluid: str, T: float, where: str = "") -> float:
         """Saturation pressure [Pa] at `T` [K]."""
         lp = K.sat_first(self.buffers[fluid], K.H_SATT, T)
         if lp == lp:
             return math.exp(lp)
-        return self._outside("saturation", fluid, f"saturation at T={T:.6g} K", where).p_sat(
-            fluid, T, where)
+        return self._outside("saturation", fluid, f"saturation at T={T:.6g} K", where,
+                             (T,)).p_sat(fluid, T, where)
 
     def T_sat(self, fluid: str, p: float, where: str = "") -> float:
         """Saturation temperature [K] at `p` [Pa]."""
         T = K.sat_first(self.buffers[fluid], K.H_SATP, math.log(p)) if p > 0.0 else math.nan
         if T == T:
             return T
-        return self._outside("saturation", fluid, f"saturation at p={p:.6g} Pa", where).T_sat(
-            fluid, p, where)
+        return self._outside("saturation", fluid, f"saturation at p={p:.6g} Pa", where,
+                             (p,)).T_sat(fluid, p, where)
 
     def h_gas_from_h(self, fluid: str, h: float, p: float, where: str = "") -> float:
         """Temperature [K] of the gas with enthalpy `h` [J/kg] at `p` [Pa] (Newton on cp)."""
@@ -274,5 +285,5 @@ class TableFluids:
         T, st = K.T_from_h(buf, h, p, T0) if T0 == T0 else (T0, 1)
         if st == 0:
             return T
-        return self._outside("gas", fluid, f"h={h:.6g} J/kg, p={p:.6g} Pa", where).h_gas_from_h(
-            fluid, h, p, where)
+        return self._outside("gas", fluid, f"h={h:.6g} J/kg, p={p:.6g} Pa", where,
+                             (p,), (h,)).h_gas_from_h(fluid, h, p, where)
