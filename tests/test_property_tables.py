@@ -199,6 +199,85 @@ def test_saturation_slopes(exact, tables, fluid, p):
             assert x == pytest.approx(y, rel=1e-5)
 
 
+@pytest.fixture(scope="module")
+def recorded_variant(exact):
+    """Every property call of the report's variant sweep at min_power, f = 1.05 (exact path):
+    its water separator, recirculation and OMM meet the lowest pressures of the tables."""
+    from cryothermal.studies.defaults import DEFAULT_VARIANT
+    from cryothermal.studies.report import make_variant
+    var = make_variant(ct.design_case(), DEFAULT_VARIANT)
+    d = sweeps.design_point(var, "min_power")
+    rec = Recorder(exact)
+    with pytest.raises(ct.OperatingPointError):      # the report's row: failed, this reason
+        ct.solve_stationary(ct.CryothermalModel(var, rec), d["n"], d["C_r"], 1.05)
+    return rec.calls
+
+
+def test_variant_low_pressure_states_within_limits(recorded_variant, exact, tables):
+    """The recorded calls of the variant point below the tables' former ranges (CO2 gas under
+    20 kPa, O2 gas under 5 kPa, liquid water under 20 kPa) within the limits.
+
+    The point's trial steps also ask for non-physical states (both paths raise) and once for
+    CO2 gas at 108 K, 11 kPa, 30 K under the tables' cold edge and 100 K under CO2's triple
+    point, where HEOS answers with cp < 0 (the strict tables raise: skipped, counted).
+    """
+    low = {"CO2": 2e4, "O2": 5e3}
+    worst, n, skipped = np.zeros(3), 0, 0
+    for name, args in recorded_variant:
+        if name not in ("gas", "gas_slopes", "liquid", "transport"):
+            continue
+        fluid, T, p = args[:3]
+        if not p < (2e4 if name == "liquid" else low.get(fluid, 0.0)):
+            continue
+        try:
+            b = getattr(exact, name)(*args)
+        except PropertyDomainError:
+            with pytest.raises(PropertyDomainError):
+                getattr(tables, name)(*args)
+            continue
+        try:
+            a = getattr(tables, name)(*args)
+        except PropertyDomainError:
+            assert (fluid, name) == ("CO2", "gas") and T < tables.T_triple["CO2"] - 100.0, args
+            assert b.cp < 0.0, args
+            skipped += 1
+            continue
+        n += 1
+        if name == "transport":
+            assert a == pytest.approx(b, rel=REL), args
+        else:
+            worst = np.maximum(worst, _gas_errors(*((a[0], b[0]) if name == "gas_slopes" else (a, b))))
+    assert n >= 10 and skipped <= 2, (n, skipped)
+    assert worst[0] <= DH and worst[1] <= REL and worst[2] <= REL, worst
+
+
+@pytest.mark.parametrize("fluid, p_lo, p_hi, T_lo, T_hi", [
+    ("CO2", 2e3, 2e4, 160.0, 800.0), ("O2", 1e3, 5e3, None, 950.0), ("H2O", 5e3, 2e4, 288.0, 372.0)])
+def test_added_low_pressures_within_limits(exact, tables, fluid, p_lo, p_hi, T_lo, T_hi):
+    """A grid across the pressures added below the former tables (CO2 gas from 2 kPa, O2 gas
+    from 1 kPa, liquid water from 5 kPa), cells' middles included.
+
+    CO2 from 160 K (its frost point is 150-175 K there) to 800 K, O2 from its dew line to 950 K
+    (the gas tables end 720 K, 900 K above their base line T_b: 813 K, 962 K at 2 kPa, 1 kPa;
+    the engine exhaust there is at 530-700 K); liquid water from
+    288 K: between 274 and 288 K the liquid table, on its former range as on the added one, is
+    off by up to 0.15 J/kg between its 2 K nodes (HEOS's liquid solution is noisy at 1e-10 of
+    h, which its 1e-3 K central differences turn into slope errors); the drain is at 293 K.
+    """
+    worst = np.zeros(3)
+    for p in np.geomspace(p_lo, p_hi, 13):
+        lo = exact.T_sat(fluid, p) + 0.01 if T_lo is None else T_lo
+        for T in np.linspace(lo, T_hi, 97):
+            if fluid == "H2O":
+                worst = np.maximum(worst, _gas_errors(tables.liquid(fluid, T, p), exact.liquid(fluid, T, p)))
+                continue
+            worst = np.maximum(worst, _gas_errors(tables.gas(fluid, T, p), exact.gas(fluid, T, p)))
+            assert tables.transport(fluid, T, p) == pytest.approx(exact.transport(fluid, T, p), rel=REL)
+    assert worst[0] <= DH and worst[1] <= REL and worst[2] <= REL, worst
+    print(f"{fluid} {p_lo:g}-{p_hi:g} Pa: worst |dh| {worst[0]:.1e} J/kg, rho {worst[1]:.1e}, "
+          f"cp {worst[2]:.1e}")
+
+
 def test_outside_the_tables(exact):
     strict, lenient = TableFluids(strict=True), TableFluids()
     with pytest.raises(PropertyDomainError, match=r"CO2.*T=1500 K.*compressor"):
