@@ -228,12 +228,17 @@ class PlantODE:
         if c is not None:
             r = c(y, self.inputs(t, valve, left), self.warm)
             if r is not None:
-                self.n_eval += 1
-                dydt, w = r
-                if math.isfinite(w[0]) and math.isfinite(w[1]):
-                    self.warm = c.warm_of(w)
-                return dydt
+                return self._compiled(c, r)
         return self.evaluate(t, y, valve, left)["dydt"]
+
+    def _compiled(self, c: CompiledRHS, r: tuple):
+        """The value of a compiled call's result `r` (value, warm vector), counted as an
+        evaluation, its warm start kept for the next one (as :meth:`evaluate` does)."""
+        self.n_eval += 1
+        value, w = r
+        if math.isfinite(w[0]) and math.isfinite(w[1]):
+            self.warm = c.warm_of(w)
+        return value
 
     def auxiliaries(self, t: float, y, valve: bool, left: bool = False) -> dict:
         """:meth:`evaluate`'s auxiliaries for a row of the time series, with its warm start.
@@ -247,11 +252,7 @@ class PlantODE:
         if c is not None:
             r = c.auxiliaries(self.model, y, self.inputs(t, valve, left), self.warm)
             if r is not None:
-                self.n_eval += 1
-                a, w = r
-                if math.isfinite(w[0]) and math.isfinite(w[1]):
-                    self.warm = c.warm_of(w)
-                return a
+                return self._compiled(c, r)
         return self.evaluate(t, y, valve, left)
 
     # ---- events: valve switching, stall, overspeed -----------------------------------
