@@ -56,3 +56,45 @@ def test_warm_start_at_the_same_state_needs_one_osh_solution(model, max_point, m
     again = model.evaluate(y, u, warm=_warm(first))
     assert len(calls) == 1
     assert again["m_ox"] == pytest.approx(first["m_ox"], rel=3.0 * o2_line.TOL_M_OX, abs=0.0)
+
+
+def test_one_time_is_one_function_of_the_state():
+    """The integrators' right-hand side at one time: every call from the warm start that time
+    began with, so that an answer at a state does not depend on the calls made before it at
+    that time (a Newton iteration's), bit for bit; and scipy BDF leaves an exactly stationary
+    state without stalling (before: the first correction at the inner tolerances' noise, read as
+    a convergence rate of 1, cost 1000 Jacobians in the run's first second: the limit, 3
+    Jacobians, from the one Jacobian of a whole simulated hour)."""
+    import cryothermal as ct
+    from cryothermal.experiments import Scenario, Signal
+    from cryothermal.solvers import dynamic
+
+    odes = []
+    real_init = dynamic.PlantODE.__init__
+
+    def keep(self, *a, **k):
+        real_init(self, *a, **k)
+        odes.append(self)
+
+    sc = Scenario(name="step", duration=60.0,
+                  inputs={"n_set": Signal.constant(2400.0),
+                          "C_r": Signal.from_changes(30.0, steps=[(10.0, 33.0)])},
+                  lox_valve="average")
+    mp = pytest.MonkeyPatch()
+    mp.setattr(dynamic.PlantODE, "__init__", keep)
+    try:
+        res = ct.simulate(sc, progress=False)
+    finally:
+        mp.undo()
+    assert res.status == "completed"
+    stats = res.trajectory.stats
+    assert stats["method"] == "bdf" and stats["n_jac"] <= 3, stats
+    ode = odes[-1]
+    y0 = np.array(res.trajectory.y[-1], float)
+    t = float(res.trajectory.t[-1]) + 1.0
+    first = ode.f(t, y0, True).copy()
+    y1 = y0.copy()
+    y1[index("p_c")] *= 1.0 + 1e-6
+    ode.f(t, y1, True)
+    ode.f(t, y1 * (1.0 + 1e-9), True)
+    np.testing.assert_array_equal(ode.f(t, y0, True), first)

@@ -161,6 +161,8 @@ class PlantODE:
         self.n_eval = 0
         self.n_jac = 0
         self.warm: dict | None = None
+        #: the time of the last right-hand side and the warm start it began with (:meth:`_warm_at`)
+        self._warm_t, self._warm_base = math.nan, None
         self.size = N_STATES + len(QUADRATURES)
         lo, hi = engine.speed_range(model.p.engine_map)
         self.n_stall = lo * (1.0 - SPEED_MARGIN)
@@ -224,12 +226,29 @@ class PlantODE:
         On the tables from the compiled right-hand side (:mod:`cryothermal.wiring_kernel`,
         the same numbers and warm start); what it leaves to the Python goes to :meth:`evaluate`.
         """
+        warm = self._warm_at(t)   # every call at one time from the warm start it began with
         c = CompiledRHS.for_model(self.model)
         if c is not None:
-            r = c(y, self.inputs(t, valve, left), self.warm)
+            r = c(y, self.inputs(t, valve, left), warm)
             if r is not None:
                 return self._compiled(c, r)
+        self.warm = warm
         return self.evaluate(t, y, valve, left)["dydt"]
+
+    def _warm_at(self, t: float) -> dict | None:
+        """The warm start for a call at time `t` [s]: the latest, except that every call at the
+        time of the previous call starts from the warm start that time began with.
+
+        An integrator's Newton iteration evaluates one time at nearby states; from a warm start
+        that each call hands the next, the answers at one state differ by the O2 line's and
+        the OSH's tolerances (1e-16 to 1e-13 relative), which from an exactly stationary state
+        (the first correction itself at that level) stalls scipy BDF's Newton iteration (its
+        convergence rate reads 1: measured, 1000 Jacobians in the first second of a run).
+        From one warm start, one time's answers are a smooth function of the state.
+        """
+        if t != self._warm_t:
+            self._warm_t, self._warm_base = t, self.warm
+        return self._warm_base
 
     def _compiled(self, c: CompiledRHS, r: tuple):
         """The value of a compiled call's result `r` (value, warm vector), counted as an
