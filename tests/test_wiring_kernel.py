@@ -104,15 +104,16 @@ def test_states_of_a_transient(model, sample_points):
 
 
 def test_plant_ode_f_is_the_python_right_hand_side(model, max_point):
-    """PlantODE.f (compiled) and PlantODE.evaluate (Python): the same dydt and warm start."""
+    """PlantODE.f (compiled) and PlantODE.evaluate (Python): the same dydt and warm start
+    (at three times: the calls of one time all start from that time's first warm start)."""
     u = max_point.inputs
     a = dy.PlantODE(model, dy.Schedule(u), "average")
     b = dy.PlantODE(model, dy.Schedule(u), "average")
     y = np.concatenate([max_point.x, np.zeros(len(QUADRATURES))])
     y[index("p_c")] *= 1.002
-    for _ in range(3):
-        fa = a.f(0.0, y, True)
-        fb = b.evaluate(0.0, y, True)["dydt"]
+    for k in range(3):
+        fa = a.f(float(k), y, True)
+        fb = b.evaluate(float(k), y, True)["dydt"]
         np.testing.assert_array_equal(fa, fb)
         assert a.warm == b.warm
         y[index("n_c")] *= 1.001
