@@ -328,20 +328,18 @@ class PlantODE:
 
         Steps are 1e-6 of each state's scale; the quadratures' columns are
         zero (they do not feed back).  Costs 13 model evaluations, each column
-        warm-started from the evaluation at `y` (most converge their O2 line
-        in one OSH solution then).  The 12 columns cannot be grouped: the
+        warm-started as every call at time `t` is (:meth:`_warm_at`).  The 12 columns cannot be grouped: the
         OMM's balances and the CO2 vessel's energy depend on every state
         (found by perturbation at the design points), so every pair of
         columns shares a row.
         """
         f0 = self.f(t, y, valve, left)
-        base = self.warm
+        base = self.warm     # what the next time starts from: the unperturbed state's
         J = np.zeros((self.size, self.size))
         for j in range(N_STATES):
             d = 1e-6 * scale[j]
             yj = np.array(y, float)
             yj[j] += d
-            self.warm = base
             J[:, j] = (self.f(t, yj, valve, left) - f0) / d
         self.warm = base
         self.n_jac += 1
