@@ -267,6 +267,29 @@ def solve_stationary(model: CryothermalModel, n: float, C_r: float, f: float | N
             f"O2 cannot flow from the LOX vessel at p_so = {sp.p_so / 1e5:.3g} bar into the "
             f"closed loop at p_c = {sp.p_c / 1e5:.3g} bar: the LOX pressure set point must be "
             f"above the closed-loop one")
+    fl = model.fl
+    if getattr(fl, "strict", True):
+        return _solve(model, n, C_r, f, x0)
+    # trial steps outside the property tables are refused (a failed step, as a non-physical
+    # one is) instead of being answered by HEOS, which would load CoolProp (about 2.7 s of
+    # CPU in a fresh process) for a state no solution has; only a point not found so, and
+    # not shown infeasible by the plant's own limits (OperatingPointError, final), is solved
+    # again with the tables falling back to HEOS
+    fl.strict = True
+    try:
+        return _solve(model, n, C_r, f, x0)
+    except OperatingPointError:
+        raise
+    except CryothermalError:
+        pass
+    finally:
+        fl.strict = False
+    return _solve(model, n, C_r, f, x0)
+
+
+def _solve(model: CryothermalModel, n: float, C_r: float, f: float,
+           x0: np.ndarray | None) -> StationaryResult:
+    """:func:`solve_stationary` after its checks: Broyden, then MINPACK's hybrid method."""
     guess = _typical_guess(model, n) if x0 is None else np.asarray(x0, float)
     scale = np.array([1e5, 100.0, 1e5, 100.0])
 
