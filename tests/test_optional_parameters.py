@@ -57,7 +57,7 @@ def test_compiled_right_hand_side_is_the_python(variant):
                 for warm in (None, warm0):
                     worst = max(worst, _compare(model, y, u, warm))
                     n += 1
-    assert n == 48
+    assert n == 60
     assert worst <= RTOL, f"largest relative difference {worst:.3g}"
 
 

@@ -13,7 +13,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from test_wiring_kernel import _python, _random_states, _variants
+from test_wiring_kernel import _infeasible_override, _python, _random_states, _variants
 
 from cryothermal import wiring_kernel as WK
 from cryothermal.experiments import Scenario, Signal
@@ -50,6 +50,8 @@ def test_aux_of_random_states(model, sample_points):
             for u in _variants(pt.inputs, rng):
                 for warm in (None, warm0):
                     r = c.auxiliaries(model, y, u, warm)
+                    if r is None and _infeasible_override(model, y, u, warm):
+                        continue
                     assert r is not None, (c.status, c.aux_status)
                     ref = model.evaluate(y, u, warm=warm)
                     np.testing.assert_array_equal(r[1], [ref[k] for k in WARM_KEYS])
@@ -105,17 +107,19 @@ def test_row_keeps_the_integrators_warm_start(model, max_point):
 
 
 def test_rows_fall_back_to_evaluate(model, max_point, monkeypatch):
-    """An actuator override, a kernel's status, the flag off: evaluate's whole row; a stopped
-    compressor (the OSH without duty): the kernel's, evaluate's numbers."""
+    """A kernel's status, the flag off: evaluate's whole row; an actuator override and a
+    stopped compressor (the OSH without duty): the kernel's row, evaluate's numbers."""
     calls = []
     real = dy.PlantODE.evaluate
     monkeypatch.setattr(dy.PlantODE, "evaluate", lambda *a, **k: calls.append(1) or real(*a, **k))
     y = np.concatenate([max_point.x, np.zeros(len(dy.QUADRATURES))])
-    # an actuator override
+    # an actuator override: from the kernel, evaluate's numbers
     ua = dataclasses.replace(max_point.inputs, actuators={"x_OCV": 0.5})
     ode = dy.PlantODE(model, dy.Schedule(ua), "average")
     a = ode.auxiliaries(0.0, y, True)
-    assert calls == [1] and a["x_OCV"] == 0.5 and "balances" in a
+    assert calls == [] and a["x_OCV"] == 0.5
+    _same(a, real(dy.PlantODE(model, dy.Schedule(ua), "average"), 0.0, y, True))
+    calls.clear()
     # no compressed gas: the OSH without duty, from the kernel
     c = WK.CompiledRHS.for_model(model)
     y0 = y.copy()

@@ -4,7 +4,7 @@ The block kernels repeat the Python's operations, and so does the glue between
 them: on random plant states around the design points and on the states of a
 short transient, the compiled derivatives, quadrature integrands and warm start
 are the Python's bit for bit (measured: the largest relative difference is 0).
-Where the kernel does not answer (an actuator override, the exact properties, a
+Where the kernel does not answer (the exact properties, a
 state outside the tables or one the Python raises on) the integrators' right-hand
 side runs the Python evaluate, which stays the reference.
 """
@@ -16,8 +16,9 @@ import pytest
 
 import cryothermal as ct
 from cryothermal import wiring_kernel as WK
-from cryothermal.errors import CryothermalError
+from cryothermal.errors import CryothermalError, InputError
 from cryothermal.events import QUADRATURES
+from cryothermal.inputs import ACTUATORS
 from cryothermal.model import WARM_KEYS
 from cryothermal.solvers import dynamic as dy
 from cryothermal.states import index
@@ -39,10 +40,22 @@ def _rel(a, b):
     return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-300)))
 
 
+def _infeasible_override(model, x, u, warm) -> bool:
+    """An actuator override far from the loop's own value can leave no feasible state: the
+    kernel has a status (naming the block) and the Python raises.  True when so."""
+    if u.actuators is None:
+        return False
+    with pytest.raises((CryothermalError, ArithmeticError)):
+        model.evaluate(x, u, warm=warm)
+    return True
+
+
 def _compare(model, x, u, warm):
     """The largest relative difference of the compiled right-hand side from the Python's."""
     c = WK.CompiledRHS.for_model(model)
     r = c(x, u, warm)
+    if r is None and _infeasible_override(model, x, u, warm):
+        return 0.0
     assert r is not None, f"status {c.status}"
     ref, w_ref = _python(model, x, u, warm)
     np.testing.assert_array_equal(r[1], w_ref)  # the warm vectors equal
@@ -59,11 +72,15 @@ def _random_states(pt, rng, k):
 
 
 def _variants(u, rng):
-    """The inputs of the random cases: both LOX valve modes, both vent laws, ramps."""
+    """The inputs of the random cases: both LOX valve modes, both vent laws, ramps, and an
+    open-loop override of one actuator (a random one of the five, at a random value)."""
     yield u
     yield dataclasses.replace(u, lox_valve="average")
     yield dataclasses.replace(u, f_set=1.2, vlox=0.0)
     yield dataclasses.replace(u, dn_set_dt=rng.uniform(-50, 50), dT_e_dt=rng.uniform(-1e-3, 1e-3))
+    name = WK.ACTUATOR_SLOTS[rng.integers(len(WK.ACTUATOR_SLOTS))]
+    value = rng.uniform(0.2, 0.9) * (40.0 if name == "V_c" else 1.0)
+    yield dataclasses.replace(u, lox_valve="average", actuators={name: value})
 
 
 def test_random_states_around_the_design_points(model, sample_points):
@@ -125,10 +142,14 @@ def test_plant_ode_f_is_the_python_right_hand_side(model, max_point):
 def test_fall_backs(model, max_point, monkeypatch):
     u = max_point.inputs
     c = WK.CompiledRHS.for_model(model)
-    # an actuator override: the Python's case
-    ua = dataclasses.replace(u, actuators={"x_OCV": 0.5})
-    assert c(max_point.x, ua) is None
-    np.testing.assert_array_equal(model.rhs(0.0, max_point.x, ua), model.evaluate(max_point.x, ua)["dxdt"])
+    # an actuator override: compiled too, every actuator at once, checked as evaluate checks it
+    assert WK.ACTUATOR_SLOTS == tuple(ACTUATORS)
+    ua = dataclasses.replace(u, actuators={"g_r": 0.6, "x_OCV": 0.5, "V_c": 20.0, "x_VI": 0.9,
+                                           "vlox": 1.0})
+    np.testing.assert_array_equal(c(max_point.x, ua)[0][:12], model.evaluate(max_point.x, ua)["dxdt"])
+    for bad in ({"x_OCV": 1.5}, {"V_c": 1e3}, {"rack": 0.5}):
+        with pytest.raises(InputError):
+            c(max_point.x, dataclasses.replace(u, actuators=bad))
     # the exact properties: no compiled right-hand side
     assert WK.CompiledRHS.for_model(ct.CryothermalModel(model.p, "exact")) is None
     # an O2 excess ratio below its minimum: the kernel's status, the Python's error

@@ -20,10 +20,11 @@ array it also hands on what each block computed (:data:`AUX_NAMES`), and
 ``evaluate`` (every key in its order, the same numbers: ``tests/test_rows_compiled.py``);
 the integrators' calls pass an empty array and pay nothing for it.
 
-What it does not cover goes to the Python ``evaluate``, which stays the reference:
-the actuator override ``Inputs.actuators``, the exact-property path, and every
-non-zero status (a state outside a table, a case the Python raises on: the O2
-excess ratio, CO2 saturated or freezing in the OSH, ...), which
+The open-loop actuator override (``Inputs.actuators``: the rack, the O2 control valve,
+the compressor motor's voltage, the vent valve, the LOX valve) is an input like the others.
+What it does not cover goes to the Python ``evaluate``, which stays the reference: the
+exact-property path, and every non-zero status (a state outside a table, a case the Python
+raises on: the O2 excess ratio, CO2 saturated or freezing in the OSH, ...), which
 :func:`CompiledRHS.__call__` answers with ``None``.
 
 Cost (measured at the design point of maximum power, warm-started one state step away,
@@ -57,6 +58,7 @@ import numpy as np
 
 from . import auxiliaries as outputs
 from . import o2_line_kernel as OL
+from .inputs import check_actuators
 from .o2_line import WARM_KEYS
 from .plant import co2_vessel_kernel as VK
 from .plant import compressor, engine_kernel, evaporator, omm_kernel, separator_kernel
@@ -77,9 +79,13 @@ N_X, N_Q = 12, 14
 N_WARM = len(WARM_KEYS)
 
 # -- the inputs array (pack_inputs) --------------------------------------------------------
+#: the last five: the open-loop actuator override (``Inputs.actuators``), NaN where not given
 (U_N_SET, U_C_R, U_T_E, U_G_SOX_SET, U_P_C_SET, U_P_SO_SET, U_Y_IOX_SET, U_X0_VI, U_VLOX, U_F_SET,
- U_AVERAGE, U_DN_SET_DT, U_DT_E_DT) = range(13)
-N_U = 13
+ U_AVERAGE, U_DN_SET_DT, U_DT_E_DT, U_ACT_G_R, U_ACT_X_OCV, U_ACT_V_C, U_ACT_X_VI,
+ U_ACT_VLOX) = range(18)
+N_U = 18
+#: the actuators of the override in their slots' order (:data:`cryothermal.inputs.ACTUATORS`)
+ACTUATOR_SLOTS = ("g_r", "x_OCV", "V_c", "x_VI", "vlox")
 
 # -- the scalar parameters (pack_parameters) -----------------------------------------------
 (P_KP_N, P_KI_N, P_KP_OX, P_KI_OX, P_KD_OX, P_TF_OX, P_KP_SC, P_BAND, P_J, P_J_C, P_V_B, P_DT_WS,
@@ -159,14 +165,17 @@ def pack_parameters(model) -> tuple:
             vb, geo, lp)
 
 
-def pack_inputs(u) -> np.ndarray | None:
-    """The inputs array of :func:`rhs` from :class:`~cryothermal.inputs.Inputs` `u`; None for
-    what the kernel does not cover (an actuator override, an unknown LOX valve mode)."""
-    if u.actuators is not None or u.lox_valve not in ("given", "average"):
+def pack_inputs(u, act: dict | None = None) -> np.ndarray | None:
+    """The inputs array of :func:`rhs` from :class:`~cryothermal.inputs.Inputs` `u` and its
+    actuator override `act` (checked: :func:`cryothermal.inputs.check_actuators`); None for
+    an unknown LOX valve mode."""
+    if u.lox_valve not in ("given", "average"):
         return None
+    act = act or {}
     return np.array([u.n_set, u.C_r, u.T_e, u.g_sox_set, u.p_c_set, u.p_so_set, u.y_iox_set,
                      u.x0_VI, u.vlox, math.nan if u.f_set is None else u.f_set,
-                     1.0 if u.lox_valve == "average" else 0.0, u.dn_set_dt, u.dT_e_dt], float)
+                     1.0 if u.lox_valve == "average" else 0.0, u.dn_set_dt, u.dT_e_dt,
+                     *(act.get(k, math.nan) for k in ACTUATOR_SLOTS)], float)
 
 
 def pack_warm(warm: dict | None) -> np.ndarray | None:
@@ -230,6 +239,8 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     sat_n = (g_u >= 1.0 and e_n > 0) or (g_u <= 0.0 and e_n < 0)
     g_r = _clip(g_u, 0.0, 1.0)
     rack_clipped = g_r != Kp_n * e_n + z_n
+    if u[U_ACT_G_R] == u[U_ACT_G_R]:  # open loop: the rack given, the PI frozen
+        g_r, sat_n, rack_clipped = u[U_ACT_G_R], True, True
     ev, st = engine_kernel.step(eb, bO, bC, bW, MO, MC, MW, n, g_r, p_b, T_b, g_sox, p_c)
     if st != 0:
         return _fail(ST_ENGINE + st)
@@ -253,7 +264,7 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     if st != 0:
         return _fail(ST_GAS + st)
     cv, st = CK.step(bO, bC, bW, MO, MC, MW, cpar, cmap, n_c, p_c, p_sc, g_deox, T_ws, u[U_T_E],
-                     u[U_P_C_SET], math.nan, warm[4])
+                     u[U_P_C_SET], u[U_ACT_V_C], warm[4])
     if st != 0:
         return _fail(ST_COMPRESSOR + st)
     T_1, m_de, dp_hot, p_1, h_1 = cv[CK.S_T_1], cv[CK.S_M_DE], cv[CK.S_DP_HOT], cv[CK.S_P_1], cv[CK.S_H_1]
@@ -264,6 +275,8 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     x_u = par[P_KP_OX] * e_ox + (z_ox + D)
     sat_ox = (x_u >= 1.0 and e_ox > 0) or (x_u <= 0.0 and e_ox < 0)
     x_ocv = _clip(x_u, 0.0, 1.0)
+    if u[U_ACT_X_OCV] == u[U_ACT_X_OCV]:  # open loop: the opening given, the PID frozen
+        x_ocv, sat_ox = u[U_ACT_X_OCV], True
     has_warm = warm[1] == warm[1]
     m_ox, m_osh, Q_osh, T_3, h_3, h_cs, dp_cold, slope, T_cs, T_co, st = OL.solve(
         bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1, g_deox, T_so, h_v,
@@ -272,12 +285,14 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     if st != 0:
         return _fail(ST_O2_LINE + st)
     y_set, x0_vi, p_sc_set, x_vi, m_i, st = VK.vent(vb, MO, MC, gas, p_sc, p_b, T_sc, m_de, g_deox,
-                                                    u[U_F_SET], u[U_Y_IOX_SET], u[U_X0_VI], math.nan,
+                                                    u[U_F_SET], u[U_Y_IOX_SET], u[U_X0_VI], u[U_ACT_X_VI],
                                                     par[P_A_VI], par[P_KP_SC])
     if st != 0:
         return _fail(ST_VENT + st)
     # ---- evaporator, vessels ------------------------------------------------------------------
-    if u[U_AVERAGE] != 0.0:
+    if u[U_ACT_VLOX] == u[U_ACT_VLOX]:
+        vlox = u[U_ACT_VLOX]
+    elif u[U_AVERAGE] != 0.0:
         d_eq = (m_ox * h_fg - Q_ox_s) / Q_ev_open
         vlox = _clip(d_eq + (u[U_P_SO_SET] - p_so) / (0.5 * par[P_BAND]), 0.0, 1.0)
     else:
@@ -307,7 +322,7 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     if n_c <= 0.0 and dn_c < 0.0:
         dn_c = 0.0
     dz_ox = 0.0 if sat_ox else par[P_KI_OX] * e_ox
-    dz_f = (g_sox - z_f) / Tf
+    dz_f = 0.0 if u[U_ACT_X_OCV] == u[U_ACT_X_OCV] else (g_sox - z_f) / Tf  # frozen open loop
     dz_n = 0.0 if sat_n else par[P_KI_N] * e_n
     # ---- separator pressure: dry-gas mass with the composition it follows ----------------------
     m_e1 = m_r + m_de
@@ -360,9 +375,10 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
 class CompiledRHS:
     """The compiled right-hand side of one model, its parameters packed once.
 
-    ``CompiledRHS(model)(x, u, warm)`` is :func:`rhs` on the model's tables, or None
-    where the Python ``evaluate`` is to answer (not the tables, an actuator override,
-    a non-zero status); ``for_model`` returns None on the exact properties.
+    ``CompiledRHS(model)(x, u, warm)`` is :func:`rhs` on the model's tables (with the
+    inputs' actuator override, checked as ``evaluate`` checks it), or None where the Python
+    ``evaluate`` is to answer (not the tables, a non-zero status); ``for_model`` returns
+    None on the exact properties.
     """
 
     def __init__(self, model):
@@ -393,7 +409,8 @@ class CompiledRHS:
         object of the last call (the Inputs are frozen; a warm dict of :meth:`warm_of` is not
         changed by its users)."""
         if u is not self._u:
-            self._u, self._uu = u, pack_inputs(u)
+            act = check_actuators(self, u.actuators) if u.actuators is not None else None
+            self._u, self._uu = u, pack_inputs(u, act)
         w = self._w if (warm is self._warm and warm is not None) else pack_warm(warm)
         return self._uu, w
 
