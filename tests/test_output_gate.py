@@ -80,7 +80,7 @@ def test_fmu_checks_its_file_before_computing(run, tmp_path, no_computing):
     pytest.importorskip("pythonfmu")
     (tmp_path / "dir.fmu").mkdir()
     _refused(run("fmu", "--out", str(tmp_path / "dir.fmu")), "is a folder; give the FMU file")
-    _refused(run("fmu", "--out", str(tmp_path / "plant.zip")), "must end in .fmu")
+    _refused(run("fmu", "--out", str(tmp_path / "plant.zip")), "looks like a file name")
     (tmp_path / "target.fmu").write_text("mine")
     os.symlink(tmp_path / "target.fmu", tmp_path / "link.fmu")
     _refused(run("fmu", "--out", str(tmp_path / "link.fmu")), "is a symbolic link")

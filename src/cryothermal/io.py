@@ -200,14 +200,21 @@ def write_table_csv(path: str | Path, df, *, index: bool = False, index_label: s
     return atomic_write_text(path, text)
 
 
-def write_table_with_units(path: str | Path, df, units: list[str]) -> Path:
+def write_table_with_units(path: str | Path, df, units: list[str], fmt: str = "csv") -> Path:
     """A table whose columns' units are not those of the nomenclature (matrices, margins): the
-    CSV as :func:`write_table_csv` writes it and ``<name>.units.csv`` beside it (column, unit)."""
+    CSV as :func:`write_table_csv` writes it and ``<name>.units.csv`` beside it (column, unit).
+
+    With `fmt` ``parquet`` or ``netcdf`` the table is written in that format instead
+    (:func:`cryothermal.table_formats.write_table`), the units inside it; returns the file.
+    """
     import pandas as pd
 
     path = Path(path)
     if len(units) != len(df.columns):
         raise ValueError(f"{len(units)} units for {len(df.columns)} columns")
+    if fmt != "csv":
+        from .table_formats import write_table
+        return write_table(df, path, fmt, units=dict(zip(df.columns, units)))
     write_table_csv(path.with_name(f"{path.stem}.units.csv"),
                     pd.DataFrame({"column": list(df.columns), "unit": list(units)}))
     return write_table_csv(path, df)

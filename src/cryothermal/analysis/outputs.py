@@ -53,7 +53,7 @@ def loop_row(lp) -> dict:
             "w_pc": _num(lp.w_pc), "unstable_poles": lp.unstable_poles, "flagged": lp.flagged}
 
 
-def _matrix_csv(path: Path, M: np.ndarray, rows, cols, per_second: bool) -> Path:
+def _matrix_csv(path: Path, M: np.ndarray, rows, cols, per_second: bool, fmt: str = "csv") -> Path:
     """A matrix as CSV: one row per row variable; its units file gives each entry's unit
     for a row variable of unit ``row_unit``: ``row_unit / (column unit)`` (per s for A, B)."""
     df = pd.DataFrame(np.asarray(M), columns=list(cols))
@@ -62,11 +62,16 @@ def _matrix_csv(path: Path, M: np.ndarray, rows, cols, per_second: bool) -> Path
     tail = "/s" if per_second else ""
     unit_row = ["-", "-"] + [f"row_unit/{u}{tail}" if u != "-" else f"row_unit{tail}"
                              for u in units(cols)]
-    return write_table_with_units(path, df, unit_row)
+    return write_table_with_units(path, df, unit_row, fmt)
 
 
-def write_files(lin: Linearization, ms: list[Mode], ls: LoopSet | None, out: str | Path) -> list[Path]:
-    """Write A.csv, B.csv, C.csv, D.csv, modes.csv, loops.csv, bode.png and linear.json to `out`."""
+def write_files(lin: Linearization, ms: list[Mode], ls: LoopSet | None, out: str | Path,
+                fmt: str = "csv") -> list[Path]:
+    """Write A.csv, B.csv, C.csv, D.csv, modes.csv, loops.csv, bode.png and linear.json to `out`.
+
+    With `fmt` ``parquet`` or ``netcdf`` the tables are ``.parquet`` or ``.nc`` files instead, their
+    units inside (:mod:`cryothermal.table_formats`).
+    """
     import json
     out = Path(out)
     s = lin.sys
@@ -74,17 +79,17 @@ def write_files(lin: Linearization, ms: list[Mode], ls: LoopSet | None, out: str
     X, U, Y = lin.states, lin.inputs, lin.outputs
     names = {"A": (X, X), "B": (X, U), "C": (Y, X), "D": (Y, U)}
     for key, (rows, cols) in names.items():
-        files.append(_matrix_csv(out / f"{key}.csv", getattr(s, key), rows, cols, key in "AB"))
+        files.append(_matrix_csv(out / f"{key}.csv", getattr(s, key), rows, cols, key in "AB", fmt))
     mt = pd.DataFrame([{"re": m.eigenvalue.real, "im": m.eigenvalue.imag,
                         "time_constant": m.time_constant, "damping": m.damping,
                         "frequency": m.frequency,
                         "main_states": " ".join(f"{k}:{v:.3f}" for k, v in m.participation.items()
                                                 if v >= 0.05)} for m in ms])
-    files.append(write_table_with_units(out / "modes.csv", mt, ["1/s", "1/s", "s", "-", "Hz", "-"]))
+    files.append(write_table_with_units(out / "modes.csv", mt, ["1/s", "1/s", "s", "-", "Hz", "-"], fmt))
     if ls is not None:
         lt = pd.DataFrame([loop_row(lp) for lp in ls.loops])
         files.append(write_table_with_units(out / "loops.csv", lt, [
-            "-", "-", "-", "-", "dB", "-", "dB", "deg", "rad/s", "rad/s", "-", "-"]))
+            "-", "-", "-", "-", "dB", "-", "dB", "deg", "rad/s", "rad/s", "-", "-"], fmt))
         files.append(atomic_write_bytes(out / "bode.png", figure_png(bode_figure(ls))))
     files.append(atomic_write_text(out / "linear.json", json.dumps(as_json(lin, ms, ls), indent=1)))
     return files

@@ -35,15 +35,37 @@ EXTRA_COMMANDS: tuple[str, ...] = ()
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with one-line errors: ``cryothermal: error: ...`` and exit status 2."""
+    """argparse whose errors name the (sub)command: its usage line, then one line
+    ``cryothermal: error: ... (see 'cryothermal <command> --help')``, and exit status 2."""
 
     def error(self, message: str):
+        self.print_usage(sys.stderr)
         self.exit(EXIT_USER, f"cryothermal: error: {message} (see '{self.prog} --help')\n")
+
+    def parse_known_args(self, args=None, namespace=None):
+        ns, extras = super().parse_known_args(args, namespace)
+        # an unknown option is answered by the deepest subcommand that was chosen, not the root
+        if extras and self.prog == ROOT and not getattr(self, "_allow_extras", False):
+            own = getattr(ns, "_parser", None) or self
+            own.error("unrecognized arguments: " + " ".join(extras))
+        return ns, extras
+
+
+ROOT = "cryothermal"
+
+
+def _mark(sub: argparse._SubParsersAction) -> None:
+    """Each subcommand (and its own subcommands) records itself in the namespace as ``_parser``."""
+    for cmd in sub.choices.values():
+        cmd.set_defaults(_parser=cmd)
+        for action in cmd._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                _mark(action)
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The parser of every command."""
-    ap = _Parser(prog="cryothermal", description=(
+    ap = _Parser(prog=ROOT, description=(
         "Simulation of the Cryo-thermal closed-cycle Diesel plant (Brighenti, Cantore, Osti)."))
     ap.add_argument("--version", action="version", version=f"cryothermal {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
@@ -60,9 +82,13 @@ def build_parser() -> argparse.ArgumentParser:
         mod.add_parser(sub)
     # the property path, on every command (one place; main() applies it before the command runs)
     for cmd in sub.choices.values():
+        for action in cmd._actions:   # every --out names a folder (the FMU's file is named inside it)
+            if action.dest == "out" and action.metavar is None:
+                action.metavar = "DIR"
         cmd.add_argument("--properties", choices=("tables", "exact"), default=None,
                          help="property path: tables (default; Hermite tables of CoolProp's HEOS) "
                               "or exact (HEOS at every call, about 3x slower)")
+    _mark(sub)
     return ap
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 import time
 
 from .studies import _options
@@ -21,20 +22,46 @@ def cmd_calibrate(args) -> int:
     if args.ship:
         from ..parameters import DESIGN_CASE
         ship = DESIGN_CASE.parent
+    from ..table_formats import SUFFIXES
+    from .options import check_format
+    check_format(args)
     t0 = time.perf_counter()
-    log = (lambda s: print("  " + s, flush=True)) if args.verbose else None
+    from ..progress import ProgressBar
+    # each residual evaluation is one map, each Jacobian one map per parameter more
+    most = nfev * (1 + len(jc.FIT_PARAMETERS))
+    bar = ProgressBar(most, "calibrate: model evaluations", args.progress)
+    count = [0]
+
+    def log(s):
+        count[0] += 1
+        bar.set(min(count[0], most), f"{count[0]} (at most about {most})")
+        if args.verbose:
+            print("  " + s, file=sys.stderr if args.json else sys.stdout, flush=True)
     try:
         f, ident = jc.calibrate(params, max_nfev=nfev, log=log)
     except ValueError as exc:  # scipy refuses a degenerate problem: say so in one line
         raise InputError(f"calibration failed: {exc}") from None
-    files = jc.write_calibration(out, f, ident, ship=ship)
-    print(jc.summary(f, ident), end="")
+    finally:
+        bar.close()
+    files = jc.write_calibration(out, f, ident, ship=ship, table_format=args.format)
+    att = None
     if args.attribution:
-        from ..io import atomic_write_text
         from ..parameters import load_parameters
         from ..studies.attribution import attribute
+        from ..table_formats import write_table
         att = attribute(load_parameters(files["paper_calibrated.toml"]))
-        atomic_write_text(out / "attribution.csv", att.to_csv(index=False, lineterminator="\n"))
+        write_table(att, out / "attribution.csv", args.format)
+    if args.json:
+        from .options import print_json
+        tbl = jc.fit_tables(f, ident)
+        print_json({"case": params.case.name, "cost": f.cost, "nfev": f.nfev, "status": f.status,
+                    "fitted": tbl["fitted"].to_dict(orient="records"),
+                    "residuals": tbl["residuals"].to_dict(orient="records"),
+                    "attribution": None if att is None else att.to_dict(orient="records"),
+                    "out": str(out), "seconds": time.perf_counter() - t0})
+        return 0
+    print(jc.summary(f, ident), end="")
+    if att is not None:
         print("\nattribution (paper-calibrated set; one assumption at a time to an end of its range):")
         for r in att.itertuples(index=False):
             what = ("as calibrated" if r.parameter == "(as calibrated)"
@@ -43,10 +70,11 @@ def cmd_calibrate(args) -> int:
             extra = "" if small != small else f" (holds from {small:.4g})"  # nan: no end makes it hold
             var = f" [{r.variant}]" if isinstance(r.variant, str) and r.variant else ""
             print(f"  {r.claim:<4}{var} {what}: {r.verdict} ({r.parts}){extra}")
+    x = SUFFIXES[args.format]
+    tables = ["fitted", "residuals", "identifiability", "singular_values", "correlations", "sensitivity",
+              "design_points"] + (["attribution"] if args.attribution else [])
     print(f"calibration of '{params.case.name}' in {time.perf_counter() - t0:.0f} s: "
-          f"{files['calibration.txt'].parent} (fitted.csv, residuals.csv, identifiability.csv, "
-          f"singular_values.csv, correlations.csv, sensitivity.csv, design_points.csv, "
-          f"{'attribution.csv, ' if args.attribution else ''}paper_calibrated.toml)"
+          f"{files['calibration.txt'].parent} ({', '.join(t + x for t in tables)}, paper_calibrated.toml)"
           + (f"; shipped to {ship}" if ship else ""))
     return 0
 
@@ -63,8 +91,12 @@ def add_parser(subparsers) -> None:
                     "ranges, the residual of each statement, the identifiability of each parameter "
                     "(Jacobian singular values, correlations) and the paper-calibrated parameter file "
                     "(DIR/paper_calibrated.toml, usable with --params).")
-    c.add_argument("--params", default=None, help="parameter file to start from (default: design case)")
+    from .options import format_arg, json_arg, params_arg, progress_args
+    params_arg(c, "parameter file to start from (TOML; default: the design case)")
     c.add_argument("--out", required=True, help="output directory (created if needed)")
+    format_arg(c)
+    progress_args(c)
+    json_arg(c, "the fitted values and the residuals")
     c.add_argument("--max-nfev", default=None,
                    help="cap on the fit's residual evaluations, one map each (default 12; each Jacobian "
                         "costs one map per parameter more)")
@@ -76,7 +108,8 @@ def add_parser(subparsers) -> None:
                         "on the paper-calibrated set, and write which ones move each claim that does not "
                         "hold, and the smallest change that makes it hold (DIR/attribution.csv; a few "
                         "minutes)")
-    c.add_argument("--verbose", action="store_true", help="print each model evaluation")
+    c.add_argument("--verbose", action="store_true",
+                   help="print each model evaluation (on stderr with --json)")
     c.set_defaults(func=cmd_calibrate)
 
 

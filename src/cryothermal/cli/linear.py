@@ -13,8 +13,6 @@ the matrices, modes and margins as CSV with units, a Bode figure and the JSON.
 
 from __future__ import annotations
 
-import json
-
 
 def add_parser(subparsers) -> None:
     """Add the ``linearize`` subcommand."""
@@ -26,9 +24,12 @@ def add_parser(subparsers) -> None:
     p.add_argument("--f", default=None, help="compressor mass flow coefficient (> 1)")
     p.add_argument("--open-loop", action="store_true",
                    help="inputs are the five actuators and the disturbances (controllers cut)")
-    p.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
-    p.add_argument("--out", default=None, help="folder for the CSV files, Bode figure and JSON")
-    p.add_argument("--json", action="store_true", help="print one JSON object (SI, time in s)")
+    from .options import format_arg, json_arg, params_arg
+    params_arg(p)
+    p.add_argument("--out", default=None, help="folder (created if needed) for the matrices, modes and "
+                                               "margins tables, the Bode figure and linear.json")
+    format_arg(p, "the matrices, modes and margins")
+    json_arg(p, "the modes and margins (SI, time in s)")
     p.set_defaults(func=cmd_linearize)
     add_report_parser(subparsers)
 
@@ -37,8 +38,9 @@ def cmd_linearize(args) -> int:
     from ..analysis.loops import format_loops, loops
     from ..analysis.modes import format_modes, modes
     from ..analysis.outputs import as_json, write_files
+    from .options import check_format
     from .point import solve_point
-
+    check_format(args)
     lock = None
     if args.out:
         from .simulate import take_folder
@@ -48,12 +50,13 @@ def cmd_linearize(args) -> int:
         ls = loops(model, point)
         lin = ls.open if args.open_loop else ls.closed
         ms = modes(lin.sys)
-        files = write_files(lin, ms, ls, args.out) if args.out else []
+        files = write_files(lin, ms, ls, args.out, args.format) if args.out else []
     finally:
         if lock is not None:
             lock.release()
     if args.json:
-        print(json.dumps(as_json(lin, ms, ls), indent=1))
+        from .options import print_json
+        print_json(as_json(lin, ms, ls))
         return 0
     v = point.values
     kind = "open loop (actuators as inputs)" if args.open_loop else "closed loop"
@@ -78,13 +81,15 @@ def add_report_parser(subparsers) -> None:
     p = subparsers.add_parser("linear-report", help="linear analysis over the map, gain schedule, "
                                                     "sensitivities: HTML report")
     p.add_argument("--out", default="linear", help="output folder (default: ./linear)")
-    p.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
+    from .options import format_arg, params_arg
+    params_arg(p)
+    format_arg(p)
     p.add_argument("--speeds", default=None, help="engine speeds of the map [rpm], comma-separated")
     p.add_argument("--torque-count", type=int, default=4, help="torques per speed (default 4)")
     p.add_argument("--workers", default=None, help="worker processes (default: one per core)")
     p.add_argument("--resume", action="store_true", help="reuse the map points of the checkpoint in --out")
     p.add_argument("--retry-failed", action="store_true", help="with --resume, recompute failed points")
-    from .studies import progress_args
+    from .options import progress_args
     progress_args(p)
     # the local process pool only (the executor helper of the studies reads these two)
     p.set_defaults(func=cmd_linear_report, executor=None, scheduler=None)
@@ -101,7 +106,9 @@ def _linear_report(args) -> int:
     from ..parameters import load_parameters
     from ..provenance import write_provenance
     from ..studies.linear_report import linear_report
+    from .options import check_format
     from .studies import _executor, _list
+    check_format(args)
     t0 = time.perf_counter()
     # the folder checked and locked before any computing, as for the other studies
     from ..io import FolderLock
@@ -110,7 +117,7 @@ def _linear_report(args) -> int:
     params = load_parameters(args.params)
     path = linear_report(args.out, params, speeds=_list(args.speeds),
                          torque_count=args.torque_count, executor=_executor(args), resume=args.resume,
-                         retry_failed=args.retry_failed, progress=args.progress)
+                         retry_failed=args.retry_failed, progress=args.progress, table_format=args.format)
     write_provenance(path.parent, params, time.perf_counter() - t0)
     print(f"cryothermal linear-report: wrote {path} (and provenance.json)")
     return 0

@@ -11,6 +11,9 @@ Writes the report, tables and figures of :func:`cryothermal.missions.report.writ
 A mission that ends early (LOX or fuel exhausted, a limit of the plant) still
 writes everything up to that time and says why.  While it runs, the rows of its runs are kept
 in ``DIR/mission.parts`` in chunks with their restart states; ``--resume`` goes on from them.
+``--params FILE`` runs the mission on that parameter set instead of its own ``[mission]
+parameters``; ``--format`` writes the tables as CSV, Parquet or NetCDF; ``--json`` prints the
+mission's summary (``summary.json``) as the one output on stdout.
 """
 
 from __future__ import annotations
@@ -24,9 +27,12 @@ def add_parser(subparsers) -> None:
     p.add_argument("mission", nargs="?", help="mission file (TOML) or the name of a shipped mission")
     p.add_argument("--out", default=None, help="output directory (default: ./mission-<name>)")
     p.add_argument("--list", action="store_true", help="list the shipped missions and exit")
-    p.add_argument("--progress", dest="progress", action="store_true", default=None,
-                   help="draw a progress bar (default: only on a terminal)")
-    p.add_argument("--no-progress", dest="progress", action="store_false")
+    from .options import format_arg, json_arg, params_arg, progress_args
+    params_arg(p, "parameter file (TOML) to run the mission on, instead of the mission's own "
+                  "[mission] parameters")
+    progress_args(p)
+    format_arg(p)
+    json_arg(p, "the mission's summary (as summary.json: SI, energies in J)")
     p.add_argument("--resume", action="store_true",
                    help="go on from where an interrupted or killed run of the same mission into --out "
                         "stopped (its runs' rows are kept in DIR/mission.parts as they are computed)")
@@ -47,14 +53,24 @@ def cmd_mission(args) -> int:
     if not args.mission:
         raise InputError("mission needs a mission file or the name of a shipped mission (or --list)")
     m = load_mission(args.mission)
+    if args.params is not None:
+        import dataclasses
+        from pathlib import Path
+
+        from .options import load_params
+        load_params(args.params)  # a bad file is refused now, with the loader's message
+        m = dataclasses.replace(m, parameters=Path(args.params))
+    from .options import check_format
+    check_format(args)
     out = f"mission-{_slug(m.name)}" if args.out is None else args.out
     lock = take_folder(out)
-    from ..missions.report import evaluate, write_mission
+    from ..missions.report import evaluate, summary, write_mission
     from ..missions.run import finish_parts, run_mission
+    progress = {"auto": None, "always": True, "never": False}[args.progress]
     try:
-        res = run_mission(m, progress=args.progress, out_dir=out, resume=args.resume)
+        res = run_mission(m, progress=progress, out_dir=out, resume=args.resume)
         ev = evaluate(res)
-        files = write_mission(res, out, ev)
+        files = write_mission(res, out, ev, table_format=args.format)
         finish_parts(out)  # the mission's files are written: its runs' chunks are no longer needed
     finally:
         lock.release()
@@ -66,6 +82,10 @@ def cmd_mission(args) -> int:
                 for k, sim in enumerate(res.sims, 1) if "resumed_at" in sim.trajectory.stats]
         print(f"cryothermal: resumed from {out}/{PARTS}: " + ("; ".join(said) if said else
               "nothing to resume, every run computed"), file=sys.stderr)
+    if args.json:
+        from .options import print_json
+        print_json({**summary(res, ev), "out": str(out), "files": [str(f) for f in files]})
+        return 0
     _print(res, ev)
     print(f"  wrote {len(files)} files to {out}")
     return 0

@@ -97,10 +97,11 @@ def add_parser(subparsers) -> None:
                    help="load torque [N m] (default: the maximum-power design point's)")
     p.add_argument("--f", default=None,
                    help="compressor mass flow coefficient (> 1; default: the parameter set's)")
-    p.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
-    p.add_argument("--json", action="store_true", help="one flat JSON object of SI values")
+    from .options import json_arg, params_arg
+    params_arg(p)
+    json_arg(p, "the point as one flat object of every symbol's value")
     p.set_defaults(func=cmd_point)
     e = subparsers.add_parser("engine", help="the engine's operating range and design points")
-    e.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
-    e.add_argument("--json", action="store_true", help="JSON output (rpm, N m, W)")
+    params_arg(e)
+    json_arg(e, "the speed range, torques and design points (rpm, N m, W)")
     e.set_defaults(func=cmd_engine)

@@ -16,7 +16,9 @@ def cmd_robustness(args) -> int:
     from ..studies.robustness import GRID, run_robustness
     from ..studies.robustness_report import write_robustness
     from ..studies.validate import count
+    from .options import check_format
     from .studies import figure_options
+    check_format(args)
     fig = figure_options(args)
     t0 = time.perf_counter()
     params = _params(args.params)
@@ -32,9 +34,17 @@ def cmd_robustness(args) -> int:
         res = run_robustness(params, args.samples, args.seed, grid=grid, executor=ex, progress=args.progress,
                              **cp)
     _tell_checkpoint(res.points)
-    path = write_robustness(out, res, **fig)
+    path = write_robustness(out, res, **fig, table_format=args.format)
     from ..provenance import study_times, write_provenance
     write_provenance(out, params, time.perf_counter() - t0, **study_times([res.points]))
+    if args.json:
+        from .options import print_json
+        print_json({"case": params.case.name, "report": str(path), "samples": len(res.samples),
+                    "seed": res.seed, "seconds": res.seconds, "interrupted": bool(res.interrupted),
+                    "claims": res.claims.to_dict(orient="records")})
+        if res.interrupted:
+            print("cryothermal: interrupted", file=sys.stderr)
+        return _finish(res.points, out, "robustness.html, the tables, provenance.json and figures/")
     print(f"robustness of '{params.case.name}': {path}  ({len(res.samples)} samples, seed {res.seed}, "
           f"{res.seconds:.0f} s)")
     for r in res.claims.itertuples(index=False):
@@ -60,6 +70,9 @@ def add_parser(subparsers) -> None:
                     "parameters driving it "
                     "(DIR/robustness.html, CSV tables, figures).")
     _common(r, out_required=True)
+    from .options import format_arg, json_arg
+    format_arg(r)
+    json_arg(r, "the fraction of samples per verdict of each claim")
     r.add_argument("--samples", default=str(SAMPLES), help=f"number of samples (default {SAMPLES})")
     r.add_argument("--seed", default=str(SEED), help=f"seed of the Latin hypercube (default {SEED})")
     r.add_argument("--f", default=None, help="f values of each sample's sweep, comma-separated (default "

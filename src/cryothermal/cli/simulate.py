@@ -9,7 +9,10 @@
 The results (:meth:`cryothermal.simulation.SimulationResult.write`):
 ``timeseries.csv`` (SI, one column per symbol), ``units.csv``,
 ``stationary.csv`` (stationary state before and after), ``events.csv``,
-``summary.json`` and ``plots/*.png``.  A run that stops early (the engine
+``summary.json`` and ``plots/*.png``; with ``--format parquet`` or ``netcdf`` the time series is
+``timeseries.parquet`` or ``timeseries.nc`` instead, its units inside.  ``--params FILE`` runs
+the scenario on that parameter set instead of the scenario's own; ``--json`` prints the run's
+summary (``summary.json``) as the one output on stdout.  A run that stops early (the engine
 stalls, the plant leaves the model's domain) writes its data up to that time
 and ends with a one-line error and status 2.
 """
@@ -40,6 +43,9 @@ def add_parser(subparsers) -> None:
                                           "and write the time series, plots and stationary states.")
     p.add_argument("scenario", nargs="?", help="scenario file (TOML) or the name of a shipped example")
     p.add_argument("--out", default=None, help="output directory (default: ./simulation-<name>)")
+    from .options import format_arg, json_arg, params_arg
+    params_arg(p, "parameter file (TOML) to run the scenario on, instead of the scenario's own "
+                  "[scenario] parameters (its [overrides] still apply)")
     p.add_argument("--list", action="store_true", help="list the shipped example scenarios and exit")
     from ..solvers.integrators import METHODS
     p.add_argument("--method", choices=METHODS, default=None, type=str.lower,
@@ -62,10 +68,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--resume", action="store_true",
                    help="go on from where an interrupted or killed run of the same scenario into the "
                         "same --out folder stopped (its saved chunks and state)")
-    p.add_argument("--format", choices=("csv", "netcdf"), default="csv",
-                   help="time series as timeseries.csv (default) or timeseries.nc (NetCDF-4, "
-                        "xarray dataset with units and meanings as attributes)")
-    from .studies import progress_args
+    format_arg(p, "the time series (timeseries.csv, .parquet or .nc)")
+    json_arg(p, "the run's summary (as summary.json)")
+    from .options import progress_args
     progress_args(p)
     p.set_defaults(func=cmd_simulate)
 
@@ -91,6 +96,12 @@ def cmd_simulate(args) -> int:
         raise InputError("simulate needs a scenario file or example name (or --list)")
     sc = load_scenario(args.scenario)
     changes = {}
+    if args.params is not None:
+        from pathlib import Path
+
+        from .options import load_params
+        load_params(args.params)  # a bad file is refused now, with the loader's message
+        changes["parameters"] = Path(args.params)
     if args.duration is not None:
         changes["duration"] = args.duration
     if args.lox_valve is not None:
@@ -112,9 +123,8 @@ def cmd_simulate(args) -> int:
         print(f"cryothermal: warning: {w}", file=sys.stderr)
     out = f"simulation-{_slug(sc.name)}" if args.out is None else args.out
     plots = False if args.no_plots else _plot_options(args, sc.plots)
-    if args.format == "netcdf":
-        from .studies import _check_format
-        _check_format(args)
+    from .options import check_format
+    check_format(args)
     lock = take_folder(out)
     try:
         res = simulate(sc, progress=args.progress, out_dir=out, resume=args.resume,
@@ -126,16 +136,16 @@ def cmd_simulate(args) -> int:
         return 130
     finally:
         lock.release()
-    files = res.files
-    if args.format == "netcdf":
-        from pathlib import Path
-
-        from ..xarray_io import write_netcdf
-        csv = Path(out) / "timeseries.csv"
-        files = [write_netcdf(res, Path(out) / "timeseries.nc")] + [f for f in files if f != csv]
-        csv.unlink()
+    files = _timeseries_format(res, out, args.format)
     last = res.data.index[-1]
     st = res.trajectory.stats
+    if args.json:
+        from .options import print_json
+        print_json({**res.summary(), "out": str(out), "files": [str(f) for f in files]})
+        if res.status != "completed":
+            raise SimulationStopped(f"{res.message}; the data up to t = {last:g} s are in {out}",
+                                    float(last))
+        return 0
     print(f"cryothermal simulate: '{sc.name}' - {res.status} at t = {last:g} s "
           f"({st.get('method')}, {st.get('n_steps')} steps, {st.get('n_eval')} model evaluations, "
           f"{res.wall_time:.1f} s)")
@@ -158,6 +168,24 @@ def cmd_simulate(args) -> int:
     if res.status != "completed":
         raise SimulationStopped(f"{res.message}; the data up to t = {last:g} s are in {out}", float(last))
     return 0
+
+
+def _timeseries_format(res, out: str, fmt: str) -> list:
+    """The run's files, its time series rewritten in `fmt` (parquet, netcdf) in place of the CSV."""
+    from pathlib import Path
+    files = list(res.files)
+    csv = Path(out) / "timeseries.csv"
+    if fmt == "csv" or not csv.exists():
+        return files
+    if fmt == "netcdf":
+        from ..xarray_io import write_netcdf
+        new = write_netcdf(res, Path(out) / "timeseries.nc")
+    else:
+        from ..table_formats import write_parquet
+        df = res.data.rename_axis("t").reset_index()
+        new = write_parquet(df, Path(out) / "timeseries.parquet", {"t": "s", **res.units})
+    csv.unlink()
+    return [new] + [f for f in files if Path(f) != csv]
 
 
 def take_folder(out: str):

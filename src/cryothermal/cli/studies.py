@@ -25,10 +25,11 @@ import time
 from pathlib import Path
 
 from ..errors import InputError, as_number
+from .options import check_format, format_arg, json_arg, params_arg, print_json, progress_args, table_json
 
 EXIT_INTERRUPTED = 130
 #: file suffix of a table by --format
-_SUFFIX = {"csv": "csv", "netcdf": "nc"}
+_SUFFIX = {"csv": "csv", "parquet": "parquet", "netcdf": "nc"}
 
 
 # ----------------------------------------------------------------------------- argument helpers
@@ -56,8 +57,8 @@ def _list(text: str | None) -> list[str] | None:
 
 
 def _params(path):
-    from ..parameters import load_parameters
-    return load_parameters(path)
+    from .options import load_params
+    return load_params(path)
 
 
 def _executor(args):
@@ -188,14 +189,11 @@ def _lost_points(df) -> int:
 def _write_study(df, out: Path, stem: str, figure_specs, case: str, fmt: str = "csv",
                  fig: dict | None = None, params=None, t0: float | None = None) -> None:
     from ..studies import figures as figs
-    from ..studies.tables import counts, write_table, write_units
+    from ..studies.tables import counts, write_units
     from ..studies.validate import output_dir
+    from ..table_formats import write_table
     output_dir(out / "figures", "out")
-    if fmt == "netcdf":
-        from ..xarray_io import write_netcdf
-        write_netcdf(df, out / f"{stem}.nc")
-    else:
-        write_table(df, out / f"{stem}.csv")
+    write_table(df, out / f"{stem}.csv", fmt)
     write_units(list(df.columns), out / "units.csv")
     from ..provenance import study_times, write_provenance
     write_provenance(out, params, None if t0 is None else time.perf_counter() - t0, **study_times([df]))
@@ -220,8 +218,11 @@ def cmd_sweep_f(args) -> int:
         df = sweep_f(params, g["f"], f_min=g["f_min"], f_max=g["f_max"], f_count=g["f_count"],
                      points=g["points"], executor=ex, progress=args.progress, **cp)
     _tell_checkpoint(df)
-    print(f"f sweep of '{params.case.name}'")
-    print_table(df, ["n", "C_r", "f", "p_sc", "T_dew", "T_cs", "T_sc", "P_comp", "CLF"])
+    if args.json:
+        print_json({"case": params.case.name, "study": "sweep_f", **table_json(df)})
+    else:
+        print(f"f sweep of '{params.case.name}'")
+        print_table(df, ["n", "C_r", "f", "p_sc", "T_dew", "T_cs", "T_sc", "P_comp", "CLF"])
     if out is not None:
         _write_study(df, out, "sweep_f", figs.SWEEP_FIGURES, "", args.format, fig, params, t0)
     return _finish(df, out, f"sweep_f.{_SUFFIX[args.format]}, units.csv, provenance.json and figures/")
@@ -240,9 +241,12 @@ def cmd_map(args) -> int:
     with _executor(args) as ex:
         df = operating_map(params, **grid, f=args.f, executor=ex, progress=args.progress, **cp)
     _tell_checkpoint(df)
-    print(f"operating map of '{params.case.name}'")
-    print_table(df, ["C_r", "P_engine", "p_pcd", "T_sc", "m_ox", "T_3", "p_sc", "g_eox", "g_iox", "m_de",
-                     "P_comp", "CLF"])
+    if args.json:
+        print_json({"case": params.case.name, "study": "map", **table_json(df)})
+    else:
+        print(f"operating map of '{params.case.name}'")
+        print_table(df, ["C_r", "P_engine", "p_pcd", "T_sc", "m_ox", "T_3", "p_sc", "g_eox", "g_iox",
+                         "m_de", "P_comp", "CLF"])
     if out is not None:
         _write_study(df, out, "map", figs.MAP_FIGURES, "", args.format, fig, params, t0)
     return _finish(df, out, f"map.{_SUFFIX[args.format]}, units.csv, provenance.json and figures/")
@@ -252,6 +256,7 @@ def cmd_map(args) -> int:
 def cmd_report(args) -> int:
     from ..studies.defaults import REPORT_F_COUNT
     from ..studies.report import CHECKPOINT, figures_ahead, make_variant, run_studies, write_report
+    _check_format(args)
     fig = figure_options(args)
     params = _params(args.params)
     variant = _variant(args)
@@ -266,18 +271,24 @@ def cmd_report(args) -> int:
             res = run_studies(params, executor=ex, progress=args.progress,
                               on_table=None if ahead is None else ahead.on_table, **kw, **cp)
             _tell_checkpoint(next(iter(res.tables.values())))
-            path = write_report(out, res, executor=ex, ahead=ahead, **fig)
+            path = write_report(out, res, executor=ex, ahead=ahead, table_format=args.format, **fig)
         finally:
             if ahead is not None:
                 ahead.close()
     from ..studies.claims import headline, headline_both
     claims = res.claims()
+    calibrated = res.claims_calibrated()
+    if args.json:
+        print_json({"case": params.case.name, "report": str(path), "seconds": res.seconds,
+                    "headline": headline(claims), "claims": [_claim_json(c) for c in claims],
+                    "claims_calibrated": [_claim_json(c) for c in calibrated],
+                    "co2_vle": params.co2_vessel.co2_vle})
+        return _finish(list(res.tables.values()), out, "report.html, the tables, claims.csv and figures/")
     print(f"report of '{params.case.name}': {path}  ({res.seconds:.1f} s of studies)")
     width = max(len(c.id) for c in claims)
     for c in claims:
         print(f"  {c.id:<{width}}  {c.verdict:<14}  {c.kind:<10}  {c.value}")
     print(headline(claims))
-    calibrated = res.claims_calibrated()
     if calibrated:
         print(headline_both(claims, calibrated))
     print(f"CO2-O2 equilibrium of the CO2 vessel: {params.co2_vessel.co2_vle} (both at the design "
@@ -285,15 +296,21 @@ def cmd_report(args) -> int:
     return _finish(list(res.tables.values()), out, "report.html, the tables, claims.csv and figures/")
 
 
+def _claim_json(c) -> dict:
+    """A claim as JSON: its id, verdict, kind, the paper's statement and the model's value."""
+    return {"id": c.id, "verdict": c.verdict, "holds": c.verdict == "holds", "kind": c.kind,
+            "statement": c.statement, "value": c.value, "note": c.note}
+
+
 # ----------------------------------------------------------------------------- parsers
 def _common(p, out_required: bool = False) -> None:
-    p.add_argument("--params", default=None, help="parameter file (TOML; default: design case)")
+    params_arg(p)
     if out_required:
         p.add_argument("--out", required=True, help="output directory (created if needed)")
     else:
         p.add_argument("--out", default=None,
-                       help="directory for the table (CSV, units in units.csv beside it), "
-                            "provenance.json and the figures")
+                       help="directory (created if needed) for the table (in --format; units in "
+                            "units.csv beside it), provenance.json and the figures")
     p.add_argument("--workers", default=None,
                    help="number of processes computing points (default: one per core; 1 = serial)")
     p.add_argument("--executor", choices=("process", "dask"), default=None,
@@ -308,15 +325,6 @@ def _common(p, out_required: bool = False) -> None:
                         "and compute only the rest (every run keeps its points there as they finish)")
     p.add_argument("--retry-failed", action="store_true",
                    help="with --resume (implied), also compute again the points that failed")
-
-
-def progress_args(p) -> None:
-    """``--progress`` / ``--no-progress`` of every long command (``--progress auto|always|never`` too)."""
-    p.add_argument("--progress", nargs="?", const="always", default="auto",
-                   choices=("auto", "always", "never"),
-                   help="draw a progress bar on stderr (default auto: only if stderr is a terminal)")
-    p.add_argument("--no-progress", dest="progress", action="store_const", const="never",
-                   help="never draw the progress bar")
 
 
 def figure_args(p) -> None:
@@ -338,17 +346,12 @@ def figure_options(args) -> dict:
 
 
 def _check_format(args) -> None:
-    """A NetCDF table needs its libraries: say so before any point is computed."""
-    if args.format == "netcdf":
-        from ..xarray_io import _xr, netcdf_engine
-        _xr()
-        netcdf_engine()
+    """A Parquet or NetCDF table needs its libraries: say so before any point is computed."""
+    check_format(args)
 
 
 def _format_arg(p) -> None:
-    p.add_argument("--format", choices=("csv", "netcdf"), default="csv",
-                   help="file of the table in --out: CSV with units.csv beside it (default) or NetCDF-4 "
-                        "(xarray dataset on the study's grid, units and meanings as attributes)")
+    format_arg(p, "the table")
 
 
 def _sweep_args(p, f_count_default: int) -> None:
@@ -393,12 +396,14 @@ def add_parser(subparsers) -> None:
                                           "and maximum-power design points.")
     _common(s)
     _format_arg(s)
+    json_arg(s, "the table (its units and rows)")
     _sweep_args(s, F_COUNT)
     s.set_defaults(func=cmd_sweep_f)
     m = subparsers.add_parser("map", help="operating map: curves of constant speed over torque (Figs 9-19)",
                               description="Curves of constant engine speed over torque.")
     _common(m)
     _format_arg(m)
+    json_arg(m, "the table (its units and rows)")
     _map_args(m)
     m.add_argument("--f", dest="f", default=None,
                    help="compressor mass flow coefficient (default: the parameter set's)")
@@ -411,6 +416,8 @@ def add_parser(subparsers) -> None:
                                           "variant (also setpoints.g_sox=0.15, not the paper's) is "
                                           "computed too, to show what R9 would take.")
     _common(r, out_required=True)
+    format_arg(r, "the study tables")
+    json_arg(r, "the claims and their verdicts")
     _sweep_args(r, REPORT_F_COUNT)
     _map_args(r)
     r.add_argument("--variant", action="append", default=None, metavar="SECTION.KEY=VALUE",
@@ -420,4 +427,4 @@ def add_parser(subparsers) -> None:
     r.set_defaults(func=cmd_report)
 
 
-__all__ = ["add_parser", "print_table"]
+__all__ = ["add_parser", "print_table", "progress_args"]

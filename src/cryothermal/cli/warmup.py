@@ -20,6 +20,6 @@ def add_parser(sub) -> None:
         description="Compile every kernel of a stationary point and of the integrators' "
                     "right-hand side into the kernel cache, so that later commands, notebooks "
                     "and FMUs start at once. A warm cache is only loaded.")
-    p.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
-                   help="a bar counting the functions compiled (auto: on a terminal)")
+    from .options import progress_args
+    progress_args(p)  # the bar counts the functions compiled
     p.set_defaults(func=cmd_warm_up)

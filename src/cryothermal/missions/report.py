@@ -166,25 +166,30 @@ def _no_nan(v):
     return v
 
 
-def write_mission(res, out_dir: str | Path, ev: dict | None = None) -> list[Path]:
+def write_mission(res, out_dir: str | Path, ev: dict | None = None, table_format: str = "csv") -> list[Path]:
     """Write the report, tables and figures of a mission run (see the module docstring).
 
-    `ev` is :func:`evaluate`'s result, computed here if not given.
+    `ev` is :func:`evaluate`'s result, computed here if not given.  The tables are written in
+    `table_format` (``csv``, ``parquet`` or ``netcdf``: :mod:`cryothermal.table_formats`), their
+    units in ``units.csv`` in every format.
     """
-    from ..studies.tables import write_table, write_units
+    from ..simulation.result import EXTRA_COLUMNS
+    from ..studies.tables import write_units
+    from ..table_formats import check_format, write_table
     from .figures import render, report_html
+    table_format = check_format(table_format, "table_format")
     out = Path(out_dir)
     (out / "figures").mkdir(parents=True, exist_ok=True)
     ev = ev or evaluate(res)
+    extra = {**EXTRA_COLUMNS, **COLUMNS}
     files = []
     ts = res.data.reset_index()
-    files.append(write_table(ts, out / "timeseries.csv"))
+    files.append(write_table(ts, out / "timeseries.csv", table_format, extra=extra))
     tabs = tables(res, ev)
     for name, df in tabs.items():
-        files.append(write_table(df, out / f"{name}.csv"))
-    from ..simulation.result import EXTRA_COLUMNS
+        files.append(write_table(df, out / f"{name}.csv", table_format, extra=extra))
     cols = list(ts.columns) + [c for df in tabs.values() for c in df.columns]
-    files.append(write_units(cols, out / "units.csv", extra={**EXTRA_COLUMNS, **COLUMNS}))
+    files.append(write_units(cols, out / "units.csv", extra=extra))
     figs = render(res, ev)
     for f in figs:
         files.append(atomic_write_bytes(out / "figures" / f"{f.key}.png", f.png))

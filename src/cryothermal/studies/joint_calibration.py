@@ -481,17 +481,28 @@ def calibrated_toml(values: dict[str, float], fitted_tbl: pd.DataFrame, cost: fl
     return header + text, eheader + etext
 
 
-def write_calibration(out: Path, f: Fit, ident: dict[str, pd.DataFrame], ship: Path | None = None) -> dict:
-    """Write the fit's tables and the paper-calibrated files into `out` (and `ship`, if given)."""
+def write_calibration(out: Path, f: Fit, ident: dict[str, pd.DataFrame], ship: Path | None = None,
+                      table_format: str = "csv") -> dict:
+    """Write the fit's tables and the paper-calibrated files into `out` (and `ship`, if given).
+
+    The tables are in `table_format` (``csv``, ``parquet`` or ``netcdf``:
+    :mod:`cryothermal.table_formats`); the returned dict maps each table's CSV name
+    (``fitted.csv``, ...) to the file written.
+    """
     from ..io import atomic_write_text
+    from ..table_formats import check_format, write_table
+    fmt = check_format(table_format, "table_format")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     tbl = fit_tables(f, ident)
     files = {}
 
     def csv(name, df, index=False):
-        atomic_write_text(out / name, df.to_csv(index=index, lineterminator="\n"))
-        files[name] = out / name
+        if fmt == "csv":
+            atomic_write_text(out / name, df.to_csv(index=index, lineterminator="\n"))
+            files[name] = out / name
+        else:
+            files[name] = write_table(df.reset_index() if index else df, out / name, fmt)
 
     csv("fitted.csv", tbl["fitted"])
     csv("residuals.csv", tbl["residuals"])

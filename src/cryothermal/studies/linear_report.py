@@ -23,7 +23,7 @@ from ..analysis.loops import GM_TARGET_DB, PM_TARGET_DEG, format_loops, loops
 from ..analysis.modes import format_modes, modes
 from ..analysis.outputs import bode_figure, write_files
 from ..analysis.sensitivity import sensitivities, tornado_figure
-from ..io import atomic_write_bytes, atomic_write_text, figure_png, write_table_csv, write_table_with_units
+from ..io import atomic_write_bytes, atomic_write_text, figure_png, write_table_with_units
 from ..parameters import Parameters, design_case
 from ..solvers import solve_stationary
 from ..solvers.dynamic import PlantODE, Schedule, integrate
@@ -74,8 +74,15 @@ def _table_html(df: pd.DataFrame, floatfmt: str = "{:.4g}") -> str:
 
 def linear_report(out_dir: str | Path, params: Parameters | None = None, *, speeds=None,
                   torque_count: int = 4, executor=None, progress=None, resume: bool = False,
-                  retry_failed: bool = False) -> Path:
-    """Compute the linear analysis and write ``linear_report.html`` with its files to `out_dir`."""
+                  retry_failed: bool = False, table_format: str = "csv") -> Path:
+    """Compute the linear analysis and write ``linear_report.html`` with its files to `out_dir`.
+
+    The tables are written in `table_format` (``csv``, ``parquet`` or ``netcdf``:
+    :mod:`cryothermal.table_formats`).
+    """
+    from ..table_formats import check_format
+    from ..table_formats import write_table as write_in
+    fmt = check_format(table_format, "table_format")
     t0 = time.perf_counter()
     params = design_case() if params is None else params
     out = output_dir(out_dir)  # checked (a folder, writable, no links) before any computing
@@ -86,7 +93,7 @@ def linear_report(out_dir: str | Path, params: Parameters | None = None, *, spee
     d = dp["max_power"]
     ls = loops(model, solve_stationary(model, d["n"], d["C_r"]))
     ms = modes(ls.closed.sys)
-    write_files(ls.closed, ms, ls, out / "max_power")
+    write_files(ls.closed, ms, ls, out / "max_power", fmt)
     figs.append(_fig("bode_max_power", "Loop transfer functions at the maximum-power point",
                      "Each loop cut at its actuator, the other four closed; LOX loop averaged.",
                      bode_figure(ls)))
@@ -95,14 +102,13 @@ def linear_report(out_dir: str | Path, params: Parameters | None = None, *, spee
     # ---- the map
     df = linear_map(params, speeds, torque_count=torque_count, executor=executor, progress=progress,
                     checkpoint=out / "linear_map.checkpoint.jsonl", resume=resume, retry_failed=retry_failed)
-    write_table_csv(out / "linear_map.csv", df.drop(columns=[c for c in df.columns
-                                                              if c.startswith("tau_c_")]))
+    write_in(df.drop(columns=[c for c in df.columns if c.startswith("tau_c_")]), out / "linear_map.csv", fmt)
     bad = flagged(df)
-    write_table_with_units(out / "flagged.csv", bad, ["rpm", "N m", "-", "dB", "dB", "deg"])
+    write_table_with_units(out / "flagged.csv", bad, ["rpm", "N m", "-", "dB", "dB", "deg"], fmt)
     ok = df[df["status"] == OK]
     sched = ok[list(SCHEDULE_COLUMNS)]
     write_table_with_units(out / "gain_schedule.csv", sched, [
-        "rpm", "N m", "1/rpm", "1/(rpm s)", "-", "1/s", "V/Pa", "deg", "deg", "deg", "-", "-", "-"])
+        "rpm", "N m", "1/rpm", "1/(rpm s)", "-", "1/s", "V/Pa", "deg", "deg", "deg", "-", "-", "-"], fmt)
     figs.append(_fig("map_modes", "Slowest and least-damped modes over the map", "One curve per speed.",
                      mode_figure(df)))
     figs.append(_fig("map_margins", "Loop margins over the map (design gains)",
@@ -130,7 +136,7 @@ def linear_report(out_dir: str | Path, params: Parameters | None = None, *, spee
         d = dp[key]
         s = sensitivities(model, solve_stationary(model, d["n"], d["C_r"]))
         write_table_with_units(out / f"sensitivities_{key}.csv", s,
-                               ["-", "-", "SI"] + ["-"] * (len(s.columns) - 3))
+                               ["-", "-", "SI"] + ["-"] * (len(s.columns) - 3), fmt)
         figs.append(_fig(f"tornado_{key}", f"Parameter sensitivities at the {key} point",
                          f"n = {d['n']:.0f} rpm, C_r = {d['C_r']:.1f} N m; normalised d ln y / d ln p, "
                          "the 12 largest per output.", tornado_figure(s)))

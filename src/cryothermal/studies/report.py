@@ -69,7 +69,7 @@ from .sweeps import (
     plan_sweep_f,
     run_plans,
 )
-from .tables import counts, write_table, write_units
+from .tables import counts, write_units
 from .validate import StudyInputError, output_dir
 from .vle_report import vle_comparison, vle_html
 
@@ -367,11 +367,11 @@ def _failed_html(tables: Mapping[str, pd.DataFrame], limit: int = 300) -> str:
             "<tbody>" + "".join(rows) + "</tbody></table>" + more)
 
 
-def _counts_html(tables: Mapping[str, pd.DataFrame]) -> str:
+def _counts_html(tables: Mapping[str, pd.DataFrame], suffix: str = ".csv") -> str:
     rows = []
     for k, df in tables.items():
         c = counts(df)
-        rows.append(f"<tr><td><code>{_e(k)}.csv</code></td><td>{len(df)}</td><td>{c['ok']}</td>"
+        rows.append(f"<tr><td><code>{_e(k)}{_e(suffix)}</code></td><td>{len(df)}</td><td>{c['ok']}</td>"
                     f"<td>{c['failed']}</td><td>{c['interrupted']}</td></tr>")
     return ('<table id="point-counts"><thead><tr><th>table</th><th>points</th><th>solved</th>'
             '<th>failed</th><th>not computed</th></tr></thead><tbody>' + "".join(rows) + "</tbody></table>")
@@ -424,7 +424,8 @@ def _provenance_html(prov: dict) -> str:
 
 def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.RenderedFigure],
           title: str, figures_interrupted: bool = False, prov: dict | None = None,
-          vle_section: str = "") -> str:
+          vle_section: str = "", table_format: str = "csv") -> str:
+    from ..table_formats import SUFFIXES
     p = res.params
     src = Path(p.source).name if p.source else "design case"
     now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
@@ -475,7 +476,7 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
     diag = variant_diagnosis(res)
     if diag:
         parts.append(f'<p class="warning" id="variant-diagnosis">{_e(diag)}</p>')
-    parts.append(_counts_html(res.tables))
+    parts.append(_counts_html(res.tables, SUFFIXES[table_format]))
     sections = [("sweep_f_design", "Design case: f sweep (cf. the paper's Figs 6-8)"),
                 ("map_design", "Design case: operating map (cf. the paper's Figs 9-19)"),
                 ("sweep_f_variant", "Variant: f sweep"), ("map_variant", "Variant: operating map"),
@@ -492,12 +493,34 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
                 parts.append("<p>No figure: no point of this study solved.</p>")
     parts.append("<h2>Points that did not solve</h2>")
     parts.append(_failed_html(res.tables))
-    parts.append("<h2>Files</h2><p>Tables: the first row holds the symbols, the second their SI units "
-                 "(speeds in rpm); <code>units.csv</code> lists the meaning of every column; "
-                 "<code>claims.csv</code> is the claims table, <code>calibration.csv</code> the "
-                 "calibration table; <code>figures/</code> holds every figure as PNG.</p>")
+    parts.append(_files_html(table_format, figures[0].fmt if figures else "png"))
     parts.append("</body></html>")
     return "\n".join(parts)
+
+
+#: what the study tables' files hold, by --format
+_TABLE_FILES = {
+    "csv": "the study tables are CSV files with one header row, the symbols, and numbers below it "
+           "(a plain <code>pandas.read_csv</code> reads them); their SI units (speeds in rpm), display "
+           "units and meanings are in <code>units.csv</code>",
+    "parquet": "the study tables are Parquet files (<code>pandas.read_parquet</code>); each column's SI "
+               "unit and meaning are in its field's metadata, all the units in the schema metadata "
+               "<code>cryothermal.units</code>; <code>units.csv</code> lists them too",
+    "netcdf": "the study tables are NetCDF-4 files (<code>xarray.open_dataset</code>) on the study's "
+              "grid, with the CF attributes <code>units</code> and <code>long_name</code> on every "
+              "variable; <code>units.csv</code> lists them too",
+}
+
+
+def _files_html(table_format: str, figure_format: str) -> str:
+    """The report's "Files" section: what each file holds."""
+    items = [_TABLE_FILES[table_format],
+             "<code>claims.csv</code> is the claims table above, <code>calibration.csv</code> the "
+             "calibration table, <code>co2_vle.csv</code> the CO2-O2 equilibrium at the design points",
+             f"<code>figures/</code> holds every figure as {_e(figure_format.upper())}",
+             "<code>provenance.json</code> records the versions, the parameter fingerprint, the "
+             "command line and the time taken"]
+    return '<h2 id="section-files">Files</h2><ul>' + "".join(f"<li>{i}.</li>" for i in items) + "</ul>"
 
 
 def _plain(df: pd.DataFrame | None) -> pd.DataFrame | None:
@@ -743,7 +766,8 @@ def _design_points_both(out: Path, res: StudyResults) -> str:
 
 def write_report(out_dir: str | Path, res: StudyResults, title: str | None = None,
                  executor: Executor | str | int | None = "serial", fmt: str = "png",
-                 dpi: int = figs.DPI, ahead: FiguresAhead | None = None) -> Path:
+                 dpi: int = figs.DPI, ahead: FiguresAhead | None = None,
+                 table_format: str = "csv") -> Path:
     """Write the report, the tables, the claims and the figures into `out_dir`; returns report.html.
 
     The tables are written first, then the figures are drawn (on `executor`,
@@ -754,14 +778,18 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
     interruption leaves the old file or the new one.
     The figure files are in `fmt` (png, svg or pdf) at `dpi`.  With `ahead`
     (the :class:`FiguresAhead` given to :func:`run_studies`) the figures it
-    has drawn or is drawing are not drawn again.
+    has drawn or is drawing are not drawn again.  The study tables are written in
+    `table_format` (``csv``, ``parquet`` or ``netcdf``: :mod:`cryothermal.table_formats`).
     """
+    from ..table_formats import check_format
+    from ..table_formats import write_table as write_in
+    table_format = check_format(table_format, "table_format")
     t_start = time.perf_counter()
     out = output_dir(out_dir)
     output_dir(out / "figures", "out_dir")
     columns: list[str] = []
     for key, df in res.tables.items():
-        write_table(df, out / f"{key}.csv")
+        write_in(df, out / f"{key}.csv", table_format)
         columns += list(df.columns)
     write_units(columns, out / "units.csv")
     items = figure_items(res)  # (copies of the tables: the thread below reads the tables themselves)
@@ -778,7 +806,8 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
                       **study_times(res.tables.values()))
     write_provenance(out, res.params, prov["wall_time_s"], **study_times(res.tables.values()))
     path = out / "report.html"
-    atomic_write_text(path, _html(res, claims, rendered, title, fig_interrupted, prov, vle_section))
+    atomic_write_text(path, _html(res, claims, rendered, title, fig_interrupted, prov, vle_section,
+                                  table_format))
     return path
 
 

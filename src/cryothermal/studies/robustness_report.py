@@ -26,7 +26,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from .. import __version__
-from ..io import atomic_write_bytes, atomic_write_text, figure_png, write_table_csv
+from ..io import atomic_write_bytes, atomic_write_text, figure_png
 from .calibration import sampled
 from .claim_tools import VERDICTS
 from .claims import KINDS
@@ -34,7 +34,7 @@ from .defaults import FIGURE_DPI
 from .figures import figure_bytes
 from .report import CSS
 from .robustness import CLAIM_IDS, OUTPUTS, RobustnessResult
-from .tables import write_table, write_units
+from .tables import write_units
 from .validate import output_dir
 
 _COLOURS = {"holds": "#4caf50", "partly": "#f0b429", "not reproduced": "#d9534f", "not evaluable": "#aaaaaa"}
@@ -149,7 +149,7 @@ def _claims_display(res: RobustnessResult) -> pd.DataFrame:
                                                                   "(# stands for the sample's values)"})
 
 
-def _html(res: RobustnessResult, figs: dict[str, bytes], fmt: str = "png") -> str:
+def _html(res: RobustnessResult, figs: dict[str, bytes], fmt: str = "png", suffix: str = ".csv") -> str:
     g = res.grid
     ranges = pd.DataFrame([{"parameter": u.path, "low": f"{u.lo:g}", "high": f"{u.hi:g}", "unit": u.unit,
                             "source or reasoning": u.source} for u in sampled()])
@@ -177,10 +177,10 @@ def _html(res: RobustnessResult, figs: dict[str, bytes], fmt: str = "png") -> st
         f"{len(res.samples)} samples a |rho| below about {2 / max(1, len(res.samples) - 1) ** 0.5:.2f} "
         f"(two standard errors of a rank correlation) cannot be told from chance.</p>",
         '<div class="figs">' + imgs + "</div>",
-        "<h2>Files</h2><p><code>robustness_samples.csv</code> (one row per sample), "
-        "<code>robustness_claims.csv</code>, <code>robustness_outputs.csv</code>, "
-        "<code>robustness_points.csv</code> (every point), <code>robustness_ranges.csv</code>; the SI unit "
-        "and meaning of every column in <code>units.csv</code>.</p>",
+        f"<h2>Files</h2><p><code>robustness_samples{suffix}</code> (one row per sample), "
+        f"<code>robustness_claims{suffix}</code>, <code>robustness_outputs{suffix}</code>, "
+        f"<code>robustness_points{suffix}</code> (every point), <code>robustness_ranges.csv</code>; the SI "
+        "unit and meaning of every column in <code>units.csv</code>.</p>",
         "</body></html>"])
 
 
@@ -206,19 +206,24 @@ def _columns(res: RobustnessResult) -> dict[str, tuple[str, str]]:
 
 
 def write_robustness(out_dir: str | Path, res: RobustnessResult, fmt: str = "png",
-                     dpi: int = FIGURE_DPI) -> Path:
-    """Write the CSV tables (their units in ``units.csv``), the figures and ``robustness.html``.
+                     dpi: int = FIGURE_DPI, table_format: str = "csv") -> Path:
+    """Write the tables (their units in ``units.csv``), the figures and ``robustness.html``.
 
     The figure files are in `fmt` (png, svg or pdf) at `dpi`; the report embeds them as PNG.
+    The tables are in `table_format` (csv, parquet or netcdf: :mod:`cryothermal.table_formats`).
     """
+    from ..table_formats import SUFFIXES, check_format
+    from ..table_formats import write_table as write_in
+    table_format = check_format(table_format, "table_format")
     out = output_dir(out_dir)
     output_dir(out / "figures", "out_dir")
-    write_table_csv(out / "robustness_samples.csv", res.samples)
-    write_table_csv(out / "robustness_claims.csv", res.claims)
-    write_table_csv(out / "robustness_outputs.csv", res.outputs)
-    write_table(res.points, out / "robustness_points.csv")
+    extra = _columns(res)
+    for stem, df in (("robustness_samples", res.samples), ("robustness_claims", res.claims),
+                     ("robustness_outputs", res.outputs)):
+        write_in(df, out / f"{stem}.csv", table_format, extra=extra)
+    write_in(res.points, out / "robustness_points.csv", table_format)
     cols = [*res.samples.columns, *res.claims.columns, *res.outputs.columns, *res.points.columns]
-    write_units(cols, out / "units.csv", _columns(res))
+    write_units(cols, out / "units.csv", extra)
     rng = pd.DataFrame([{"parameter": u.path, "lo": u.lo, "hi": u.hi, "unit": u.unit, "source": u.source}
                         for u in sampled()])
     atomic_write_text(out / "robustness_ranges.csv", rng.to_csv(index=False, lineterminator="\n"))
@@ -227,7 +232,8 @@ def write_robustness(out_dir: str | Path, res: RobustnessResult, fmt: str = "png
     for k, fig in drawn.items():
         atomic_write_bytes(out / "figures" / f"{k}.{fmt}", figure_bytes(fig, fmt, dpi))
     return atomic_write_text(out / "robustness.html",
-                             _html(res, {k: figure_png(f, dpi) for k, f in drawn.items()}, fmt))
+                             _html(res, {k: figure_png(f, dpi) for k, f in drawn.items()}, fmt,
+                                   SUFFIXES[table_format]))
 
 
 __all__ = ["write_robustness"]
