@@ -132,6 +132,11 @@ def test_copy_of_design_case_loads(tmp_path):
     ([], "the following arguments are required: command"),
 ])
 def test_argument_errors_are_one_line(run, argv, needle):
+    """A bad argument: the command's usage (argparse's, wrapped), then one line with the error."""
     r = run(*argv)
     code, err = r.returncode, r.stderr
-    _assert_one_clear_line(code, err, needle)
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert lines[0].startswith("usage: cryothermal" + (f" {argv[0]} " if argv else " "))
+    usage = next(k for k, ln in enumerate(lines) if not (k == 0 or ln.startswith(" ")))
+    _assert_one_clear_line(code, "\n".join(lines[usage:]), needle)
+    assert f"(see 'cryothermal{' ' + argv[0] if argv else ''} --help')" in lines[-1]
