@@ -150,7 +150,8 @@ def test_figures_drawn_ahead_are_those_drawn_after_the_run(params, tmp_path):
         b = rp.write_report(tmp_path / "b", res, executor="serial")
     figs_a = {p.name: p.read_bytes() for p in (tmp_path / "a" / "figures").iterdir()}
     figs_b = {p.name: p.read_bytes() for p in (tmp_path / "b" / "figures").iterdir()}
-    assert len(figs_a) == 32 and figs_a == figs_b
+    # the 32 figures of the studies and the plant diagram
+    assert len(figs_a) == 33 and "plant_diagram.svg" in figs_a and figs_a == figs_b
     assert _html_without_times(a) == _html_without_times(b)
     for name in ("claims.csv", "calibration.csv", "co2_vle.csv", "map_design.csv"):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name
@@ -167,7 +168,8 @@ def test_a_figure_that_fails_ahead_is_drawn_again_and_its_error_raised(params, t
     for it in rp.figure_items(res):
         ahead._futures[rp._item_id(it)] = broken
     path = rp.write_report(tmp_path, res, ahead=ahead)  # every figure drawn again here
-    assert len(list((tmp_path / "figures").iterdir())) == 15
+    drawn = {p.name for p in (tmp_path / "figures").iterdir()}
+    assert len(drawn) == 16 and "plant_diagram.svg" in drawn   # 15 figures and the plant diagram
     assert path.exists()
 
     def fail(*a, **k):

@@ -306,14 +306,34 @@ def plant_figure():
 
 def write_svg(path: str | Path) -> Path:
     """Write :func:`plant_figure` as an SVG file (text kept as text) and return its path."""
-    import matplotlib
-
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig = plant_figure()
-    with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": "cryothermal"}):
-        fig.savefig(path, format="svg", metadata={"Date": None})
+    path.write_text(svg_text(), encoding="utf-8")
     return path
+
+
+def svg_text() -> str:
+    """:func:`plant_figure` as SVG text (text kept as text, no date: the same plant gives the
+    same bytes)."""
+    import io
+
+    import matplotlib
+    fig = plant_figure()
+    buf = io.StringIO()
+    with matplotlib.rc_context({"svg.fonttype": "none", "svg.hashsalt": "cryothermal"}):
+        fig.savefig(buf, format="svg", metadata={"Date": None})
+    return buf.getvalue()
+
+
+def inline_svg(title: str = "Plant diagram") -> str:
+    """The diagram as an ``<svg>`` element to embed in an HTML page: without the XML prolog,
+    scaled to the width of its container, named by `title` for screen readers."""
+    text = svg_text()
+    start = text.index("<svg")
+    head, body = text[start:].split(">", 1)
+    head = re.sub(r'\s(width|height)="[^"]*"', "", head)
+    return (f'{head} style="width:100%;height:auto" role="img" aria-label="{title}">'
+            f"<title>{title}</title>{body}")
 
 
 if __name__ == "__main__":  # pragma: no cover - the command line of the module

@@ -77,7 +77,7 @@ SYMBOLS: dict[str, Symbol] = {s.name: s for s in [
     _W("Q_wc", "heat removed by the exhaust spray cooler", W),
     _one("f", "compressor mass flow coefficient m_de / m_de_min (eq. 1)", C),
     _kgs("m_de", "gas flow delivered by the compressor", C),
-    _kgs("m_de_min", "its theoretical minimum (eq. 2)", C),
+    _kgs("m_de_min", "theoretical minimum of the compressor delivery m_de (eq. 2)", C),
     Symbol("n_c", "compressor speed", "rpm", "rpm", group=C),
     Symbol("V_c", "compressor motor voltage", "V", "V", group=C),
     _W("P_comp", "compressor electric power", C),

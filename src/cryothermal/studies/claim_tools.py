@@ -100,7 +100,6 @@ def verdict(parts: Sequence[tuple[str, bool | str | None]]) -> tuple[str, str]:
     good = [lab for lab, v in parts if v is True]
     half = [lab for lab, v in parts if isinstance(v, str) and v == PARTLY]
     bad = [lab for lab, v in parts if v is False]
-    und = [lab for lab, v in parts if v is None]
     if not good and not bad and not half:
         v = NOT_EVALUABLE
     elif not bad and not half:
@@ -109,16 +108,18 @@ def verdict(parts: Sequence[tuple[str, bool | str | None]]) -> tuple[str, str]:
         v = NOT_REPRODUCED
     else:
         v = PARTLY
-    bits = []
-    if good:
-        bits.append("holds: " + "; ".join(good))
-    if half:
-        bits.append("partly: " + "; ".join(half))
-    if bad:
-        bits.append("not reproduced: " + "; ".join(bad))
-    if und:
-        bits.append("not evaluable: " + "; ".join(und))
+    bits = [f"{mark}: " + "; ".join(labels) for mark, labels in part_groups(parts)]
     return v, ". ".join(bits)
+
+
+def part_groups(parts: Sequence[tuple[str, bool | str | None]]) -> list[tuple[str, list[str]]]:
+    """The parts of a claim grouped by outcome: ``[("holds", [labels]), ("partly", ...),
+    ("not reproduced", ...), ("not evaluable", ...)]``, the empty groups left out."""
+    groups = [("holds", [lab for lab, v in parts if v is True]),
+              ("partly", [lab for lab, v in parts if isinstance(v, str) and v == PARTLY]),
+              ("not reproduced", [lab for lab, v in parts if v is False]),
+              ("not evaluable", [lab for lab, v in parts if v is None])]
+    return [(mark, labels) for mark, labels in groups if labels]
 
 
 # ----------------------------------------------------------------------------- the paper's rounding

@@ -62,6 +62,7 @@ from .claim_tools import (
     NOT_EVALUABLE,
     failures,
     minimum,
+    part_groups,
     shorten,
     verdict,
 )
@@ -242,6 +243,10 @@ class Claim:
     basis: str = field(default="")
     #: how many of its decided parts hold, hold in part, fail (what an attribution compares)
     score: tuple[int, int, int] = field(default=(0, 0, 0), compare=False)
+    #: the note's parts by outcome, ``(("holds", (label, ...)), ...)``, and its other sentences
+    #: (what the report shows as bullet lists; empty: the note is shown as it is)
+    groups: tuple = field(default=(), compare=False, repr=False)
+    remarks: tuple = field(default=(), compare=False, repr=False)
 
     def __post_init__(self):
         if not self.kind:
@@ -286,11 +291,15 @@ def _claim(cid: str, value: str, parts, notes: Iterable[str] = (), df=None) -> C
     text = ". ".join([which] * bool(which) + [t[0].upper() + t[1:] for t in (*notes, failures(df)) if t])
     score = (sum(1 for _, x in parts if x is True), sum(1 for _, x in parts if isinstance(x, str)),
              sum(1 for _, x in parts if x is False))
-    return Claim(cid, STATEMENTS[cid], value, v, (text + ".") if text else "", score=score)
+    groups = tuple((mark, tuple(labels)) for mark, labels in part_groups(parts))
+    remarks = tuple(t[0].upper() + t[1:] for t in (*notes, failures(df)) if t)
+    return Claim(cid, STATEMENTS[cid], value, v, (text + ".") if text else "", score=score,
+                 groups=groups, remarks=remarks)
 
 
 def _not_evaluable(cid: str, why: str) -> Claim:
-    return Claim(cid, STATEMENTS[cid], "not evaluable", NOT_EVALUABLE, f"not evaluable: {why}.")
+    return Claim(cid, STATEMENTS[cid], "not evaluable", NOT_EVALUABLE, f"not evaluable: {why}.",
+                 groups=((NOT_EVALUABLE, (why,)),))
 
 
 def evaluate_claims(sweep: pd.DataFrame | None = None, map: pd.DataFrame | None = None,  # noqa: A002

@@ -112,8 +112,31 @@ def axis_label(symbol: str, unit: str | None = None) -> str:
     s = SYMBOLS.get(symbol)
     if s is None:
         return f"{symbol} [{pretty_unit(unit)}]" if unit else symbol
-    meaning = _chem(s.meaning.split(" (")[0].split(" / ")[0])
-    return f"{meaning} {symbol} [{pretty_unit(unit or s.display)}]"
+    return f"{_chem(label_words(s.meaning))} {symbol} [{pretty_unit(unit or s.display)}]"
+
+
+#: words after which a symbol belongs to the sentence ("at T_ws")
+_LINKS = {"at", "to", "of", "by", "from", "and", "in", "on", "over", "less", "than", "with"}
+
+
+def _is_symbol(word: str) -> bool:
+    return word in SYMBOLS or "_" in word
+
+
+def label_words(meaning: str) -> str:
+    """The words of a symbol's meaning an axis label shows: without the asides in parentheses
+    and without a definition by symbols (``"compressor mass flow coefficient m_de / m_de_min
+    (eq. 1)"`` -> ``"compressor mass flow coefficient"``)."""
+    import re
+    text = re.sub(r"\s*\([^()]*\)", "", meaning).strip()
+    ratio = re.match(r"^(.*?)\s+(\S+)\s*/\s*(\S+)$", text)
+    if ratio and _is_symbol(ratio.group(2)) and _is_symbol(ratio.group(3)):
+        return ratio.group(1)
+    words = text.split(" / ")[0].split()
+    # "... delivery m_de": the label's own symbol follows; "... to p_c at T_ws" keeps its symbols
+    while len(words) > 2 and _is_symbol(words[-1]) and words[-2] not in _LINKS:
+        words.pop()
+    return " ".join(words)
 
 
 def _new():
@@ -305,23 +328,73 @@ def _caption(spec: FigureSpec, c: dict) -> str:
 def compare(design: pd.DataFrame, variant: pd.DataFrame, y: str = "CLF",
             key: str = "figR9_CLF_design_vs_variant", label: str = "variant",
             fmt: str = "png", dpi: int = DPI) -> RenderedFigure:
-    """One quantity of two maps against torque: design solid, variant dashed, per speed."""
-    fig, ax = _new()
-    for df, ls, suffix in ((design, ("-",), " design"), (variant, ("--",), f" {label}")):
-        if df is not None and len(df):
-            sk = df.groupby("point")["n"].first().get
-            _curves(ax, df, "C_r", (y,), "point", sk, linestyles=ls, label_suffix=suffix)
-    ax.set_xlabel(axis_label("C_r"))
-    ax.set_ylabel(axis_label(y))
-    ax.grid(True, alpha=0.3)
-    ax.set_title(f"R9: {y} of the {label} (dashed) against the design case (solid)", fontsize=10)
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=7, ncol=2, framealpha=0.85)
-    cap = (f"{y}: {SYMBOLS[y].meaning}. Design case solid, {label} dashed, one colour per speed.")
+    """One quantity of two maps against torque, as small multiples (:func:`compare_figure`),
+    rendered with its title and caption."""
+    fig = compare_figure(design, variant, y, label)
+    cap = (f"{y}: {SYMBOLS[y].meaning}. One panel per engine speed (shared axes): design case "
+           f"solid, {label} dashed.")
     nv = counts(variant)
     if nv["ok"] == 0:
         cap += " The variant has no solved point."
     return _rendered(fig, key, f"R9: {y}, {label} against design case", cap, "comparison", fmt, dpi)
+
+
+def compare_figure(design: pd.DataFrame, variant: pd.DataFrame, y: str = "CLF",
+                   label: str = "variant") -> Figure:
+    """One quantity of two maps against torque, as small multiples: one panel per speed
+    (shared axes), the design case solid and the variant dashed in each.
+
+    Parameters
+    ----------
+    design, variant : pandas.DataFrame
+        Operating maps (:func:`cryothermal.studies.sweeps.operating_map`), SI.
+    y : str
+        The symbol to compare.
+    label : str
+        The variant's name in the legend.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    frames = [(df, ls, name) for df, ls, name in ((design, "-", "design case"), (variant, "--", label))
+              if df is not None and len(df)]
+    speeds = sorted({float(n) for df, _, _ in frames for n in ok(df)["n"]})
+    ncol = min(3, max(1, len(speeds)))
+    nrow = max(1, -(-len(speeds) // ncol))
+    fig = Figure(figsize=(3.0 * ncol + 0.6, 2.3 * nrow + 0.9))
+    fig.subplots_adjust(left=0.09 if ncol > 1 else 0.16, right=0.98, bottom=0.62 / (2.3 * nrow + 0.9),
+                        top=1 - 0.55 / (2.3 * nrow + 0.9), wspace=0.08, hspace=0.32)
+    axes = fig.subplots(nrow, ncol, sharex=True, sharey=True, squeeze=False)
+    colours = ("tab:blue", "tab:orange")
+    for k, ax in enumerate(axes.flat):
+        if k >= len(speeds):
+            ax.set_visible(False)
+            continue
+        n = speeds[k]
+        for (df, ls, name), colour in zip(frames, colours):
+            sub = ok(df)
+            sub = sub[np.isclose(sub["n"].to_numpy(float), n)].sort_values("C_r")
+            if len(sub):
+                ax.plot(display(sub, "C_r"), display(sub, y), ls, color=colour, marker="o",
+                        markersize=3, linewidth=1.4, label=name)
+                _mark_below(ax, sub, "C_r", y, colour)
+        ax.set_title(f"n = {n:g} rpm", fontsize=9)
+        ax.grid(True, alpha=0.3)
+        ax.tick_params(labelsize=8)
+    for ax in axes[-1]:
+        ax.set_xlabel(axis_label("C_r"), fontsize=8)
+    for row in axes:
+        row[0].set_ylabel(axis_label(y), fontsize=8)
+    seen: dict = {}
+    for ax in axes.flat:   # every entry once, whichever panel has it (hollow points: not all)
+        for h, lab in zip(*legend_entries(ax)):
+            seen.setdefault(lab, h)
+    labels = sorted(seen, key=lambda t: t == BELOW_LABEL)
+    handles = [seen[lab] for lab in labels]
+    if handles:
+        fig.legend(handles, labels, loc="upper center", ncol=len(handles), fontsize=8, frameon=False)
+    return fig
 
 
 def sweep_figures(df: pd.DataFrame, case: str = "") -> list[RenderedFigure]:
@@ -537,5 +610,6 @@ def plot_run(res, folder: str | Path, fmt: str = "png", dpi: int = DPI,
             for name, fig in run_figures(res, t_window=t_window).items()]
 
 __all__ = ["DPI", "FORMATS", "MAP_FIGURES", "PLOTS", "SWEEP_FIGURES", "FigureSpec", "RenderedFigure",
-           "axis_label", "compare", "draw", "draw_figure", "figure_bytes", "map_figures", "markers", "plot",
-           "plot_run", "render_item", "run_figures", "sweep_figures", "write_figures"]
+           "axis_label", "compare", "compare_figure", "draw", "draw_figure", "figure_bytes", "label_words",
+           "map_figures", "markers", "plot", "plot_run", "render_item", "run_figures", "sweep_figures",
+           "write_figures"]

@@ -6,9 +6,9 @@ about 1.12 with the closed loop at 2 bar, claim R9).  :func:`write_report`
 writes into a directory:
 
 ============================  ==================================================
-``report.html``               self-contained report (figures embedded as PNG):
-                              the claims table R1-R11, every figure, the points
-                              that failed and why
+``report.html``               self-contained report (figures embedded as PNG, the
+                              plant diagram as inline SVG): the claims table R1-R11,
+                              every figure, the points that failed and why
 ``sweep_f_design.csv``        f sweep of the design case (one row per point)
 ``map_design.csv``            operating map of the design case
 ``sweep_f_variant.csv``       the same for the variant
@@ -18,14 +18,17 @@ writes into a directory:
 ``calibration.csv``           every parameter set to meet a claim: value, range, source, claim
 ``co2_vle.csv``               the design points with the ideal and the real CO2-O2 equilibrium
 ``units.csv``                 every column of the tables: SI unit, display unit, meaning
-``figures/*.png``             every figure as a PNG file
+``figures/*.png``             every figure as a PNG file (``--figure-format``), and
+                              ``plant_diagram.svg``, the plant (:mod:`cryothermal.diagram`)
 ``report.checkpoint.jsonl``   every point as it was finished (:func:`report` and
                               ``cryothermal report``), to resume an interrupted run
 ============================  ==================================================
 
 The study tables have the symbols as their one header row and numbers below
 it (plain ``pandas.read_csv`` reads them); their SI units are in ``units.csv``
-(:func:`cryothermal.studies.tables.read_table` reads both).
+(:func:`cryothermal.studies.tables.read_table` reads both).  With
+``table_format`` (``--format``) ``parquet`` or ``netcdf`` they are ``.parquet`` or
+``.nc`` files instead, their units inside (:mod:`cryothermal.table_formats`).
 A run that was interrupted, or in which points failed, still writes every
 file for what was computed; the report says what is missing.  Every file is
 written atomically, and a run resumed with ``resume=True`` (``--resume``)
@@ -252,6 +255,9 @@ td.num{text-align:right;white-space:nowrap}
 figure{margin:0;width:520px}figure img{width:100%;border:1px solid #ddd}
 figcaption{font-size:.8em;color:#444}
 code{background:#f4f4f4;padding:0 .2em}
+ul.note{margin:0;padding-left:1.1em}ul.note ul{margin:.1em 0 .3em;padding-left:1.1em}
+ul.note li{margin:.1em 0}ul.note li.warning{padding:.1em .3em}
+figure.wide{width:100%}
 """
 
 
@@ -261,9 +267,33 @@ def _e(x) -> str:
 
 def _fig_html(f: figs.RenderedFigure) -> str:
     b64 = base64.b64encode(f.png).decode("ascii")
-    return (f'<figure id="{_e(f.key)}"><img src="data:image/png;base64,{b64}" alt="{_e(f.title)}">'
+    # the comparisons are small multiples (a panel per speed): they take the page's width
+    wide = ' class="wide"' if f.section in ("comparison", "comparison_ours") else ""
+    return (f'<figure id="{_e(f.key)}"{wide}><img src="data:image/png;base64,{b64}" alt="{_e(f.title)}">'
             f'<figcaption><b>{_e(f.title)}</b> ({_e(f.case)}). {_e(f.caption)} '
             f'File: <code>figures/{_e(f.key)}.{_e(f.fmt)}</code></figcaption></figure>')
+
+
+def note_html(c: Claim) -> str:
+    """A claim's note as bullet lists: its parts under what became of them (holds, partly, not
+    reproduced, not evaluable), then its remarks, one bullet each (the note's text if the claim
+    carries no parts)."""
+    if not c.groups and not c.remarks:
+        note = _e(c.note)
+        for mark in ("holds: ", "partly: ", "not reproduced: ", "not evaluable: "):
+            note = note.replace(f". {mark}", f".<br><b>{mark}</b>")
+            if note.startswith(mark):
+                note = f"<b>{mark}</b>" + note[len(mark):]
+        return note
+    items = []
+    lead = c.note.split(". ", 1)[0] if c.note.startswith("not evaluated:") else ""
+    if lead:   # the run was interrupted before the claim's points were all computed
+        items.append(f'<li class="warning">{_e(lead)}</li>')
+    for mark, labels in c.groups:
+        sub = "".join(f"<li>{_e(lab)}</li>" for lab in labels)
+        items.append(f'<li><b class="mark">{_e(mark)}</b><ul>{sub}</ul></li>')
+    items += [f"<li>{_e(r.rstrip('.'))}.</li>" for r in c.remarks]
+    return '<ul class="note">' + "".join(items) + "</ul>"
 
 
 def _claims_html(claims: Sequence[Claim]) -> str:
@@ -271,11 +301,7 @@ def _claims_html(claims: Sequence[Claim]) -> str:
     for c in claims:
         cls = c.verdict.replace(" ", "-")
         kind = _e(c.kind) + (f'<br><small>{_e(c.basis)}</small>' if c.basis else "")
-        note = _e(c.note)
-        for mark in ("holds: ", "partly: ", "not reproduced: ", "not evaluable: "):
-            note = note.replace(f". {mark}", f".<br><b>{mark}</b>")
-            if note.startswith(mark):
-                note = f"<b>{mark}</b>" + note[len(mark):]
+        note = note_html(c)
         rows.append(f'<tr class="{cls}" id="claim-{_e(c.id)}"><td>{_e(c.id)}</td><td>{_e(c.statement)}</td>'
                     f'<td>{_e(c.value)}</td><td class="verdict">{_e(c.verdict)}</td><td>{kind}</td>'
                     f'<td>{note}</td></tr>')
@@ -295,7 +321,7 @@ def _side_by_side_html(design: Sequence[Claim], calibrated: Sequence[Claim]) -> 
         rows.append(f'<tr id="calibrated-{_e(c.id)}"><td>{_e(c.id)}</td><td class="verdict">{_e(c.verdict)}'
                     f'</td><td>{_e(c.value)}</td><td>{_e(role)}</td><td class="verdict">'
                     f'{_e(k.verdict if k else "not computed")}</td><td>{_e(k.value if k else "")}</td>'
-                    f'<td>{_e(k.note if k else "")}</td></tr>')
+                    f'<td>{note_html(k) if k else ""}</td></tr>')
     return ('<h3 id="section-claims-calibrated">The claims with the paper-calibrated set</h3><p>The same '
             'grids computed with <code>paper_calibrated.toml</code> (the unknown parameters fitted jointly '
             'to R1, R2, R8, R10 and Table 1 by <code>cryothermal calibrate</code>); the claims not used to '
@@ -465,6 +491,7 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
     f_txt = ", ".join(f"{v:.3g}" for v in g.get("f", []))
     n_txt = ", ".join(f"{v:g}" for v in g.get("speeds", []))
     lo = g.get("torque_min_fraction")
+    parts.append(_diagram_html())
     parts.append(f"<h2>Studies</h2><p>f sweep at the minimum- and maximum-power design points, f = "
                  f"{_e(f_txt)}; operating map at n = {_e(n_txt)} rpm with {g.get('torque levels')} torque "
                  f"levels per speed" + (f" from {lo:g} C_max(n) (the engine map's lowest torque) to "
@@ -498,15 +525,25 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
     return "\n".join(parts)
 
 
+def _diagram_html() -> str:
+    """The plant diagram (the paper's Fig. 1, drawn from the model's block list) as inline SVG."""
+    from ..diagram import inline_svg
+    return ('<h2 id="section-plant">The plant</h2><p>The blocks, streams and states of the model and '
+            "its five control loops (the paper's Fig. 1, drawn from the model's own block, state and "
+            "loop lists by <code>cryothermal.diagram</code>; also in "
+            "<code>figures/plant_diagram.svg</code>).</p>"
+            f'<div class="diagram">{inline_svg("Plant diagram of the Cryo-thermal plant")}</div>')
+
+
 #: what the study tables' files hold, by --format
 _TABLE_FILES = {
-    "csv": "the study tables are CSV files with one header row, the symbols, and numbers below it "
+    "csv": "The study tables are CSV files with one header row, the symbols, and numbers below it "
            "(a plain <code>pandas.read_csv</code> reads them); their SI units (speeds in rpm), display "
            "units and meanings are in <code>units.csv</code>",
-    "parquet": "the study tables are Parquet files (<code>pandas.read_parquet</code>); each column's SI "
+    "parquet": "The study tables are Parquet files (<code>pandas.read_parquet</code>); each column's SI "
                "unit and meaning are in its field's metadata, all the units in the schema metadata "
                "<code>cryothermal.units</code>; <code>units.csv</code> lists them too",
-    "netcdf": "the study tables are NetCDF-4 files (<code>xarray.open_dataset</code>) on the study's "
+    "netcdf": "The study tables are NetCDF-4 files (<code>xarray.open_dataset</code>) on the study's "
               "grid, with the CF attributes <code>units</code> and <code>long_name</code> on every "
               "variable; <code>units.csv</code> lists them too",
 }
@@ -515,9 +552,12 @@ _TABLE_FILES = {
 def _files_html(table_format: str, figure_format: str) -> str:
     """The report's "Files" section: what each file holds."""
     items = [_TABLE_FILES[table_format],
-             "<code>claims.csv</code> is the claims table above, <code>calibration.csv</code> the "
-             "calibration table, <code>co2_vle.csv</code> the CO2-O2 equilibrium at the design points",
-             f"<code>figures/</code> holds every figure as {_e(figure_format.upper())}",
+             "<code>claims.csv</code> is the claims table above (<code>claims_calibrated.csv</code> "
+             "with the paper-calibrated set), <code>calibration.csv</code> the calibration table, "
+             "<code>co2_vle.csv</code> the CO2-O2 equilibrium at the design points, "
+             "<code>design_points_both.csv</code> the design points of both sets",
+             f"<code>figures/</code> holds every figure as {_e(figure_format.upper())}, and the plant "
+             "diagram as <code>plant_diagram.svg</code>",
              "<code>provenance.json</code> records the versions, the parameter fingerprint, the "
              "command line and the time taken"]
     return '<h2 id="section-files">Files</h2><ul>' + "".join(f"<li>{i}.</li>" for i in items) + "</ul>"
@@ -801,6 +841,8 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
         raise
     claims, vle_section = aside.result()
     figs.write_figures(rendered, out / "figures")
+    from ..diagram import svg_text
+    atomic_write_text(out / "figures" / "plant_diagram.svg", svg_text())
     title = title or f"cryothermal: stationary analysis of '{res.params.case.name}'"
     prov = provenance(res.params, res.seconds + time.perf_counter() - t_start,
                       **study_times(res.tables.values()))
