@@ -2,9 +2,10 @@
 
 ``python docs/_ext/check_notebook_figures.py docs/_build`` reads the notebooks the build
 executed (MyST-NB writes them to ``<build>/jupyter_execute``) and fails, naming the notebook
-and the cell, when a code cell that draws (``plt.subplots``, ``.plot(``, a ``*_figure(`` call,
-``display(fig``) has no image among its outputs, or when an output shows a figure's text repr
-(``<Figure size ...>``) instead of the figure. Run by ``.ci/docs`` after the build.
+and the cell, when a code cell that draws (``plt.subplots``, ``.plot(``, a ``plot_*(`` or
+``*_figure(`` call, ``display(fig``) has no image among its outputs, or when an output shows a
+figure's text repr (``<Figure size ...>``) instead of the figure. Run by ``.ci/docs`` after the
+build.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ import re
 import sys
 from pathlib import Path
 
-DRAWS = re.compile(r"plt\.subplots|\.plot\(|_figure\(|display\(fig")
+DRAWS = re.compile(r"plt\.subplots|\.plot\(|\bplot_\w+\(|_figure\(|display\(fig")
 IMAGES = ("image/png", "image/svg+xml", "image/jpeg")
 
 

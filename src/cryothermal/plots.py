@@ -34,7 +34,7 @@ SWEEP_DEFAULT = ("p_sc", "T_sc", "CLF", "P_comp")
 MAP_DEFAULT = ("P_engine", "T_sc", "p_sc", "CLF")
 
 
-def to_display(obj, units: dict | None = None):
+def to_display(obj, units: dict | None = None, labels: bool = False):
     """A result or a table in display units (bar, degC, g/s, kW, %, kWh).
 
     Parameters
@@ -44,6 +44,9 @@ def to_display(obj, units: dict | None = None):
         (their time series ``.data``), a stationary point (its values).
     units : dict, optional
         SI unit of each column, when the table has no ``attrs["units"]``.
+    labels : bool
+        Head each numeric column (a Series: each entry) with its display unit,
+        ``p_sc [bar]``, for a table to read (default: the names as they are).
 
     Returns
     -------
@@ -51,6 +54,20 @@ def to_display(obj, units: dict | None = None):
         A converted copy; ``attrs["units"]`` holds the display units
         (:func:`cryothermal.units.display`).
     """
+    out = _to_display(obj, units)
+    if not labels:
+        return out
+    shown_units = out.attrs.get("units", {})
+
+    def head(name):
+        u = shown_units.get(name, "")
+        return f"{name} [{u}]" if u else name
+    named = out.rename(index=head) if isinstance(out, pd.Series) else out.rename(columns=head)
+    named.attrs = dict(out.attrs)
+    return named
+
+
+def _to_display(obj, units: dict | None):
     from . import units as _units
     if isinstance(obj, (pd.DataFrame, pd.Series)):
         return _units.display(obj, units)
