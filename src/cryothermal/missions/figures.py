@@ -118,7 +118,7 @@ def render(res, ev: dict) -> list[RenderedFigure]:
              "Vessels rated for the depth (b).", curve),
         _fig("mission_comparison", "Specific energy: this system, the paper, the alternatives",
              "Blue: this model; black: the paper's R12; grey: the cited ranges of the alternatives "
-             "(comparison.csv gives the sources).", lambda ax: _comparison(ax, ev), left=0.42),
+             "(the comparison table gives the sources).", lambda ax: _comparison(ax, ev), left=0.42),
     ]
 
 
