@@ -103,3 +103,16 @@ def test_to_display_heads_columns_with_units():
     assert list(out.columns) == ["point", "p_sc [bar]", "T_sc [degC]", "status"]
     assert out["p_sc [bar]"].iloc[0] == pytest.approx(20.0)
     assert out.attrs["units"]["p_sc"] == "bar"
+
+
+def test_long_remarks_are_cut_into_bullets():
+    from cryothermal.studies.report import _remark_items
+    readings = _remark_items("The quantity is not defined; its readings: (a) one thing (x; y); (b) another; "
+                             "(c) a third, not evaluable.")
+    assert len(readings) == 1 and readings[0].startswith("<li>The quantity is not defined; its readings:<ul>")
+    assert readings[0].count("<li>") == 4 and "<li>(a) one thing (x; y)</li>" in readings[0]
+    long = ("Outside at " + ", ".join(f"{n} rpm (x; y)" for n in range(1500, 3000, 100))
+            + " ...; at low torque more")
+    assert _remark_items(long)[1] == "<li>At low torque more.</li>"
+    assert _remark_items(long)[0].endswith(" ...</li>")
+    assert _remark_items("short; kept whole") == ["<li>Short; kept whole.</li>"]

@@ -258,6 +258,7 @@ code{background:#f4f4f4;padding:0 .2em}
 ul.note{margin:0;padding-left:1.1em}ul.note ul{margin:.1em 0 .3em;padding-left:1.1em}
 ul.note li{margin:.1em 0}ul.note li.warning{padding:.1em .3em}
 figure.wide{width:100%}
+#claims td:nth-child(6){min-width:30em}#claims td.verdict{width:1%}
 """
 
 
@@ -292,8 +293,40 @@ def note_html(c: Claim) -> str:
     for mark, labels in c.groups:
         sub = "".join(f"<li>{_e(lab)}</li>" for lab in labels)
         items.append(f'<li><b class="mark">{_e(mark)}</b><ul>{sub}</ul></li>')
-    items += [f"<li>{_e(r.rstrip('.'))}.</li>" for r in c.remarks]
+    for r in c.remarks:
+        items += _remark_items(r)
     return '<ul class="note">' + "".join(items) + "</ul>"
+
+
+#: a remark longer than this is cut into one bullet per clause (at its top-level semicolons)
+_LONG_REMARK = 160
+
+
+def _clauses(text: str) -> list[str]:
+    """`text` cut at its semicolons outside parentheses."""
+    out, depth, start = [], 0, 0
+    for k, ch in enumerate(text):
+        depth += (ch == "(") - (ch == ")")
+        if ch == ";" and depth == 0:
+            out.append(text[start:k].strip())
+            start = k + 1
+    out.append(text[start:].strip())
+    return [t for t in out if t]
+
+
+def _remark_items(remark: str) -> list[str]:
+    """One remark of a claim's note as bullets: a list of readings "(a) ...; (b) ..." under its
+    head, a long remark one bullet per clause."""
+    import re
+    text = remark.strip().rstrip(".")
+    m = re.search(r"\(a\)\s", text)
+    if m and re.search(r";\s*\(b\)\s", text[m.start():]):
+        head = text[:m.start()].rstrip(" :;")
+        readings = re.split(r";\s*(?=\([b-z]\)\s)", text[m.start():])
+        sub = "".join(f"<li>{_e(t.strip())}</li>" for t in readings)
+        return [f"<li>{_e(head)}:<ul>{sub}</ul></li>"]
+    parts = _clauses(text) if len(text) > _LONG_REMARK else [text]
+    return [f"<li>{_e(t[0].upper() + t[1:])}{'' if t.endswith('.') else '.'}</li>" for t in parts]
 
 
 def _claims_html(claims: Sequence[Claim]) -> str:
