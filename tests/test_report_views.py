@@ -59,7 +59,7 @@ def test_r9_comparison_is_small_multiples_one_panel_per_speed():
 
 def test_claim_notes_are_bullet_lists():
     from cryothermal.studies.claims import _claim
-    from cryothermal.studies.report import note_html
+    from cryothermal.studies.report_parts import note_html
     c = _claim("R3", "CLF 7 to 29 %", [("falls with torque", True), ("below 13 %", False),
                                        ("below 8 % at full load", True)], ["a remark on it"])
     assert c.verdict == "partly" and c.note.startswith("holds: falls with torque; below 8 % at full load.")
@@ -73,11 +73,11 @@ def test_claim_notes_are_bullet_lists():
 
 
 def test_report_files_text_and_diagram():
-    from cryothermal.studies.report import _diagram_html, _files_html
-    text = _files_html("csv", "png")
+    from cryothermal.studies.report_parts import diagram_html, files_html
+    text = files_html("csv", "png")
     assert "one header row" in text and "second" not in text and "units.csv" in text
-    assert ".parquet" not in text and "Parquet" in _files_html("parquet", "svg")
-    d = _diagram_html()
+    assert ".parquet" not in text and "Parquet" in files_html("parquet", "svg")
+    d = diagram_html()
     assert "<?xml" not in d and d.count("<svg") == 1 and "OSH" in d and "LOX vessel" in d
 
 
@@ -106,7 +106,7 @@ def test_to_display_heads_columns_with_units():
 
 
 def test_long_remarks_are_cut_into_bullets():
-    from cryothermal.studies.report import _remark_items
+    from cryothermal.studies.report_parts import _remark_items
     readings = _remark_items("The quantity is not defined; its readings: (a) one thing (x; y); (b) another; "
                              "(c) a third, not evaluable.")
     assert len(readings) == 1 and readings[0].startswith("<li>The quantity is not defined; its readings:<ul>")
