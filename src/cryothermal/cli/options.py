@@ -10,6 +10,12 @@ import argparse
 import json
 import math
 import sys
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:   # the command line starts without pandas and the parameters
+    import pandas as pd
+
+    from ..parameters import Parameters
 
 #: the choices of ``--progress``
 PROGRESS = ("auto", "always", "never")
@@ -22,7 +28,7 @@ def params_arg(p: argparse.ArgumentParser, help: str = PARAMS_HELP) -> None:
     p.add_argument("--params", default=None, metavar="FILE", help=help)
 
 
-def load_params(path):
+def load_params(path: str | None) -> Parameters:
     """The parameter set of ``--params`` (the design case without it), with the loader's messages."""
     from ..parameters import load_parameters
     return load_parameters(path)
@@ -55,7 +61,7 @@ def json_arg(p: argparse.ArgumentParser, what: str = "the result") -> None:
                         f"speeds in rpm; nothing else on stdout)")
 
 
-def check_format(args) -> None:
+def check_format(args: argparse.Namespace) -> None:
     """A table format's libraries, checked before any point is computed (one line if missing)."""
     fmt = getattr(args, "format", "csv")
     if fmt != "csv":
@@ -81,13 +87,13 @@ def _clean(v):
     return str(v)
 
 
-def print_json(obj) -> None:
+def print_json(obj: object) -> None:
     """Print `obj` as indented JSON on stdout (NaN as null, numbers rounded to 12 digits)."""
     from ..text import tidy_numbers
     print(json.dumps(tidy_numbers(_clean(obj)), indent=1, allow_nan=False), file=sys.stdout)
 
 
-def table_json(df) -> dict:
+def table_json(df: pd.DataFrame) -> dict:
     """A study table as JSON: the units of its columns and its rows (SI)."""
     units = dict(df.attrs.get("units", {}))
     if not units:
