@@ -27,18 +27,20 @@ def cmd_calibrate(args) -> int:
     check_format(args)
     t0 = time.perf_counter()
     from ..progress import ProgressBar
-    # each residual evaluation is one map, each Jacobian one map per parameter more
-    most = nfev * (1 + len(jc.FIT_PARAMETERS))
+    # about: each residual evaluation is one map, each Jacobian one map per parameter more, and
+    # the identifiability's Jacobian at the end (the fit may stop before its cap)
+    most = (nfev + 1) * (1 + len(jc.FIT_PARAMETERS))
     bar = ProgressBar(most, "calibrate: model evaluations", args.progress)
     count = [0]
 
     def log(s):
         count[0] += 1
-        bar.set(min(count[0], most), f"{count[0]} (at most about {most})")
+        bar.set(min(count[0], most), f"{count[0]} model evaluations")
         if args.verbose:
             print("  " + s, file=sys.stderr if args.json else sys.stdout, flush=True)
     try:
         f, ident = jc.calibrate(params, max_nfev=nfev, log=log)
+        bar.set(most, f"{count[0]} model evaluations")   # done: the bar full, the count true
     except ValueError as exc:  # scipy refuses a degenerate problem: say so in one line
         raise InputError(f"calibration failed: {exc}") from None
     finally:
