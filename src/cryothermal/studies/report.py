@@ -6,9 +6,9 @@ about 1.12 with the closed loop at 2 bar, claim R9).  :func:`write_report`
 writes into a directory:
 
 ============================  ==================================================
-``report.html``               self-contained report (figures embedded as PNG):
-                              the claims table R1-R11, every figure, the points
-                              that failed and why
+``report.html``               self-contained report (figures embedded as PNG, the
+                              plant diagram as inline SVG): the claims table R1-R11,
+                              every figure, the points that failed and why
 ``sweep_f_design.csv``        f sweep of the design case (one row per point)
 ``map_design.csv``            operating map of the design case
 ``sweep_f_variant.csv``       the same for the variant
@@ -18,14 +18,17 @@ writes into a directory:
 ``calibration.csv``           every parameter set to meet a claim: value, range, source, claim
 ``co2_vle.csv``               the design points with the ideal and the real CO2-O2 equilibrium
 ``units.csv``                 every column of the tables: SI unit, display unit, meaning
-``figures/*.png``             every figure as a PNG file
+``figures/*.png``             every figure as a PNG file (``--figure-format``), and
+                              ``plant_diagram.svg``, the plant (:mod:`cryothermal.diagram`)
 ``report.checkpoint.jsonl``   every point as it was finished (:func:`report` and
                               ``cryothermal report``), to resume an interrupted run
 ============================  ==================================================
 
 The study tables have the symbols as their one header row and numbers below
 it (plain ``pandas.read_csv`` reads them); their SI units are in ``units.csv``
-(:func:`cryothermal.studies.tables.read_table` reads both).
+(:func:`cryothermal.studies.tables.read_table` reads both).  With
+``table_format`` (``--format``) ``parquet`` or ``netcdf`` they are ``.parquet`` or
+``.nc`` files instead, their units inside (:mod:`cryothermal.table_formats`).
 A run that was interrupted, or in which points failed, still writes every
 file for what was computed; the report says what is missing.  Every file is
 written atomically, and a run resumed with ``resume=True`` (``--resume``)
@@ -59,6 +62,7 @@ from .checkpoint import path_for as checkpoint_path
 from .claims import Claim, claims_frame, evaluate_claims, headline, headline_both
 from .defaults import DEFAULT_VARIANT, OUR_VARIANT_CHANGES, PAPER_VARIANT_CHANGES, REPORT_F_COUNT
 from .executor import Executor, ProcessExecutor, make_executor
+from .report_parts import diagram_html, files_html, note_html
 from .sweeps import (
     F_MAX,
     F_MIN,
@@ -69,7 +73,7 @@ from .sweeps import (
     plan_sweep_f,
     run_plans,
 )
-from .tables import counts, write_table, write_units
+from .tables import counts, write_units
 from .validate import StudyInputError, output_dir
 from .vle_report import vle_comparison, vle_html
 
@@ -252,6 +256,10 @@ td.num{text-align:right;white-space:nowrap}
 figure{margin:0;width:520px}figure img{width:100%;border:1px solid #ddd}
 figcaption{font-size:.8em;color:#444}
 code{background:#f4f4f4;padding:0 .2em}
+ul.note{margin:0;padding-left:1.1em}ul.note ul{margin:.1em 0 .3em;padding-left:1.1em}
+ul.note li{margin:.1em 0}ul.note li.warning{padding:.1em .3em}
+figure.wide{width:100%}
+#claims td:nth-child(6){min-width:30em}#claims td.verdict{width:1%}
 """
 
 
@@ -261,7 +269,9 @@ def _e(x) -> str:
 
 def _fig_html(f: figs.RenderedFigure) -> str:
     b64 = base64.b64encode(f.png).decode("ascii")
-    return (f'<figure id="{_e(f.key)}"><img src="data:image/png;base64,{b64}" alt="{_e(f.title)}">'
+    # the comparisons are small multiples (a panel per speed): they take the page's width
+    wide = ' class="wide"' if f.section in ("comparison", "comparison_ours") else ""
+    return (f'<figure id="{_e(f.key)}"{wide}><img src="data:image/png;base64,{b64}" alt="{_e(f.title)}">'
             f'<figcaption><b>{_e(f.title)}</b> ({_e(f.case)}). {_e(f.caption)} '
             f'File: <code>figures/{_e(f.key)}.{_e(f.fmt)}</code></figcaption></figure>')
 
@@ -271,11 +281,7 @@ def _claims_html(claims: Sequence[Claim]) -> str:
     for c in claims:
         cls = c.verdict.replace(" ", "-")
         kind = _e(c.kind) + (f'<br><small>{_e(c.basis)}</small>' if c.basis else "")
-        note = _e(c.note)
-        for mark in ("holds: ", "partly: ", "not reproduced: ", "not evaluable: "):
-            note = note.replace(f". {mark}", f".<br><b>{mark}</b>")
-            if note.startswith(mark):
-                note = f"<b>{mark}</b>" + note[len(mark):]
+        note = note_html(c)
         rows.append(f'<tr class="{cls}" id="claim-{_e(c.id)}"><td>{_e(c.id)}</td><td>{_e(c.statement)}</td>'
                     f'<td>{_e(c.value)}</td><td class="verdict">{_e(c.verdict)}</td><td>{kind}</td>'
                     f'<td>{note}</td></tr>')
@@ -295,7 +301,7 @@ def _side_by_side_html(design: Sequence[Claim], calibrated: Sequence[Claim]) -> 
         rows.append(f'<tr id="calibrated-{_e(c.id)}"><td>{_e(c.id)}</td><td class="verdict">{_e(c.verdict)}'
                     f'</td><td>{_e(c.value)}</td><td>{_e(role)}</td><td class="verdict">'
                     f'{_e(k.verdict if k else "not computed")}</td><td>{_e(k.value if k else "")}</td>'
-                    f'<td>{_e(k.note if k else "")}</td></tr>')
+                    f'<td>{note_html(k) if k else ""}</td></tr>')
     return ('<h3 id="section-claims-calibrated">The claims with the paper-calibrated set</h3><p>The same '
             'grids computed with <code>paper_calibrated.toml</code> (the unknown parameters fitted jointly '
             'to R1, R2, R8, R10 and Table 1 by <code>cryothermal calibrate</code>); the claims not used to '
@@ -367,11 +373,11 @@ def _failed_html(tables: Mapping[str, pd.DataFrame], limit: int = 300) -> str:
             "<tbody>" + "".join(rows) + "</tbody></table>" + more)
 
 
-def _counts_html(tables: Mapping[str, pd.DataFrame]) -> str:
+def _counts_html(tables: Mapping[str, pd.DataFrame], suffix: str = ".csv") -> str:
     rows = []
     for k, df in tables.items():
         c = counts(df)
-        rows.append(f"<tr><td><code>{_e(k)}.csv</code></td><td>{len(df)}</td><td>{c['ok']}</td>"
+        rows.append(f"<tr><td><code>{_e(k)}{_e(suffix)}</code></td><td>{len(df)}</td><td>{c['ok']}</td>"
                     f"<td>{c['failed']}</td><td>{c['interrupted']}</td></tr>")
     return ('<table id="point-counts"><thead><tr><th>table</th><th>points</th><th>solved</th>'
             '<th>failed</th><th>not computed</th></tr></thead><tbody>' + "".join(rows) + "</tbody></table>")
@@ -424,7 +430,8 @@ def _provenance_html(prov: dict) -> str:
 
 def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.RenderedFigure],
           title: str, figures_interrupted: bool = False, prov: dict | None = None,
-          vle_section: str = "") -> str:
+          vle_section: str = "", table_format: str = "csv") -> str:
+    from ..table_formats import SUFFIXES
     p = res.params
     src = Path(p.source).name if p.source else "design case"
     now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
@@ -464,6 +471,7 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
     f_txt = ", ".join(f"{v:.3g}" for v in g.get("f", []))
     n_txt = ", ".join(f"{v:g}" for v in g.get("speeds", []))
     lo = g.get("torque_min_fraction")
+    parts.append(diagram_html())
     parts.append(f"<h2>Studies</h2><p>f sweep at the minimum- and maximum-power design points, f = "
                  f"{_e(f_txt)}; operating map at n = {_e(n_txt)} rpm with {g.get('torque levels')} torque "
                  f"levels per speed" + (f" from {lo:g} C_max(n) (the engine map's lowest torque) to "
@@ -475,7 +483,7 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
     diag = variant_diagnosis(res)
     if diag:
         parts.append(f'<p class="warning" id="variant-diagnosis">{_e(diag)}</p>')
-    parts.append(_counts_html(res.tables))
+    parts.append(_counts_html(res.tables, SUFFIXES[table_format]))
     sections = [("sweep_f_design", "Design case: f sweep (cf. the paper's Figs 6-8)"),
                 ("map_design", "Design case: operating map (cf. the paper's Figs 9-19)"),
                 ("sweep_f_variant", "Variant: f sweep"), ("map_variant", "Variant: operating map"),
@@ -492,10 +500,7 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
                 parts.append("<p>No figure: no point of this study solved.</p>")
     parts.append("<h2>Points that did not solve</h2>")
     parts.append(_failed_html(res.tables))
-    parts.append("<h2>Files</h2><p>Tables: the first row holds the symbols, the second their SI units "
-                 "(speeds in rpm); <code>units.csv</code> lists the meaning of every column; "
-                 "<code>claims.csv</code> is the claims table, <code>calibration.csv</code> the "
-                 "calibration table; <code>figures/</code> holds every figure as PNG.</p>")
+    parts.append(files_html(table_format, figures[0].fmt if figures else "png"))
     parts.append("</body></html>")
     return "\n".join(parts)
 
@@ -743,7 +748,8 @@ def _design_points_both(out: Path, res: StudyResults) -> str:
 
 def write_report(out_dir: str | Path, res: StudyResults, title: str | None = None,
                  executor: Executor | str | int | None = "serial", fmt: str = "png",
-                 dpi: int = figs.DPI, ahead: FiguresAhead | None = None) -> Path:
+                 dpi: int = figs.DPI, ahead: FiguresAhead | None = None,
+                 table_format: str = "csv") -> Path:
     """Write the report, the tables, the claims and the figures into `out_dir`; returns report.html.
 
     The tables are written first, then the figures are drawn (on `executor`,
@@ -754,14 +760,18 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
     interruption leaves the old file or the new one.
     The figure files are in `fmt` (png, svg or pdf) at `dpi`.  With `ahead`
     (the :class:`FiguresAhead` given to :func:`run_studies`) the figures it
-    has drawn or is drawing are not drawn again.
+    has drawn or is drawing are not drawn again.  The study tables are written in
+    `table_format` (``csv``, ``parquet`` or ``netcdf``: :mod:`cryothermal.table_formats`).
     """
+    from ..table_formats import check_format
+    from ..table_formats import write_table as write_in
+    table_format = check_format(table_format, "table_format")
     t_start = time.perf_counter()
     out = output_dir(out_dir)
     output_dir(out / "figures", "out_dir")
     columns: list[str] = []
     for key, df in res.tables.items():
-        write_table(df, out / f"{key}.csv")
+        write_in(df, out / f"{key}.csv", table_format)
         columns += list(df.columns)
     write_units(columns, out / "units.csv")
     items = figure_items(res)  # (copies of the tables: the thread below reads the tables themselves)
@@ -773,12 +783,15 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
         raise
     claims, vle_section = aside.result()
     figs.write_figures(rendered, out / "figures")
+    from ..diagram import svg_text
+    atomic_write_text(out / "figures" / "plant_diagram.svg", svg_text())
     title = title or f"cryothermal: stationary analysis of '{res.params.case.name}'"
     prov = provenance(res.params, res.seconds + time.perf_counter() - t_start,
                       **study_times(res.tables.values()))
     write_provenance(out, res.params, prov["wall_time_s"], **study_times(res.tables.values()))
     path = out / "report.html"
-    atomic_write_text(path, _html(res, claims, rendered, title, fig_interrupted, prov, vle_section))
+    atomic_write_text(path, _html(res, claims, rendered, title, fig_interrupted, prov, vle_section,
+                                  table_format))
     return path
 
 
