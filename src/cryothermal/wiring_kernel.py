@@ -27,23 +27,8 @@ exact-property path, and every non-zero status (a state outside a table, a case 
 raises on: the O2 excess ratio, CO2 saturated or freezing in the OSH, ...), which
 :func:`CompiledRHS.__call__` answers with ``None``.
 
-Cost (measured at the design point of maximum power, warm-started one state step away,
-CPU time, min of interleaved old-new runs, with the table kernels of this commit):
-``evaluate`` 0.33 ms, this kernel 0.18 ms (0.33 ms before the OSH's root searches started
-from the warm start's roots): two OSH solutions of about 80 us each, both warm-started
-(the first from the previous evaluation's roots, the second from the first's and on the
-first's grids that do not depend on the O2 flow; one solution when the warm start is at
-the same state), and 12 us for the rest of the right-hand side; the OSH bounds it (of a
-warm solution: its grids, about 32 us, 5-7 residuals, the outlet states and profile).
-In a simulated hour after a torque step 94 % of the O2-line solutions take two OSH
-solutions.  One simulated hour with CVODE, old and new alternated on a loaded machine:
-new/old 0.52-1.27 in ten pairs, median about 0.8 (0.351 vs 0.387 s, 0.292 vs 0.465 s on
-the least loaded).  This kernel against the Python ``evaluate`` when it came (before
-the warm roots): one simulated hour BDF 0.594 -> 0.518 s, CVODE 0.504 -> 0.457 s (min of
-4; the time series' rows, which called ``evaluate``, were about half of it); a 240 h
-mission: BDF 66.2 -> 46.1 s, CVODE 31.3 -> 23.8 s, with the same counts of evaluations.
-The rows from this kernel (:data:`ROWS`; CPU time, one run, min of 3): a row 0.72 -> 0.49 ms,
-the hour CVODE 0.464 -> 0.399 s, BDF 0.504 -> 0.425 s; the integrators' call unchanged.
+Cost: the two warm-started OSH solutions of the O2 line bound it (measured figures and their
+history: ``benchmarks/README.md``).
 
 Compiled code is cached by :mod:`cryothermal.kernel_cache`, keyed on this file and every
 module it imports: a change to any of them recompiles it, nothing to clear by hand.
@@ -204,6 +189,111 @@ def _fail(st):
 
 
 @njit(cache=True)
+def _speed_pi(par, u, n, z_n):
+    """The speed PI's rack (eq. 1's governor; the rack given in open loop): the error [rpm],
+    the rack g_r [-], whether the integral is held (saturated) and whether the rack is clipped."""
+    Kp_n = par[P_KP_N]
+    e_n = u[U_N_SET] - n
+    g_u = Kp_n * e_n + z_n
+    sat_n = (g_u >= 1.0 and e_n > 0) or (g_u <= 0.0 and e_n < 0)
+    g_r = _clip(g_u, 0.0, 1.0)
+    rack_clipped = g_r != Kp_n * e_n + z_n
+    if u[U_ACT_G_R] == u[U_ACT_G_R]:  # open loop: the rack given, the PI frozen
+        g_r, sat_n, rack_clipped = u[U_ACT_G_R], True, True
+    return e_n, g_r, sat_n, rack_clipped
+
+
+@njit(cache=True)
+def _o2_pid(par, u, g_sox, z_ox, z_f):
+    """The O2 PID's OCV opening (filtered derivative; given in open loop): the error [-], the
+    opening x_OCV [-] and whether the integral is held."""
+    e_ox = u[U_G_SOX_SET] - g_sox
+    D = -par[P_KD_OX] * (g_sox - z_f) / par[P_TF_OX]
+    x_u = par[P_KP_OX] * e_ox + (z_ox + D)
+    sat_ox = (x_u >= 1.0 and e_ox > 0) or (x_u <= 0.0 and e_ox < 0)
+    x_ocv = _clip(x_u, 0.0, 1.0)
+    if u[U_ACT_X_OCV] == u[U_ACT_X_OCV]:  # open loop: the opening given, the PID frozen
+        x_ocv, sat_ox = u[U_ACT_X_OCV], True
+    return e_ox, x_ocv, sat_ox
+
+
+@njit(cache=True)
+def _lox_valve(par, u, m_ox, h_fg, Q_ox_s, Q_ev_open, p_so):
+    """The LOX valve's duty [-]: given (open loop), averaged (the duty that evaporates the O2
+    drawn, with the pressure band's correction) or the on/off state of the inputs."""
+    if u[U_ACT_VLOX] == u[U_ACT_VLOX]:
+        return u[U_ACT_VLOX]
+    if u[U_AVERAGE] != 0.0:
+        d_eq = (m_ox * h_fg - Q_ox_s) / Q_ev_open
+        return _clip(d_eq + (u[U_P_SO_SET] - p_so) / (0.5 * par[P_BAND]), 0.0, 1.0)
+    return u[U_VLOX]
+
+
+@njit(cache=True)
+def _shafts_and_controllers(par, u, n_c, g_sox, z_f, C_m, C_mc, C_rc, e_n, sat_n, e_ox, sat_ox):
+    """The shafts' speed rates (eqs. 1.1, 7.1) [rpm/s] and the controller states' rates: the
+    O2 PID's integral and filter, the speed PI's integral (held when saturated or open)."""
+    dn = 60.0 / (2.0 * math.pi * par[P_J]) * (C_m - u[U_C_R])
+    dn_c = 60.0 / (2.0 * math.pi * par[P_J_C]) * (C_mc - C_rc)
+    if n_c <= 0.0 and dn_c < 0.0:
+        dn_c = 0.0
+    dz_ox = 0.0 if sat_ox else par[P_KI_OX] * e_ox
+    open_ox = u[U_ACT_X_OCV] == u[U_ACT_X_OCV]  # the PID frozen in open loop
+    dz_f = 0.0 if open_ox else (g_sox - z_f) / par[P_TF_OX]
+    dz_n = 0.0 if sat_n else par[P_KI_N] * e_n
+    return dn, dn_c, dz_ox, dz_f, dz_n
+
+
+@njit(cache=True)
+def _fill_aux(aux, ev, sep, m_r, cold, gas, cv, line, vent, flows):
+    """Write what each block returned into `aux` (:data:`AUX_NAMES`; its status 0): the engine
+    step's and the vapour space's arrays, the compressor step's, and the tuples of the
+    separator, the cold end, the O2 line, the vent valve and the flows, in their orders."""
+    aux[A_STATUS] = 0.0
+    aux[A_ENG:A_SEP] = ev[:17]
+    for k in range(8):
+        aux[A_SEP + k] = sep[k]
+    aux[A_M_R] = m_r
+    for k in range(13):
+        aux[A_COLD + k] = cold[k]
+    aux[A_GAS:A_COMP] = gas[:9]
+    aux[A_COMP:A_LINE] = cv[:CK.N_STEP]
+    for k in range(10):
+        aux[A_LINE + k] = line[k]
+    for k in range(5):
+        aux[A_VENT + k] = vent[k]
+    for k in range(16):
+        aux[A_FLOWS + k] = flows[k]
+
+
+@njit(cache=True)
+def _vessels(bO, bC, par, gas, T_sc, p_sc, E, A_CO2, A_O2, Q_ev, Q_ox_s, h_fg, m_ox, drho_v):
+    """The CO2 vessel's rates (eqs. 9.1, 11.1: :func:`.plant.co2_vessel_kernel.derivatives`)
+    and the LOX vessel's vapour mass (eq. 10.1): dT_sc [K/s], dp_sc [Pa/s], the CO2 stored and
+    the O2 dissolved in it [kg/s], the O2 evaporated [kg/s], dp_so [Pa/s] and a status."""
+    dT_sc, dp_sc, m_lcd, st = VK.derivatives(bO, bC, par[P_V_G], par[P_M_L], par[P_C_WALL], T_sc,
+                                             p_sc, gas, E, A_CO2, A_O2)
+    if st != 0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, st
+    m_O2l = VK.dissolved_O2(gas[VK.G_W], m_lcd)
+    m_ox_evap = (Q_ev + Q_ox_s) / h_fg
+    dp_so = (m_ox_evap - m_ox) / (par[P_V_V] * drho_v)
+    return dT_sc, dp_sc, m_lcd, m_O2l, m_ox_evap, dp_so, 0
+
+
+@njit(cache=True)
+def _derivative_vector(dx, q):
+    """The 12 state derivatives `dx` then the 14 integrands `q` of
+    :data:`cryothermal.events.QUADRATURES` (``auxiliaries.record``'s values) as one array."""
+    y = np.empty(N_X + N_Q)
+    for k in range(N_X):
+        y[k] = dx[k]
+    for k in range(N_Q):
+        y[N_X + k] = q[k]
+    return y
+
+
+@njit(cache=True)
 def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, warm, aux):
     """The 12 state derivatives and the 14 quadrature integrands at state `x` and inputs `u`.
 
@@ -233,14 +323,7 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     n, p_b, T_b, g_sox, p_c, n_c = x[0], x[1], x[2], x[3], x[4], x[5]
     T_sc, p_sc, p_so, z_ox, z_f, z_n = x[6], x[7], x[8], x[9], x[10], x[11]
     # ---- engine + speed PI (map held at its speed ends) ----------------------------------
-    Kp_n = par[P_KP_N]
-    e_n = u[U_N_SET] - n
-    g_u = Kp_n * e_n + z_n
-    sat_n = (g_u >= 1.0 and e_n > 0) or (g_u <= 0.0 and e_n < 0)
-    g_r = _clip(g_u, 0.0, 1.0)
-    rack_clipped = g_r != Kp_n * e_n + z_n
-    if u[U_ACT_G_R] == u[U_ACT_G_R]:  # open loop: the rack given, the PI frozen
-        g_r, sat_n, rack_clipped = u[U_ACT_G_R], True, True
+    e_n, g_r, sat_n, rack_clipped = _speed_pi(par, u, n, z_n)
     ev, st = engine_kernel.step(eb, bO, bC, bW, MO, MC, MW, n, g_r, p_b, T_b, g_sox, p_c)
     if st != 0:
         return _fail(ST_ENGINE + st)
@@ -269,14 +352,7 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
         return _fail(ST_COMPRESSOR + st)
     T_1, m_de, dp_hot, p_1, h_1 = cv[CK.S_T_1], cv[CK.S_M_DE], cv[CK.S_DP_HOT], cv[CK.S_P_1], cv[CK.S_H_1]
     # ---- O2 PID, the O2 line and the vent valve ---------------------------------------------
-    Kd, Tf = par[P_KD_OX], par[P_TF_OX]
-    e_ox = u[U_G_SOX_SET] - g_sox
-    D = -Kd * (g_sox - z_f) / Tf
-    x_u = par[P_KP_OX] * e_ox + (z_ox + D)
-    sat_ox = (x_u >= 1.0 and e_ox > 0) or (x_u <= 0.0 and e_ox < 0)
-    x_ocv = _clip(x_u, 0.0, 1.0)
-    if u[U_ACT_X_OCV] == u[U_ACT_X_OCV]:  # open loop: the opening given, the PID frozen
-        x_ocv, sat_ox = u[U_ACT_X_OCV], True
+    e_ox, x_ocv, sat_ox = _o2_pid(par, u, g_sox, z_ox, z_f)
     has_warm = warm[1] == warm[1]
     m_ox, m_osh, Q_osh, T_3, h_3, h_cs, dp_cold, slope, T_cs, T_co, st = OL.solve(
         bO, bC, bW, MO, MC, MW, geo, lp, x_ocv, p_b, p_so, m_de, T_1, p_1, h_1, g_deox, T_so, h_v,
@@ -290,25 +366,16 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     if st != 0:
         return _fail(ST_VENT + st)
     # ---- evaporator, vessels ------------------------------------------------------------------
-    if u[U_ACT_VLOX] == u[U_ACT_VLOX]:
-        vlox = u[U_ACT_VLOX]
-    elif u[U_AVERAGE] != 0.0:
-        d_eq = (m_ox * h_fg - Q_ox_s) / Q_ev_open
-        vlox = _clip(d_eq + (u[U_P_SO_SET] - p_so) / (0.5 * par[P_BAND]), 0.0, 1.0)
-    else:
-        vlox = u[U_VLOX]
+    vlox = _lox_valve(par, u, m_ox, h_fg, Q_ox_s, Q_ev_open, p_so)
     Q_ev = vlox * Q_ev_open
     g_iox, h_4 = gas[VK.G_G], gas[VK.G_H4]
     E = m_de * h_cs - m_i * h_4 - 0.0 - Q_ev + Q_cd_s      # wiring.cold_system_energy
     A_CO2 = m_de * (1.0 - g_deox) - m_i * (1.0 - g_iox)
     A_O2 = m_de * g_deox - m_i * g_iox
-    dT_sc, dp_sc, m_lcd, st = VK.derivatives(bO, bC, par[P_V_G], par[P_M_L], par[P_C_WALL], T_sc,
-                                             p_sc, gas, E, A_CO2, A_O2)
+    dT_sc, dp_sc, m_lcd, m_O2l, m_ox_evap, dp_so, st = _vessels(
+        bO, bC, par, gas, T_sc, p_sc, E, A_CO2, A_O2, Q_ev, Q_ox_s, h_fg, m_ox, drho_v)
     if st != 0:
         return _fail(ST_VESSEL + st)
-    m_O2l = VK.dissolved_O2(gas[VK.G_W], m_lcd)
-    m_ox_evap = (Q_ev + Q_ox_s) / h_fg
-    dp_so = (m_ox_evap - m_ox) / (par[P_V_V] * drho_v)
     # ---- OMM -------------------------------------------------------------------------------------
     dM, dU, dMox = omm_kernel.balances(m_ox, h_3, m_i, g_iox, h_4, m_r, g_deox, h_e1, m_s, g_sox,
                                        h_s)
@@ -317,17 +384,13 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
     if st != 0:
         return _fail(ST_OMM + st)
     # ---- shafts and controller states ---------------------------------------------------------
-    dn = 60.0 / (2.0 * math.pi * par[P_J]) * (C_m - u[U_C_R])
-    dn_c = 60.0 / (2.0 * math.pi * par[P_J_C]) * (cv[CK.S_C_MC] - cv[CK.S_C_RC])
-    if n_c <= 0.0 and dn_c < 0.0:
-        dn_c = 0.0
-    dz_ox = 0.0 if sat_ox else par[P_KI_OX] * e_ox
-    dz_f = 0.0 if u[U_ACT_X_OCV] == u[U_ACT_X_OCV] else (g_sox - z_f) / Tf  # frozen open loop
-    dz_n = 0.0 if sat_n else par[P_KI_N] * e_n
+    dn, dn_c, dz_ox, dz_f, dz_n = _shafts_and_controllers(par, u, n_c, g_sox, z_f, C_m,
+                                                          cv[CK.S_C_MC], cv[CK.S_C_RC],
+                                                          e_n, sat_n, e_ox, sat_ox)
     # ---- separator pressure: dry-gas mass with the composition it follows ----------------------
     m_e1 = m_r + m_de
     dMws = m_e1_ws - m_e1
-    dg_r = 0.0 if rack_clipped else Kp_n * (u[U_DN_SET_DT] - dn) + dz_n
+    dg_r = 0.0 if rack_clipped else par[P_KP_N] * (u[U_DN_SET_DT] - dn) + dz_n
     dg_deox, st = engine_kernel.g_deox_rate(eb, n, g_r, dg_r, m_s, g_sox, m_fuel, dn,
                                             dM / (rho_s * par[P_V_B]), dg)
     if st != 0:
@@ -336,39 +399,21 @@ def rhs(bO, bC, bW, MO, MC, MW, par, eb, cpar, cmap, coil, vb, geo, lp, x, u, wa
                                                     par[P_V_WS], dMws, dg_deox, u[U_DT_E_DT])
     if st != 0:
         return _fail(ST_WS_PRESSURE + st)
-    y = np.empty(N_X + N_Q)
-    y[0], y[1], y[2], y[3], y[4], y[5] = dn, dp_b, dT_b, dg, dp_c, dn_c
-    y[6], y[7], y[8], y[9], y[10], y[11] = dT_sc, dp_sc, dp_so, dz_ox, dz_f, dz_n
-    # the integrands of events.QUADRATURES (auxiliaries.record's values)
-    y[12], y[13], y[14], y[15], y[16] = m_fuel, m_ox, m_ox_evap, m_lcd, m_H2O
-    y[17], y[18], y[19] = dM, dMox, dMws
-    y[20], y[21], y[22] = A_O2 - m_O2l, A_CO2 - m_lcd, m_ox_evap - m_ox
-    y[23], y[24], y[25] = Mws0 * dg_deox, P_engine, cv[CK.S_P_COMP]
+    y = _derivative_vector((dn, dp_b, dT_b, dg, dp_c, dn_c, dT_sc, dp_sc, dp_so, dz_ox, dz_f, dz_n),
+                           (m_fuel, m_ox, m_ox_evap, m_lcd, m_H2O, dM, dMox, dMws, A_O2 - m_O2l,
+                            A_CO2 - m_lcd, m_ox_evap - m_ox, Mws0 * dg_deox, P_engine,
+                            cv[CK.S_P_COMP]))
     w = np.empty(N_WARM)
     w[0], w[1], w[2], w[3], w[4], w[5], w[6] = m_ox, T_3, dp_cold, slope, dp_hot, T_cs, T_co
     if aux.shape[0] < N_AUX:
         return y, w, 0
-    # ---- the auxiliaries: what the blocks returned ------------------------------------------------
-    aux[A_STATUS] = 0.0
-    aux[A_ENG:A_SEP] = ev[:17]
-    aux[A_SEP], aux[A_SEP + 1], aux[A_SEP + 2], aux[A_SEP + 3] = g_deox, m_e1_ws, m_H2O, m_dh
-    aux[A_SEP + 4], aux[A_SEP + 5], aux[A_SEP + 6], aux[A_SEP + 7] = h_e1, Q_wc, p_w, rho_r
-    aux[A_M_R] = m_r
-    aux[A_COLD], aux[A_COLD + 1], aux[A_COLD + 2], aux[A_COLD + 3] = T_so, h_v, h_l, h_fg
-    aux[A_COLD + 4], aux[A_COLD + 5], aux[A_COLD + 6] = drho_v, Q_ox_s, Q_cd_s
-    aux[A_COLD + 7], aux[A_COLD + 8], aux[A_COLD + 9] = Q_ev_open, T_wo, T_wi
-    aux[A_COLD + 10], aux[A_COLD + 11], aux[A_COLD + 12] = h_o, h_i, n_rc
-    aux[A_GAS:A_COMP] = gas[:9]
-    aux[A_COMP:A_LINE] = cv[:CK.N_STEP]
-    aux[A_LINE], aux[A_LINE + 1], aux[A_LINE + 2], aux[A_LINE + 3] = x_ocv, m_ox, m_osh, Q_osh
-    aux[A_LINE + 4], aux[A_LINE + 5], aux[A_LINE + 6] = T_3, h_3, h_cs
-    aux[A_LINE + 7], aux[A_LINE + 8], aux[A_LINE + 9] = dp_cold, slope, T_co
-    aux[A_VENT], aux[A_VENT + 1], aux[A_VENT + 2] = y_set, x0_vi, p_sc_set
-    aux[A_VENT + 3], aux[A_VENT + 4] = x_vi, m_i
-    f = A_FLOWS
-    aux[f], aux[f + 1], aux[f + 2], aux[f + 3], aux[f + 4], aux[f + 5] = g_r, vlox, Q_ev, E, A_CO2, A_O2
-    aux[f + 6], aux[f + 7], aux[f + 8], aux[f + 9], aux[f + 10] = m_lcd, m_O2l, m_ox_evap, dM, dU
-    aux[f + 11], aux[f + 12], aux[f + 13], aux[f + 14], aux[f + 15] = dMox, m_e1, dMws, dg_deox, Mws0
+    _fill_aux(aux, ev, (g_deox, m_e1_ws, m_H2O, m_dh, h_e1, Q_wc, p_w, rho_r), m_r,
+              (T_so, h_v, h_l, h_fg, drho_v, Q_ox_s, Q_cd_s, Q_ev_open, T_wo, T_wi, h_o, h_i,
+               float(n_rc)),
+              gas, cv, (x_ocv, m_ox, m_osh, Q_osh, T_3, h_3, h_cs, dp_cold, slope, T_co),
+              (y_set, x0_vi, p_sc_set, x_vi, m_i),
+              (g_r, vlox, Q_ev, E, A_CO2, A_O2, m_lcd, m_O2l, m_ox_evap, dM, dU, dMox, m_e1, dMws,
+               dg_deox, Mws0))
     return y, w, 0
 
 
