@@ -124,3 +124,35 @@ def test_an_edited_block_kernel_reaches_the_whole_right_hand_side(tmp_path, para
     dn1, _, _ = _dn_c(pkg, state)
     expected = dn0 - 60.0 / (2.0 * math.pi * params.compressor.J_c) * 0.01 * C_rc
     assert abs(dn1 - expected) <= 1e-9 * abs(expected - dn0)
+
+
+def test_a_wheels_kernels_seed_the_users_cache(tmp_path, monkeypatch):
+    """The folders a wheel carries (setup.py) are copied into a cold user cache when they hold
+    the current sources' kernels; another version's folder is not, nor a folder already there."""
+    monkeypatch.setenv("CRYOTHERMAL_KERNEL_CACHE", str(tmp_path / "user"))
+    bundled = tmp_path / "bundled"
+    mod = "plant.osh_kernel"
+    current = bundled / mod / kernel_cache.dependency_hash(mod)
+    current.mkdir(parents=True)
+    (current / "solve-1.py311.nbi").write_bytes(b"index")
+    stale = bundled / "plant.compressor_kernel" / "0123456789abcdef0123"
+    stale.mkdir(parents=True)
+    (stale / "step-1.py311.nbi").write_bytes(b"old")
+    (bundled / "not_a_module").mkdir()
+    assert kernel_cache.seed(bundled) == 1
+    copied = kernel_cache.cache_dir(mod) / "solve-1.py311.nbi"
+    assert copied.read_bytes() == b"index"
+    assert not kernel_cache.cache_dir("plant.compressor_kernel").exists()
+    copied.write_bytes(b"the user's own")
+    assert kernel_cache.seed(bundled) == 0  # a folder there is never overwritten
+    assert copied.read_bytes() == b"the user's own"
+
+
+def test_a_source_tree_compiles_for_the_host_cpu():
+    """Only a package that carries kernels switches numba to its generic CPU."""
+    code = ("import os, cryothermal.properties.kernels, cryothermal.kernel_cache as k; "
+            "print(k.BUNDLED.is_dir(), os.environ.get('NUMBA_CPU_NAME'))")
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_CPU")}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                         check=True).stdout.split()
+    assert out == ["False", "None"]

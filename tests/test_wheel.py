@@ -8,6 +8,7 @@ wheel, from a copy of the tracked files so that no stale ``build/`` folder can h
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 import sys
@@ -38,7 +39,9 @@ def _build_wheel(tmp_path: Path, files: list[str]) -> Path:
     out = tmp_path / "wheelhouse"
     cmd = [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
            "--disable-pip-version-check", "-q", "-w", str(out), str(src)]
-    res = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    # the kernels the wheel carries (setup.py) compile for 90 s: .ci/wheel-smoke checks them
+    env = dict(os.environ, CRYOTHERMAL_BUNDLE_KERNELS="0")
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=900, env=env)
     assert res.returncode == 0, f"wheel build failed:\n{res.stdout}\n{res.stderr}"
     wheels = sorted(out.glob("cryothermal-*.whl"))
     assert len(wheels) == 1, wheels

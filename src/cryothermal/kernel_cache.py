@@ -19,6 +19,14 @@ folder that cannot be written falls back to numba's own locators.
 
 The first use of a fresh cache compiles the kernels; :func:`announce` says so where it
 happens (command line, Python API, FMU), and ``cryothermal warm-up`` does it ahead.
+
+A built wheel carries them (:data:`BUNDLED`: ``setup.py`` runs ``cryothermal warm-up`` into
+it, for numba's ``generic`` CPU, i.e. any x86-64): an installed wheel then compiles for that
+CPU too (numba's ``NUMBA_CPU_NAME`` set to ``generic`` unless the user has set it; a
+compiled right-hand side and a stationary point are as fast as the host build's,
+``benchmarks/README.md``), and :func:`install` copies the carried folders of the current
+sources into the user's cache, so nothing compiles at the first use.  A tree without them
+(a checkout, an editable install) compiles for the host CPU, as numba does by default.
 """
 
 from __future__ import annotations
@@ -33,6 +41,8 @@ from pathlib import Path
 #: the package's root folder
 ROOT = Path(__file__).resolve().parent
 PACKAGE = ROOT.name
+#: the kernels a built wheel carries, compiled for numba's generic CPU (``setup.py``)
+BUNDLED = ROOT / "_kernels"
 #: kernels every computing command calls, whose cache entries stand for all of them
 #: (module names inside the package)
 WITNESSES = ("plant.osh_kernel", "plant.compressor_kernel", "plant.evaporator_kernel",
@@ -142,14 +152,47 @@ def cache_dir(name: str) -> Path:
 
 
 def install() -> None:
-    """Put the package's locator first in numba's list (once); a no-op without numba."""
+    """Put the package's locator first in numba's list (once); a no-op without numba.
+
+    With the kernels a wheel carries (:data:`BUNDLED`), numba compiles for its generic CPU
+    (the carried kernels' target) and the carried folders of the current sources seed the
+    user's cache (:func:`seed`)."""
+    portable = BUNDLED.is_dir() and "NUMBA_CPU_NAME" not in os.environ
+    if portable:
+        os.environ["NUMBA_CPU_NAME"] = "generic"
+        os.environ.setdefault("NUMBA_CPU_FEATURES", "")
     try:
-        from numba.core import caching
+        from numba.core import caching, config
     except ImportError:  # pragma: no cover - numba is a dependency
         return
+    if portable and config.CPU_NAME != "generic":
+        config.reload_config()  # numba imported before the package: read the two again
     cls = _locator_class(caching)
     if cls not in caching.CacheImpl._locator_classes:
         caching.CacheImpl._locator_classes.insert(0, cls)
+        seed()
+
+
+def seed(bundled: Path = BUNDLED) -> int:
+    """Copy the folders of `bundled` (a cache of :func:`bundle`'s layout) that hold the current
+    sources' kernels into the user's cache where it lacks them; the number copied.
+
+    Folders of other sources (another version's) are left: their hash is not the current one.
+    A cache that cannot be written is left as it is (the kernels then compile as usual)."""
+    import shutil
+    n = 0
+    for mod in (sorted(bundled.iterdir()) if bundled.is_dir() else ()):
+        if _module_file(mod.name) is None:
+            continue
+        src, dest = mod / dependency_hash(mod.name), cache_dir(mod.name)
+        if src.is_dir() and not dest.exists():
+            try:
+                shutil.copytree(src, dest)
+            except OSError:
+                shutil.rmtree(dest, ignore_errors=True)
+                return n
+            n += 1
+    return n
 
 
 @cache
