@@ -6,7 +6,7 @@ environment.  If the systems induce pressure resistant vessels for the
 engine, the reactants and the combustion products suitable for 6000 m water
 depth, the specific energy is reduced to ca. 100 Wh/Kg".
 
-A mission's R12 is judged by :func:`cryothermal.studies.claim_checks.claim_R12`, with the
+A mission's R12 is judged by :func:`cryothermal.studies.claim_r12.claim_R12`, with the
 stationary claims' reading of "about" and the machinery the sizing leaves out booked
 (:func:`cryothermal.missions.report.r12_claim`); this module keeps the paper's words and
 figures, the claim's record and the alternatives.

@@ -109,7 +109,7 @@ def evaluate(res) -> dict:
 
 def r12_claim(needs: Needs, systems: dict) -> ClaimRecord:
     """R12 of a mission, judged as the stationary report judges it
-    (:func:`cryothermal.studies.claim_checks.claim_R12`: the paper's reading of "about", the
+    (:func:`cryothermal.studies.claim_r12.claim_R12`: the paper's reading of "about", the
     machinery the sizing leaves out booked, the CO2 vessel rated for at least 32 bar) for the
     materials of `systems`."""
     from ..studies.claim_checks import claim_R12
