@@ -172,13 +172,32 @@ def plant_figure():
         A block, state or control loop of the model that has no place in the layout.
     """
     from matplotlib.figure import Figure
-    from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 
-    from .nomenclature import SYMBOLS
     from .states import STATE_TABLE
 
     blocks, loops = plant_blocks(), control_loops()
     states = [s.name for s in STATE_TABLE]
+    _check_layout(blocks, states, loops)
+
+    fig = Figure(figsize=(13.0, 5.6))
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
+    ax.set_xlim(-2.4, 20.6)
+    ax.set_ylim(-1.7, 8.1)
+    ax.set_axis_off()
+    boxes = _draw_blocks(ax, blocks, states)
+    _draw_streams(ax, boxes)
+    _draw_loops(ax, boxes, loops, states)
+    ax.text(-2.2, 7.85, "Cryo-thermal closed-cycle Diesel plant (Brighenti, Cantore, Osti, Fig. 1, "
+            "redrawn from the model's block list)", fontsize=11, weight="bold", va="center")
+    ax.text(-2.2, 7.45, "solid: streams (blue gas loop, green O2, red heat and shaft); "
+            "dashed: the five control loops", fontsize=8, color="#444444", va="center")
+    return fig
+
+
+def _check_layout(blocks: dict, states: list[str], loops) -> None:
+    """Every block, state and loop has a place in the layout; every stream label is a symbol."""
+    from .nomenclature import SYMBOLS
+
     miss = _missing(blocks, states, loops)
     if miss:
         raise ValueError("the plant diagram has no place for " + ", ".join(miss)
@@ -189,11 +208,11 @@ def plant_figure():
                 raise ValueError(f"the plant diagram labels a stream with '{sym}', not a symbol "
                                  f"of cryothermal.nomenclature")
 
-    fig = Figure(figsize=(13.0, 5.6))
-    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
-    ax.set_xlim(-2.4, 20.6)
-    ax.set_ylim(-1.7, 8.1)
-    ax.set_axis_off()
+
+def _draw_blocks(ax, blocks: dict, states: list[str]) -> dict[str, tuple[float, float, float, float]]:
+    """The blocks as rounded boxes with their states and parts: ``{label: (x, y, w, h)}``."""
+    from matplotlib.patches import FancyBboxPatch
+
     boxes: dict[str, tuple[float, float, float, float]] = {}
     parts_of = {}
     for part, whole in PARTS.items():
@@ -222,32 +241,41 @@ def plant_figure():
                 ax.text(x, y - 0.18 - 0.06 * (len(lines) - 2), "\n".join(lines[1:]),
                         ha="center", va="center", fontsize=7.2, color="#333333",
                         linespacing=1.15)
+    return boxes
 
-    def edge(a: str, b: str):
-        """Points on the outlines of boxes `a` and `b` facing each other."""
-        (xa, ya, wa, ha), (xb, yb, wb, hb) = boxes[a], boxes[b]
-        dx, dy = xb - xa, yb - ya
 
-        def cut(x, y, w, h, dx, dy):
-            if dx == 0 and dy == 0:
-                return x, y
-            t = min((w / 2 + 0.06) / abs(dx) if dx else 1e9, (h / 2 + 0.06) / abs(dy) if dy else 1e9)
-            return x + t * dx, y + t * dy
+def _edge(boxes: dict, a: str, b: str):
+    """Points on the outlines of boxes `a` and `b` facing each other."""
+    (xa, ya, wa, ha), (xb, yb, wb, hb) = boxes[a], boxes[b]
+    dx, dy = xb - xa, yb - ya
 
-        return cut(xa, ya, wa, ha, dx, dy), cut(xb, yb, wb, hb, -dx, -dy)
+    def cut(x, y, w, h, dx, dy):
+        if dx == 0 and dy == 0:
+            return x, y
+        t = min((w / 2 + 0.06) / abs(dx) if dx else 1e9, (h / 2 + 0.06) / abs(dy) if dy else 1e9)
+        return x + t * dx, y + t * dy
 
-    def kind(sym: str, what: str) -> str:
-        if sym.startswith("Q_") or sym == "C_mc":
-            return "heat"
-        if sym in ("m_ox", "m_ox_evap") or "LOX" in what or "O2" in what:
-            return "O2"
-        if sym in ("m_lcd",):
-            return "CO2"
-        return "gas"
+    return cut(xa, ya, wa, ha, dx, dy), cut(xb, yb, wb, hb, -dx, -dy)
+
+
+def _kind(sym: str, what: str) -> str:
+    """The colour class of a stream: heat, O2, CO2 or gas."""
+    if sym.startswith("Q_") or sym == "C_mc":
+        return "heat"
+    if sym in ("m_ox", "m_ox_evap") or "LOX" in what or "O2" in what:
+        return "O2"
+    if sym in ("m_lcd",):
+        return "CO2"
+    return "gas"
+
+
+def _draw_streams(ax, boxes: dict) -> None:
+    """The streams between the blocks and out of the plant, labelled with their symbols."""
+    from matplotlib.patches import FancyArrowPatch
 
     for k, (a, b, sym, what, rad) in enumerate(STREAMS):
-        p, q = edge(a, b)
-        c = COLOURS[kind(sym, what)]
+        p, q = _edge(boxes, a, b)
+        c = COLOURS[_kind(sym, what)]
         ax.add_patch(FancyArrowPatch(p, q, arrowstyle="-|>", mutation_scale=12, lw=1.6, color=c,
                                      connectionstyle=f"arc3,rad={rad}", gid=f"stream-{k}-{sym}"))
         text = " ".join(t for t in (sym, what) if t)
@@ -262,13 +290,17 @@ def plant_figure():
         x, y, w, h = boxes[a]
         p = (x + (-w / 2 - 0.06 if dx < 0 else 0.0), y + (-h / 2 - 0.06 if dy < 0 else 0.0))
         q = (p[0] + dx, p[1] + dy)
-        c = COLOURS[kind(sym, what)]
+        c = COLOURS[_kind(sym, what)]
         ax.add_patch(FancyArrowPatch(p, q, arrowstyle="-|>", mutation_scale=12, lw=1.6, color=c,
                                      gid=f"stream-{sym}"))
         ax.text(q[0] + (0.1 if dx == 0 else 0.0), q[1] + (0.22 if dx else 0.2), f"{sym}\n{what}",
                 fontsize=7.5, color=c, ha="left" if dx == 0 else "center", va="center")
 
-    # ---- the five loops, dashed from the measurement to the actuator ---------------------------
+
+def _draw_loops(ax, boxes: dict, loops, states: list[str]) -> None:
+    """The five loops, dashed from the measurement to the actuator, and their legend."""
+    from matplotlib.patches import FancyArrowPatch
+
     legend = []
     for k, lp in enumerate(loops):
         sensor, actuator, rad = LOOP_ENDS[lp.variable]
@@ -284,7 +316,7 @@ def plant_figure():
             ax.text(x - w / 2 - 0.75, y, f"{name}\n{lp.law}", fontsize=7.5, color=c,
                     ha="center", va="center", weight="bold")
             continue
-        p, q = edge(sensor, actuator)
+        p, q = _edge(boxes, sensor, actuator)
         ax.add_patch(FancyArrowPatch(p, q, arrowstyle="-|>", mutation_scale=10, lw=1.3, color=c,
                                      ls="--", connectionstyle=f"arc3,rad={rad}",
                                      gid=f"loop-{lp.variable}"))
@@ -297,11 +329,6 @@ def plant_figure():
             + "\n".join(legend), fontsize=7.5, color=COLOURS["loop"], ha="left", va="top",
             linespacing=1.35, bbox=dict(fc="white", ec=COLOURS["loop"], lw=0.8, pad=4),
             gid="block-controllers")
-    ax.text(-2.2, 7.85, "Cryo-thermal closed-cycle Diesel plant (Brighenti, Cantore, Osti, Fig. 1, "
-            "redrawn from the model's block list)", fontsize=11, weight="bold", va="center")
-    ax.text(-2.2, 7.45, "solid: streams (blue gas loop, green O2, red heat and shaft); "
-            "dashed: the five control loops", fontsize=8, color="#444444", va="center")
-    return fig
 
 
 def write_svg(path: str | Path) -> Path:
