@@ -147,14 +147,52 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | str | None = N
         Invalid scenario, or a start outside what the plant can do.
     """
     wall = time.perf_counter()
+    scenario = _scenario_with(scenario, duration, solver)
+    params = scenario.validate()
+    f = scenario.f if scenario.f is not None else params.case.f
+    p0, model, stream, restart, start = _start(scenario, params, model, f, out_dir, resume)
+    base = replace(start.inputs, f_set=f if scenario.vent_law == "scheduled" else None)
+    schedule = ScenarioSchedule(scenario, params, base)
+    T = scenario.duration
+    bar = SimulationProgress(T, progress)
+    ode = PlantODE(model, schedule, scenario.lox_valve, progress=bar, limits=scenario.limits)
+    ode.row_sink = lambda rec, k: _stream_row(stream, ode, params, rec, k)
+    traj, t0 = _integrate(ode, scenario, start, restart, stream, bar)
+    data, balances = _run_data(stream, model, traj, restart, t0)
+    data, jumps = split_jumps(data)
+    end, note = _end_stationary(scenario, params, schedule, model, base, f, float(traj.t[-1]))
+    res = SimulationResult(scenario, data, start, end, note, traj.status, traj.message, traj,
+                           params=p0, model=model, jumps=jumps)
+    res.balances = balances
+    res.wall_time = time.perf_counter() - wall
+    if out_dir is not None and write:
+        res.files = res.write(out_dir, plots)
+        stream.finish()
+    return res
+
+
+def _scenario_with(scenario: Scenario | str | Path, duration, solver: dict) -> Scenario:
+    """The scenario (loaded if a file or an example's name) with the duration and solver options
+    given to :func:`simulate` on top of its own."""
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     if duration is not None:
         scenario = scenario.replace(duration=duration)
     if solver:
         scenario = scenario.replace(solver=solver)
-    params = scenario.validate()
-    f = scenario.f if scenario.f is not None else params.case.f
+    return scenario
+
+
+def _start(scenario: Scenario, params: Parameters, model: CryothermalModel | None, f: float,
+           out_dir, resume: bool):
+    """The run's parameters and model at t = 0, its stream of rows and the saved run to resume
+    (:func:`_open_stream`), and the stationary state it starts from.
+
+    Returns
+    -------
+    tuple
+        ``(p0, model, stream, restart, start)``.
+    """
     fluids = model.fl if model is not None else None
     dummy = ScenarioSchedule(scenario, params, None)
     p0 = params_at(params, dummy, 0.0)
@@ -169,11 +207,13 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | str | None = N
     except CryothermalError as exc:
         raise type(exc)(f"{scenario.source or scenario.name}: no stationary state to start from at "
                         f"n_set = {n0:g} rpm, C_r = {C0:g} N m: {exc}") from None
-    base = replace(start.inputs, f_set=f if scenario.vent_law == "scheduled" else None)
-    schedule = ScenarioSchedule(scenario, params, base)
+    return p0, model, stream, restart, start
+
+
+def _integrate(ode: PlantODE, scenario: Scenario, start, restart, stream: SeriesStream, bar):
+    """Integrate from the stationary start (or the restart state) to the scenario's end, the
+    rows computed so far saved if it is interrupted or crashes: ``(trajectory, t0)``."""
     T = scenario.duration
-    bar = SimulationProgress(T, progress)
-    ode = PlantODE(model, schedule, scenario.lox_valve, progress=bar, limits=scenario.limits)
     so = scenario.solver
     out_int = so.output_interval or _default_interval(T)
     kw = dict(valve0=scenario.lox_valve_initial == "open", output_interval=out_int)
@@ -185,7 +225,6 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | str | None = N
     if restart is not None:
         y0, t0 = restart[0]["y"], float(restart[0]["t"])
         kw["valve0"] = bool(restart[0]["valve"])
-    ode.row_sink = lambda rec, k: _stream_row(stream, ode, params, rec, k)
     try:
         traj = integrate(ode, y0, t0, T, method=so.method, **kw)
     except BaseException:
@@ -193,6 +232,12 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | str | None = N
         raise
     finally:
         bar.close()
+    return traj, t0
+
+
+def _run_data(stream: SeriesStream, model: CryothermalModel, traj, restart, t0: float):
+    """The run's rows (the resumed run's saved ones first) and the inventory balances of the
+    part integrated now: ``(data, balances)``."""
     data = order_columns(stream.frame())
     balances = inventory_balances(model, traj, data.iloc[len(data) - len(traj.t):])
     if restart is not None:
@@ -200,16 +245,7 @@ def simulate(scenario: Scenario | str | Path, *, progress: bool | str | None = N
         data = pd.concat([saved, data.iloc[1:]])  # the first row again is the restart's
         traj.events[:0] = [Event(float(t), str(k)) for t, k in restart[0]["events"]]
         traj.stats["resumed_at"] = t0
-    data, jumps = split_jumps(data)
-    end, note = _end_stationary(scenario, params, schedule, model, base, f, float(traj.t[-1]))
-    res = SimulationResult(scenario, data, start, end, note, traj.status, traj.message, traj,
-                           params=p0, model=model, jumps=jumps)
-    res.balances = balances
-    res.wall_time = time.perf_counter() - wall
-    if out_dir is not None and write:
-        res.files = res.write(out_dir, plots)
-        stream.finish()
-    return res
+    return data, balances
 
 
 def _open_stream(out_dir, resume: bool, scenario: Scenario, params: Parameters, n_y: int, t_end: float):
