@@ -226,6 +226,23 @@ def load_restart(out_dir: str | Path, key: str, n_y: int | None = None,
         raise _bad(path, "it is not a JSON object")
     if state.get("fingerprint") != key:
         return None  # another scenario or other parameters: not this run's
+    t, y = _checked_state(path, state, n_y, t_end)
+    expected, rows = _checked_parts(d, path, state)
+    saved = _read_chunks(d, expected)
+    times = saved.index.to_numpy(float)
+    if len(saved) != rows:
+        raise _bad(path, f"it names rows = {rows} and the chunks hold {len(saved)}")
+    if np.any(np.diff(times) < 0):
+        raise _bad(d, "the times of its chunks do not increase")
+    if abs(times[-1] - t) > 1e-9 * max(1.0, abs(t)):
+        raise _bad(path, f"its time t = {t:g} s is not that of the last saved row ({times[-1]:g} s)")
+    state["y"] = np.asarray(y, float)
+    return state, saved
+
+
+def _checked_state(path: Path, state: dict, n_y: int | None, t_end: float | None) -> tuple[float, list]:
+    """The time and state vector of a restart state, its valve and events checked
+    (:func:`load_restart`): ``(t, y)``."""
     t = state.get("t")
     if not _is_number(t) or t < 0 or (t_end is not None and t > t_end):
         rng = "[0, inf)" if t_end is None else f"[0, {t_end:g}]"
@@ -241,6 +258,12 @@ def load_restart(out_dir: str | Path, key: str, n_y: int | None = None,
             isinstance(e, list) and len(e) == 2 and _is_number(e[0]) and 0 <= e[0] <= t
             and isinstance(e[1], str) for e in events):
         raise _bad(path, "its events are not a list of [time, kind] pairs at or before its time")
+    return t, y
+
+
+def _checked_parts(d: Path, path: Path, state: dict) -> tuple[list[str], int]:
+    """The chunk files a restart state names, checked against those present in `d`, and its row
+    count: ``(names, rows)``."""
     present = sorted(p.name for p in d.glob("part-*.csv"))
     parts, rows = state.get("parts"), state.get("rows")
     if not _is_count(parts) or not 1 <= parts <= len(present):
@@ -251,6 +274,11 @@ def load_restart(out_dir: str | Path, key: str, n_y: int | None = None,
         raise _bad(path, f"the chunk {missing[0] if missing else expected[0]} is missing")
     if not _is_count(rows) or rows < 1:
         raise _bad(path, f"its row count rows = {rows!r} is not a positive count")
+    return expected, rows
+
+
+def _read_chunks(d: Path, expected: list[str]) -> pd.DataFrame:
+    """The saved rows: the chunks `expected` of `d`, each a table of numbers with the same columns."""
     frames, columns = [], None
     for name in expected:
         p = d / name
@@ -269,16 +297,7 @@ def load_restart(out_dir: str | Path, key: str, n_y: int | None = None,
                 or not np.issubdtype(index.dtype, np.number) or not np.isfinite(index).all()):
             raise _bad(p, "it holds values that are not numbers")
         frames.append(df)
-    saved = pd.concat(frames)
-    times = saved.index.to_numpy(float)
-    if len(saved) != rows:
-        raise _bad(path, f"it names rows = {rows} and the chunks hold {len(saved)}")
-    if np.any(np.diff(times) < 0):
-        raise _bad(d, "the times of its chunks do not increase")
-    if abs(times[-1] - t) > 1e-9 * max(1.0, abs(t)):
-        raise _bad(path, f"its time t = {t:g} s is not that of the last saved row ({times[-1]:g} s)")
-    state["y"] = np.asarray(y, float)
-    return state, saved
+    return pd.concat(frames)
 
 
 __all__ = ["CHUNK_ROWS", "CHUNK_SECONDS", "PARTS", "RESTART", "RestartError", "SeriesStream",
