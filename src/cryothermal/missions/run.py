@@ -293,15 +293,10 @@ def run_mission(mission: Mission | str | Path, *, progress: bool | None = None,
         there (a finished run is read back, the interrupted one continued from its last
         chunk, the others computed); else start afresh.
     """
-    from ..simulation import simulate
     wall = time.perf_counter()
     m = mission if isinstance(mission, Mission) else load_mission(mission)
     params = load_parameters(m.parameters)
-    parts = None if out_dir is None else parts_folder(out_dir)
-    if parts is not None and os.path.lexists(parts):
-        check_parts_folder_like(parts)
-        if not resume:
-            finish_parts(out_dir)
+    parts = _open_parts(out_dir, resume)
     running = [leg for leg in m.legs if leg.P_useful > 0.0]
     pts = iter(leg_points(replace(m, legs=tuple(running)), params) if running else [])
     points = [None if leg.P_useful == 0.0 else next(pts) for leg in m.legs]
@@ -322,26 +317,58 @@ def run_mission(mission: Mission | str | Path, *, progress: bool | None = None,
             break
         sub = replace(m, legs=tuple(what), M_lox0=lox_left)
         sc = mission_scenario(sub, params, points[k:k + len(what)])
-        if parts is None:
-            sim = simulate(sc, progress=progress)
-        else:
-            run_dir = parts / f"run-{len(sims) + 1:02d}"
-            if os.path.lexists(run_dir):
-                check_parts_folder_like(run_dir)
-            sim = simulate(sc, progress=progress, out_dir=run_dir, resume=resume, plots=False, write=False)
+        sim = _simulate_stretch(sc, parts, len(sims) + 1, progress, resume)
         k += len(what)
         sims.append(sim)
         datas.append(sim.data.set_axis(sim.data.index + base["t"], axis=0))
         piece = _inventories(m, sim.data, params.mission.eta_gen, {**base, "legs": sub.legs})
         pieces.append(piece)
-        last = piece.iloc[-1]
-        base.update(t=float(piece.index[-1]), fuel=float(last["M_fuel_burnt"]), evap=float(last["M_ox_evap"]),
-                    leak=float(last["M_lox_leak"]), co2=float(last["M_co2_stored"]),
-                    h2o=float(last["M_H2O"]), E_engine=float(last["E_engine"]), E_comp=float(last["E_comp"]))
+        _carry_over(base, piece)
         if sim.status != "completed":
             status, reason = "ended early", sim.message
             break
-    inv = pd.concat(pieces)
+    inv, status, reason, t_end = _exhausted(m, pd.concat(pieces), status, reason)
+    data = pd.concat(datas) if datas else pd.DataFrame()
+    return MissionResult(m, points, sims, data, inv, status, reason, t_end, params,
+                         time.perf_counter() - wall)
+
+
+def _open_parts(out_dir: str | Path | None, resume: bool) -> Path | None:
+    """The folder of the mission's runs (None without `out_dir`), its old chunks removed unless
+    the mission is resumed."""
+    parts = None if out_dir is None else parts_folder(out_dir)
+    if parts is not None and os.path.lexists(parts):
+        check_parts_folder_like(parts)
+        if not resume:
+            finish_parts(out_dir)
+    return parts
+
+
+def _simulate_stretch(sc, parts: Path | None, number: int, progress: bool | None, resume: bool):
+    """The scenario of one stretch of running legs, simulated (streamed to run `number` of
+    `parts`, kept there for the mission's files, when there is a parts folder)."""
+    from ..simulation import simulate
+    if parts is None:
+        sim = simulate(sc, progress=progress)
+    else:
+        run_dir = parts / f"run-{number:02d}"
+        if os.path.lexists(run_dir):
+            check_parts_folder_like(run_dir)
+        sim = simulate(sc, progress=progress, out_dir=run_dir, resume=resume, plots=False, write=False)
+    return sim
+
+
+def _carry_over(base: dict, piece: pd.DataFrame) -> None:
+    """Update the inventories `base` the next stretch starts from to the end of `piece`."""
+    last = piece.iloc[-1]
+    base.update(t=float(piece.index[-1]), fuel=float(last["M_fuel_burnt"]), evap=float(last["M_ox_evap"]),
+                leak=float(last["M_lox_leak"]), co2=float(last["M_co2_stored"]),
+                h2o=float(last["M_H2O"]), E_engine=float(last["E_engine"]), E_comp=float(last["E_comp"]))
+
+
+def _exhausted(m: Mission, inv: pd.DataFrame, status: str, reason: str):
+    """The mission cut where the fuel (or, unless a run already stopped it, the LOX) ran out:
+    ``(inventories, status, reason, t_end)``."""
     t_end = float(inv.index[-1])
     checks = [("M_fuel_left", f"the fuel is exhausted at t = {{:.6g}} s: the {m.M_fuel0:g} kg loaded "
                               f"([inventories] M_fuel0) have been burnt")]
@@ -354,9 +381,7 @@ def run_mission(mission: Mission | str | Path, *, progress: bool | None = None,
         if t_out is not None and t_out <= t_end:
             status, t_end, reason = "ended early", t_out, why.format(t_out)
             inv = inv[inv.index <= t_out]
-    data = pd.concat(datas) if datas else pd.DataFrame()
-    return MissionResult(m, points, sims, data, inv, status, reason, t_end, params,
-                         time.perf_counter() - wall)
+    return inv, status, reason, t_end
 
 
 def finish_parts(out_dir: str | Path) -> None:
