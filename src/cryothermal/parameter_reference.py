@@ -2,7 +2,7 @@
 
 Each row joins three sources, none typed again here:
 
-* the value, loaded and checked by :func:`cryothermal.parameters.load_parameters`;
+* the value, loaded and checked by :func:`cryothermal.parameters.loading.load_parameters`;
 * the SI unit and the allowed range, the metadata of the section's dataclass in
   :mod:`cryothermal.parameters` (what loading enforces);
 * the meaning, the source and whether the value is calibrated, from the comment the
@@ -124,7 +124,7 @@ def field_comments(cls) -> dict[str, str]:
 
 def reference_rows(path: str | Path | None = None) -> list[ParameterRow]:
     """Every key of parameter file `path` (the design case when None), section by section in
-    the order of :class:`cryothermal.parameters.Parameters`, with its optional keys."""
+    the order of :class:`cryothermal.parameters.paramset.Parameters`, with its optional keys."""
     from . import parameters as prm
 
     p = Path(path) if path is not None else prm.DESIGN_CASE

@@ -357,7 +357,7 @@ def headline_both(design: Iterable[Claim], calibrated: Iterable[Claim]) -> str:
 
     "design case: a of b emergent claims hold; calibrated to the paper: c of d": a of the
     design case's evaluable emergent claims, and c of the calibrated set's evaluable claims
-    the fit did not use (:data:`joint_calibration.HELD_OUT`, its emergent ones).
+    the fit did not use (:data:`~cryothermal.studies.calibration_targets.HELD_OUT`, its emergent ones).
     """
     from .joint_calibration import HELD_OUT
     em = [c for c in design if c.evaluable and c.kind == "emergent"]
