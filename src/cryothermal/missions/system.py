@@ -103,26 +103,28 @@ def equipment_masses(needs: Needs) -> dict[str, float]:
     return {k: EQUIPMENT[k][0] * basis[k] for k in EQUIPMENT}
 
 
-def _dewar(name: str, V: float, mat: Material, p_int: float, p_ext: float) -> list:
-    """Inner vessel for the internal pressure and its vacuum jacket for the outside pressure."""
+def _dewar(name: str, V: float, mat: Material, p_int: float, p_ext: float, gap: float = MLI_GAP) -> list:
+    """Inner vessel for the internal pressure and its vacuum jacket for the outside pressure
+    (`gap` [m]: the insulation between them)."""
     inner = vessel(f"{name} (inner)", V, mat, p_int=p_int)
-    R_j = inner.R + max(inner.t_cyl, inner.t_head) + MLI_GAP
+    R_j = inner.R + max(inner.t_cyl, inner.t_head) + gap
     from .sizing import _SHAPE
     jacket = vessel(f"{name} (vacuum jacket)", _SHAPE * R_j ** 3, mat, p_ext=p_ext)
     return [inner, jacket]
 
 
 def vessels_for(needs: Needs, mat: Material, depth: float | None,
-                machinery_mass: float) -> list:
-    """Every vessel; `depth` None: rated for the atmosphere, else for that depth [m]."""
+                machinery_mass: float, gaps: tuple[float, float] = (MLI_GAP, MLI_GAP)) -> list:
+    """Every vessel; `depth` None: rated for the atmosphere, else for that depth [m];
+    `gaps` [m]: insulation of the LOX dewar and of the CO2 vessel."""
     p_out = P_ATM if depth is None else pressure_at(depth)
     dp_ext = p_out if depth is not None else 0.0
     V_lox = needs.M_lox0 / needs.rho_lox * (1.0 + ULLAGE_LOX)
     V_co2 = needs.M_co2 / needs.rho_co2 + needs.V_g
     V_fuel = needs.M_fuel0 / needs.rho_fuel * (1.0 + ULLAGE_LIQUID)
     V_h2o = needs.M_H2O / 1000.0 * (1.0 + ULLAGE_LIQUID)
-    out = _dewar("LOX dewar", V_lox, mat, P_MARGIN * needs.p_so_max - P_ATM, p_out)
-    out += _dewar("CO2 vessel", V_co2, mat, P_MARGIN * needs.p_sc_max - P_ATM, p_out)
+    out = _dewar("LOX dewar", V_lox, mat, P_MARGIN * needs.p_so_max - P_ATM, p_out, gaps[0])
+    out += _dewar("CO2 vessel", V_co2, mat, P_MARGIN * needs.p_sc_max - P_ATM, p_out, gaps[1])
     out.append(vessel("fuel tank", V_fuel, mat, p_int=P_TANK - P_ATM, p_ext=dp_ext))
     out.append(vessel("water tank", V_h2o, mat, p_int=P_TANK - P_ATM, p_ext=dp_ext))
     if depth is not None:
@@ -130,7 +132,8 @@ def vessels_for(needs: Needs, mat: Material, depth: float | None,
     return out
 
 
-def size_system(needs: Needs, material: str = "Ti-6Al-4V", depth: float | None = None) -> dict:
+def size_system(needs: Needs, material: str = "Ti-6Al-4V", depth: float | None = None,
+                gaps: tuple[float, float] = (MLI_GAP, MLI_GAP)) -> dict:
     """Mass breakdown, buoyancy and specific energy of the energy system.
 
     Parameters
@@ -141,6 +144,9 @@ def size_system(needs: Needs, material: str = "Ti-6Al-4V", depth: float | None =
     depth : float or None
         None: equipment rated for the atmosphere inside a pressure hull (a);
         a depth [m]: vessels rated for it (b).
+    gaps : (float, float)
+        Insulation between inner vessel and vacuum jacket of the LOX dewar and the
+        CO2 vessel [m] (default :data:`MLI_GAP` each).
 
     Returns
     -------
@@ -153,7 +159,7 @@ def size_system(needs: Needs, material: str = "Ti-6Al-4V", depth: float | None =
     mat = MATERIALS[material]
     eq = equipment_masses(needs)
     M_mach = sum(eq.values())
-    ves = vessels_for(needs, mat, depth, M_mach)
+    ves = vessels_for(needs, mat, depth, M_mach, gaps)
     masses = {"fuel": needs.M_fuel0, "LOX": needs.M_lox0, **eq}
     masses.update({v.name: v.mass for v in ves})
     M = sum(masses.values())
