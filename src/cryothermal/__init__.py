@@ -33,6 +33,8 @@ _LAZY = {"STATES": ".model", "CryothermalModel": ".model", "Inputs": ".model",
 
 
 def __getattr__(name):
+    if name == "design":  # the design package (cryothermal.design.optimise): SciPy's optimiser, loaded on use
+        return importlib.import_module(".design", __name__)
     if name in _LAZY:
         return getattr(importlib.import_module(_LAZY[name], __name__), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

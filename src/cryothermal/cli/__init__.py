@@ -7,6 +7,7 @@
 * :mod:`.linear`: ``linearize``, ``linear-report``;
 * :mod:`.fmu`: ``fmu`` (the plant as an FMI 2.0 co-simulation FMU);
 * :mod:`.mission`: ``mission``;
+* :mod:`.design`: ``design`` (the lightest plant for a mission);
 * :mod:`.params`: ``params show|diff|export`` (parameter sets).
 
 Each module has ``add_parser(subparsers)``; :data:`COMMANDS` lists them.
@@ -28,7 +29,7 @@ from .._version import __version__
 EXIT_USER = 2
 #: this package's modules that add subcommands (``add_parser(subparsers)``)
 COMMANDS = (".point", ".studies", ".simulate", ".robustness", ".linear", ".fmu", ".mission",
-            ".params", ".warmup", ".calibrate")
+            ".params", ".warmup", ".calibrate", ".design")
 #: modules of the package root that add subcommands too (``"cli_name"``: ``cryothermal.cli_name``);
 #: a missing one is skipped
 EXTRA_COMMANDS: tuple[str, ...] = ()
