@@ -23,7 +23,8 @@ def add_parser(subparsers) -> None:
                                           "(differential evolution on the quasi-static mission), re-fly the "
                                           "best in time and write the report.")
     p.add_argument("mission", help="mission file (TOML) or the name of a shipped mission")
-    p.add_argument("--depth", required=True, help="rating depth of the vessels [m]; 0: inside a pressure hull")
+    p.add_argument("--depth", required=True,
+                   help="rating depth of the vessels [m]; 0: inside a pressure hull")
     p.add_argument("--objective", default="mass", help="mass (default) or volume")
     p.add_argument("--pareto", default=None, help="also a Pareto front of mass against 'depth' or 'energy'")
     p.add_argument("--out", default=None, help="output directory (default: ./design-<mission>-<depth>)")
@@ -31,7 +32,8 @@ def add_parser(subparsers) -> None:
                    help="reuse the evaluations an interrupted run of the same problem left in --out")
     p.add_argument("--progress", default="auto", help="progress bar: auto (a terminal), always, never")
     p.add_argument("--params", default=None, help="base parameter file (default: the mission's)")
-    p.add_argument("--design", default=None, help="TOML file with a [design] section (fixed variables, bounds)")
+    p.add_argument("--design", default=None,
+                   help="TOML file with a [design] section (fixed variables, bounds)")
     p.add_argument("--workers", default=None, help="worker processes (default: one per core)")
     p.add_argument("--maxiter", default=None, help="generations of differential evolution (default 10)")
     p.add_argument("--no-verify", dest="verify", action="store_false",
@@ -63,7 +65,8 @@ def cmd_design(args) -> int:
     try:
         depth = float(args.depth)
     except ValueError:
-        raise InputError(f"--depth = {args.depth!r} is not a number; allowed 0 or a depth in metres") from None
+        raise InputError(f"--depth = {args.depth!r} is not a number; allowed 0 or a depth in metres") \
+            from None
     from ..design import load_design, optimise
     from ..design.report import write_design
     from ..missions import load_mission

@@ -22,4 +22,5 @@ from .api import InfeasibleDesign, optimise
 from .constraints import CONSTRAINTS, Limits
 from .variables import design_space, load_design, variables
 
-__all__ = ["CONSTRAINTS", "InfeasibleDesign", "Limits", "design_space", "load_design", "optimise", "variables"]
+__all__ = ["CONSTRAINTS", "InfeasibleDesign", "Limits", "design_space", "load_design", "optimise",
+           "variables"]

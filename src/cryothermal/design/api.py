@@ -10,13 +10,25 @@ import numpy as np
 from .cache import EvaluationCache, problem_key
 from .constraints import Limits
 from .evaluate import evaluate
-from .optimise import (MAXITER, POPSIZE, SEED, Evaluator, InfeasibleDesign, baseline_values, infeasible_message,
-                       make_problem, pareto, solve)
+from .optimise import (
+    MAXITER,
+    POPSIZE,
+    SEED,
+    Evaluator,
+    InfeasibleDesign,
+    baseline_values,
+    infeasible_message,
+    make_problem,
+    pareto,
+    solve,
+)
 from .result import DesignResult
-from .verify import sensitivity, verify, write_params
+from .verify import sensitivity, verify, write_mission_file, write_params
 
 #: file name of the best design's parameter set in the output folder
 PARAMS_FILE = "design_params.toml"
+#: file name of the mission with the best design's loads, naming :data:`PARAMS_FILE`
+MISSION_FILE = "design_mission.toml"
 
 
 def _baseline(problem) -> dict:
@@ -103,8 +115,9 @@ def optimise(mission, depth: float, *, objective: str = "mass", pareto_kind: str
                                  progress=progress, seed=seed)
     folder = Path(out_dir) if out_dir is not None else Path(tempfile.mkdtemp(prefix="design-"))
     res.params_file = str(write_params(problem, best, folder / PARAMS_FILE))
+    res.mission_file = str(write_mission_file(problem, best, res.params_file, folder / MISSION_FILE))
     if verify_design:
-        res.verification = verify(problem, best, res.params_file, progress=progress)
+        res.verification = verify(problem, best, res.mission_file, progress=progress)
     return res
 
 

@@ -103,7 +103,12 @@ class EvaluationCache:
 
     def _read(self) -> None:
         with open(self.path, encoding="utf-8") as fh:
-            lines = fh.read().splitlines()
+            text = fh.read()
+        lines = text.splitlines()
+        if text and not text.endswith("\n"):
+            # a line torn by a kill: end it, so the next line appended starts on its own
+            with open(self.path, "a", encoding="utf-8") as fh:
+                fh.write("\n")
         try:
             head = json.loads(lines[0]) if lines else {}
         except json.JSONDecodeError:

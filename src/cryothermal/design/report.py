@@ -14,6 +14,7 @@
 ``comparison.csv``         specific energy against the paper and the alternatives (sources)
 ``evaluations.csv``        every design evaluated: variables, mass, volume, feasibility
 ``design_params.toml``     the best design as a parameter set (``--params``)
+``design_mission.toml``    the mission with the design's loads, naming that parameter set
 ``summary.json``           the headline figures
 ``figures/*.png``
 =========================  =================================================================
@@ -52,8 +53,10 @@ def comparison_table(res) -> pd.DataFrame:
              "e_high": res.baseline["e_system"], "source": "this model, the design case's plant"},
             {"system": "paper R12, atmosphere", "e_low": E_ATMOSPHERE, "e_high": E_ATMOSPHERE,
              "source": "paper, introduction"},
-            {"system": "paper R12, 6000 m", "e_low": E_DEPTH, "e_high": E_DEPTH, "source": "paper, introduction"}]
-    rows += [{"system": f"{a[0]} ({a[3]})", "e_low": a[1], "e_high": a[2], "source": a[4]} for a in ALTERNATIVES]
+            {"system": "paper R12, 6000 m", "e_low": E_DEPTH, "e_high": E_DEPTH,
+             "source": "paper, introduction"}]
+    rows += [{"system": f"{a[0]} ({a[3]})", "e_low": a[1], "e_high": a[2], "source": a[4]}
+             for a in ALTERNATIVES]
     df = pd.DataFrame(rows)
     df["M_low"] = E / df["e_high"]
     df["M_high"] = E / df["e_low"]
@@ -95,7 +98,8 @@ def figure_masses(res, figure: bool = False):
         ax.set_xlabel("mass [kg]")
         ax.legend(fontsize=7)
     return _fig("masses", f"Mass breakdown, rated for {res.rating}",
-                "Each item of the energy system: the paper's design case and the best design, same mission.", draw, figure)
+                "Each item of the energy system: the paper's design case and the best design, same mission.",
+                draw, figure)
 
 
 def figure_pareto(res, figure: bool = False):
@@ -112,11 +116,14 @@ def figure_pareto(res, figure: bool = False):
                     label="no feasible design found")
         for xi, m, mat in zip(x[ok], df["M_system"][ok], df["material"][ok]):
             ax.annotate(str(mat), (xi, m), fontsize=6, textcoords="offset points", xytext=(3, 3))
-        ax.set_xlabel("depth rating [m] (0: inside a pressure hull)" if kind == "depth" else "useful energy [kWh]")
+        ax.set_xlabel("depth rating [m] (0: inside a pressure hull)" if kind == "depth"
+                      else "useful energy [kWh]")
         ax.set_ylabel("energy system mass [kg]")
         ax.legend(fontsize=7)
-    return _fig("pareto", f"Pareto front: mass against {'depth rating' if kind == 'depth' else 'useful energy'}",
-                "Epsilon-constraint sweep: one least-mass run of differential evolution per level.", draw, figure)
+    what = "depth rating" if kind == "depth" else "useful energy"
+    return _fig("pareto", f"Pareto front: mass against {what}",
+                "Epsilon-constraint sweep: one least-mass run of differential evolution per level.",
+                draw, figure)
 
 
 def figure_sensitivity(res, figure: bool = False):
@@ -151,7 +158,8 @@ def figure_convergence(res, figure: bool = False):
         ax.set_ylabel("energy system mass [kg]")
         ax.legend(fontsize=7)
     return _fig("convergence", "Differential evolution: the designs evaluated",
-                "Every feasible design in the order computed; the dashed line is the paper's design case.", draw, figure)
+                "Every feasible design in the order computed; the dashed line is the paper's design case.",
+                draw, figure)
 
 
 def _table_html(df: pd.DataFrame) -> str:
@@ -164,7 +172,8 @@ def report_html(res, tabs: dict, figs: list) -> str:
     e = html.escape
     m = res.problem.mission
     v = res.verification
-    ver = ("" if not v else f"<h2>Verification: the mission re-flown in time</h2><p>Run: <b>{e(v['status'])}</b>"
+    ver = ("" if not v else "<h2>Verification: the mission re-flown in time</h2>"
+           f"<p>Run: <b>{e(v['status'])}</b>"
            f"{(': ' + e(v['reason'])) if v['reason'] else ''}; {v['wall_time']:.0f} s; fuel left "
            f"{v['fuel_left']:.1f} kg, LOX left {v['lox_left']:.1f} kg; events {e(str(v['events']))}.</p>"
            + _table_html(tabs["verification"]))
@@ -212,6 +221,7 @@ def write_design(res, out_dir: str | Path) -> list[Path]:
     files += [atomic_write_bytes(out / "figures" / f"{f.key}.png", f.png) for f in figs]
     files.append(atomic_write_text(out / "summary.json", json.dumps(summary_data(res), indent=2)))
     files.append(atomic_write_text(out / "report.html", report_html(res, tabs, figs)))
-    if res.params_file and Path(res.params_file).parent.resolve() != out.resolve():
-        files.append(atomic_write_bytes(out / "design_params.toml", Path(res.params_file).read_bytes()))
+    for f in (res.params_file, res.mission_file):
+        if f and Path(f).parent.resolve() != out.resolve():
+            files.append(atomic_write_bytes(out / Path(f).name, Path(f).read_bytes()))
     return files

@@ -37,8 +37,8 @@ class DesignResult:
     sensitivity_rows, pareto_rows : list of dict
     verification : dict or None
         The time-domain re-flight (:func:`.verify.verify`).
-    params_file : str or None
-        The best design's parameter set, written as TOML.
+    params_file, mission_file : str or None
+        The best design's parameter set, and its mission with the design's loads, as TOML.
     """
 
     problem: Problem
@@ -51,6 +51,7 @@ class DesignResult:
     pareto_rows: list = field(default_factory=list, repr=False)
     verification: dict | None = None
     params_file: str | None = None
+    mission_file: str | None = None
 
     @property
     def pareto(self) -> pd.DataFrame:
@@ -93,8 +94,14 @@ class DesignResult:
         items = list(dict.fromkeys(list(self.best["masses"]) + list(self.baseline["masses"])))
         rows = [{"item": k, "best": self.best["masses"].get(k, 0.0),
                  "design_case": self.baseline["masses"].get(k, 0.0)} for k in items]
-        rows.append({"item": "total", "best": self.best["M_system"], "design_case": self.baseline["M_system"]})
+        rows.append({"item": "total", "best": self.best["M_system"],
+                     "design_case": self.baseline["M_system"]})
         return pd.DataFrame(rows)
+
+    def active(self) -> list[str]:
+        """The best design's active constraints (margin below 5 % of its scale)."""
+        t = self.constraint_table()
+        return list(t[t["active"]]["constraint"])
 
     @property
     def rating(self) -> str:
@@ -113,14 +120,15 @@ class DesignResult:
                  f"{c['e_system']:.0f} Wh/kg ({c['values']['vessels.material']}); "
                  f"{'lighter by' if gain >= 0 else 'HEAVIER by'} {abs(gain):.1f} %",
                  f"  design case's constraints: {c.get('message', '')}",
-                 f"  active constraints: {', '.join(self.constraint_table().query('active')['constraint']) or 'none'}",
+                 f"  active constraints: {', '.join(self.active()) or 'none'}",
                  f"  optimiser: {self.run.get('message', '')}; {self.run.get('computed', 0)} evaluations "
                  f"computed, {self.run.get('loaded', 0)} read from the checkpoint, "
                  f"{self.run.get('wall_time', 0.0):.1f} s"]
         if self.verification:
             v = self.verification
             rel = {r["quantity"]: r["relative"] for r in v["rows"]}
-            lines.append(f"  re-flown in time: {v['status']}{' (' + v['reason'] + ')' if v['reason'] else ''}; "
+            why = f" ({v['reason']})" if v["reason"] else ""
+            lines.append(f"  re-flown in time: {v['status']}{why}; "
                          f"LOX {100 * rel['M_lox_used']:+.2f} %, fuel {100 * rel['M_fuel_used']:+.2f} %, "
                          f"energy {100 * rel['E_useful']:+.2f} % against the quasi-static figures")
         return "\n".join(lines)

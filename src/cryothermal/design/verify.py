@@ -9,6 +9,7 @@ mass by finite differences, one variable at a time.
 
 from __future__ import annotations
 
+import json
 from dataclasses import replace
 from pathlib import Path
 
@@ -25,16 +26,16 @@ def write_params(problem: Problem, ev: dict, path: str | Path) -> Path:
         sec, key = name.split(".", 1)
         if hasattr(p, sec):
             notes[(sec, key)] = f"cryothermal design: optimum of '{problem.mission.name}' ({value!r})"
-    notes[("lox_vessel", "UA_leak")] = (f"cryothermal design: {ev['values']['insulation.t_lox'] * 1e3:.1f} mm "
-                                        f"of MLI (design.mass_models)")
-    notes[("co2_vessel", "UA_leak")] = (f"cryothermal design: {ev['values']['insulation.t_co2'] * 1e3:.1f} mm "
-                                        f"of MLI (design.mass_models)")
+    for sec, var in (("lox_vessel", "insulation.t_lox"), ("co2_vessel", "insulation.t_co2")):
+        notes[(sec, "UA_leak")] = (f"cryothermal design: {ev['values'][var] * 1e3:.1f} mm of MLI "
+                                   f"(design.mass_models)")
     p = replace(p, notes={**p.notes, **notes})
     return p.to_toml(path)
 
 
-def verify(problem: Problem, ev: dict, params_path: str | Path, progress=None) -> dict:
-    """Run the design's mission in time and compare with the quasi-static figures.
+def verify(problem: Problem, ev: dict, mission_path: str | Path, progress=None) -> dict:
+    """Run the design's mission file (:func:`write_mission_file`) in time and compare with the
+    quasi-static figures.
 
     Returns
     -------
@@ -43,15 +44,15 @@ def verify(problem: Problem, ev: dict, params_path: str | Path, progress=None) -
         ``status``, ``reason`` and ``wall_time`` [s] of the run.
     """
     from ..missions.run import run_mission
-    m = replace(problem.mission, parameters=Path(params_path), M_lox0=float(ev["M_lox0"]),
-                M_fuel0=float(ev["M_fuel0"]))
-    res = run_mission(m, progress={"always": True, "never": False, "auto": None}.get(progress, progress))
+    bar = {"always": True, "never": False, "auto": None}.get(progress, progress)
+    res = run_mission(mission_path, progress=bar)
     f, d = res.final, res.data
     dyn = {"E_useful": float(f["E_useful"]), "M_fuel_used": float(f["M_fuel_burnt"]),
            "M_lox_used": float(f["M_ox_evap"] + f["M_lox_vented"]), "M_co2": float(f["M_co2_stored"]),
            "M_H2O": float(f["M_H2O"]), "p_sc_max": float(d["p_sc"].max()), "T_sc_min": float(d["T_sc"].min()),
            "P_comp_max": float(d["P_comp"].max())}
-    qs = {"E_useful": problem.mission.E_useful, "M_fuel_used": ev["M_fuel_used"], "M_lox_used": ev["M_lox_used"],
+    qs = {"E_useful": problem.mission.E_useful, "M_fuel_used": ev["M_fuel_used"],
+          "M_lox_used": ev["M_lox_used"],
           "M_co2": ev["M_co2"], "M_H2O": ev["M_H2O"], "p_sc_max": max(leg["p_sc"] for leg in ev["legs"]),
           "T_sc_min": min(leg["T_sc"] for leg in ev["legs"]),
           "P_comp_max": max(leg["P_comp"] for leg in ev["legs"])}
@@ -95,8 +96,32 @@ def sensitivity(evaluator, z_best: np.ndarray, ev_best: dict) -> list[dict]:
     for (j, v, z), ev in zip(plan, evs):
         dx = z[j] - z_best[j]
         dM = ev["M_system"] - M0
-        rows.append({"variable": v.name, "unit": v.unit, "value": v.decode(z_best[j]), "perturbed": v.decode(z[j]),
+        rows.append({"variable": v.name, "unit": v.unit, "value": v.decode(z_best[j]),
+                     "perturbed": v.decode(z[j]),
                      "dM": dM, "dM_dx": dM / dx if v.kind != "choice" else np.nan,
                      "feasible": bool(ev.get("feasible")), "violates": "" if ev.get("feasible")
                      else ev.get("message", "")})
     return rows
+
+
+def write_mission_file(problem: Problem, ev: dict, params_path: str | Path, path: str | Path) -> Path:
+    """The mission with the design's loads and rating, naming the design's parameter file."""
+    from ..io import atomic_write_text
+    m = problem.mission
+    q = json.dumps
+    lines = ["# written by cryothermal design: the mission with the best design's loads", "[mission]",
+             f"name = {q(m.name + ' (designed)')}", f"description = {q(m.description)}",
+             f"parameters = {q(Path(params_path).name)}", f"ramp = {m.ramp!r}", ""]
+    for leg in m.legs:
+        lines += ["[[legs]]", f"name = {q(leg.name)}", f"duration = {leg.duration!r}",
+                  f"P_useful = {leg.P_useful!r}", f"depth = {leg.depth!r}", f"T_e = {leg.T_e!r}", ""]
+    rating = max(leg.depth for leg in m.legs) if problem.depth is None else problem.depth
+    lines += ["[inventories]", f"M_lox0 = {float(ev['M_lox0'])!r}", f"M_fuel0 = {float(ev['M_fuel0'])!r}",
+              f"M_co2_0 = {m.M_co2_0!r}", "", "[vessels]", f"depth_rating = {float(rating)!r}",
+              f"material = {q(ev['values']['vessels.material'])}", ""]
+    s = m.solver
+    if s.time_steps is None:  # an adaptive method (fixed steps: the solver's defaults)
+        lines += ["[solver]", f"method = {q(s.method)}", f"rtol = {s.rtol!r}", f"max_step = {s.max_step!r}"]
+        if s.output_interval is not None:
+            lines.append(f"output_interval = {s.output_interval!r}")
+    return atomic_write_text(Path(path), "\n".join(lines) + "\n")
