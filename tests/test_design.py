@@ -33,10 +33,10 @@ ONE_LEG = {"mission": {"name": "one leg"},
 
 
 def _fixed_all_but(*free: str) -> dict:
-    """Every variable at the design case's value (margins 5 %, a 25 bar CO2 vessel) except `free`."""
+    """Every variable at the design case's value (margins 6 %, a 25 bar CO2 vessel) except `free`."""
     from cryothermal.design.variables import by_name
     v = {k: x.default for k, x in by_name().items()}
-    v.update({"margins.lox": 0.05, "margins.fuel": 0.05, "margins.co2_ullage": 0.02,
+    v.update({"margins.lox": 0.06, "margins.fuel": 0.06, "margins.co2_ullage": 0.02,
               "vessels.p_sc_rating": 25e5})
     return {k: x for k, x in v.items() if k not in free}
 

@@ -149,6 +149,37 @@ def run_de(ev: Evaluator, popsize: int = POPSIZE, maxiter: int = MAXITER, seed: 
     return {"best": evs[i], "x": z, "message": str(res.message), "nit": int(res.nit)}
 
 
+#: the variables that change only the sizing (not the plant): their least feasible value is known
+SLACK = ("margins.lox", "margins.fuel", "margins.co2_ullage", "vessels.p_sc_rating")
+
+
+def tightened(problem: Problem, ev: dict, z: np.ndarray) -> np.ndarray:
+    """`z` with the free sizing-only variables (:data:`SLACK`) at their least feasible values.
+
+    The reactant margins at the reserve, the CO2 ullage that just holds the final liquid at the
+    warmest leg's T_sc, the CO2 vessel rating at 1.1 x the highest p_sc (each inside its bounds,
+    a hair above the limit so the margin is not negative by round-off).  These variables leave
+    the plant's points unchanged, so the tightened design differs only in its vessels and loads;
+    differential evolution gets close to these values only slowly.
+    """
+    sp, lim = problem.space, problem.limits
+    z = np.array(z, float)
+    if not ev.get("legs"):
+        return z
+    V_g = problem.params.co2_vessel.V_g
+    want = {"margins.lox": lim.reserve + 1e-9, "margins.fuel": lim.reserve + 1e-9,
+            "vessels.p_sc_rating": 1.10 * max(leg["p_sc"] for leg in ev["legs"]) * (1.0 + 1e-9)}
+    u = ev["values"].get("margins.co2_ullage") or 0.0
+    # V_co2 - V_g = (1 + u) V_end (the final liquid at the last leg's T_sc); the need is V_warm
+    # (at the warmest leg's): the least u is V_warm / V_end - 1
+    V_end = (ev["V_co2"] - V_g) / (1.0 + u)
+    want["margins.co2_ullage"] = (ev["V_co2_needed"] - V_g) / V_end * (1.0 + 1e-9) - 1.0
+    for j, v in enumerate(sp.free):
+        if v.name in want:
+            z[j] = float(np.clip(want[v.name], v.lo, v.hi))
+    return z
+
+
 def check_depth(depth, m: Mission) -> float | None:
     """The rating of ``--depth``: 0 is the atmosphere (inside a pressure hull), else at least the
     deepest leg [m]."""
@@ -238,6 +269,14 @@ def solve(problem: Problem, *, out_dir=None, stem: str = "checkpoint", resume: b
     t = time.perf_counter()
     try:
         out = run_de(ev, popsize, maxiter, seed, x0)
+        if out["best"].get("legs") and len(out["x"]):
+            z = tightened(problem, out["best"], out["x"])
+            cand = ev.batch(z[None, :])[0]
+            old = out["best"]
+            better = cand.get("feasible") and (not old.get("feasible") or
+                                               objective_value(problem, cand) < objective_value(problem, old))
+            if better:
+                out.update(best=cand, x=z, message=out["message"] + "; sizing margins tightened")
     finally:
         ev.progress.close()
         ev.executor.close()
