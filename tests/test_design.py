@@ -93,11 +93,13 @@ def test_resume_refuses_another_problem(mission, tmp_path):
 def test_infeasible_names_the_binding_constraint(mission):
     """Too little LOX: margins held at 0 against the 5 % reserve."""
     from cryothermal.design import optimise
-    fixed = _fixed_all_but()
+    fixed = _fixed_all_but("case.f")
     fixed["margins.lox"] = 0.0
-    with pytest.raises(InfeasibleDesign, match=r"lox_reserve violated by [0-9.]+ kg"):
+    binding = r"no design flies .* lox_reserve violated by [0-9.]+ kg"
+    with pytest.raises(InfeasibleDesign, match=binding) as exc:
         optimise(mission, 2000.0, fixed=fixed, executor="serial", progress="never", verify_design=False,
-                 with_sensitivity=False, loops=False)
+                 with_sensitivity=False, loops=False, maxiter=2)
+    assert "fuel_reserve" not in str(exc.value)
 
 
 def test_constraint_signs_and_names():
@@ -115,7 +117,7 @@ def test_constraint_signs_and_names():
     assert m["phase_margin"] == pytest.approx(-10.0)
     assert m["gain_margin"] == pytest.approx(4.0)
     text = describe(m)
-    assert "T_sc_frost violated by 1 K" in text and "p_sc_rating violated by 0.1 bar" in text
+    assert "T_sc_frost violated by 1 K" in text and "p_sc_rating violated by 1 bar" in text
     assert "I_c_max violated by 10 A" in text and "lox_reserve" not in text
 
 
@@ -168,6 +170,15 @@ def test_cli_bad_input(argv, words, capsys, tmp_path):
     assert rc == 2 and len(err.splitlines()) == 1 and "Traceback" not in err
     for w in words:
         assert w in err
+
+
+def test_cli_options_follow_the_conventions():
+    from cryothermal.cli import build_parser
+    ap = build_parser()
+    assert ap.parse_args(["design", "design", "--depth", "0", "--no-progress"]).progress == "never"
+    assert ap.parse_args(["design", "design", "--depth", "0"]).progress == "auto"
+    args = ap.parse_args(["design", "design", "--depth", "0", "--pareto", "depth", "--resume"])
+    assert args.pareto == "depth" and args.resume and args.objective == "mass"
 
 
 def test_summary_json_is_plain(mission, tmp_path):

@@ -30,14 +30,20 @@ def add_parser(subparsers) -> None:
     p.add_argument("--out", default=None, help="output directory (default: ./design-<mission>-<depth>)")
     p.add_argument("--resume", action="store_true",
                    help="reuse the evaluations an interrupted run of the same problem left in --out")
-    p.add_argument("--progress", default="auto", help="progress bar: auto (a terminal), always, never")
     p.add_argument("--params", default=None, help="base parameter file (default: the mission's)")
     p.add_argument("--design", default=None,
                    help="TOML file with a [design] section (fixed variables, bounds)")
-    p.add_argument("--workers", default=None, help="worker processes (default: one per core)")
+    p.add_argument("--workers", default=None,
+                   help="number of processes evaluating designs (default: one per core; 1 = serial)")
+    p.add_argument("--executor", choices=("process", "dask"), default=None,
+                   help="where designs are evaluated: a local process pool (default) or a Dask cluster")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="address of a Dask scheduler (implies --executor dask)")
     p.add_argument("--maxiter", default=None, help="generations of differential evolution (default 10)")
     p.add_argument("--no-verify", dest="verify", action="store_false",
                    help="skip re-flying the best design in time")
+    from .studies import progress_args
+    progress_args(p)
     p.set_defaults(func=cmd_design)
 
 
@@ -77,7 +83,8 @@ def cmd_design(args) -> int:
     kw = {}
     if args.maxiter is not None:
         kw["maxiter"] = _int(args.maxiter, "--maxiter", 1, 1000)
-    executor = None if args.workers is None else _int(args.workers, "--workers", 1, 64)
+    from .studies import _executor
+    executor = _executor(args)
     lock = take_folder(out)
     try:
         res = optimise(m, depth, objective=args.objective, pareto_kind=args.pareto, params=args.params,
@@ -85,6 +92,7 @@ def cmd_design(args) -> int:
                        executor=executor, progress=args.progress, verify_design=args.verify, **kw)
         files = write_design(res, out)
     finally:
+        executor.close()
         lock.release()
     print(res.summary())
     print(f"  wrote {len(files)} files to {out}; the best design's parameters: {out}/design_params.toml "

@@ -105,11 +105,13 @@ def optimise(mission, depth: float, *, objective: str = "mass", pareto_kind: str
     if with_sensitivity:
         from ..studies.executor import make_executor
         path = None if out_dir is None else Path(out_dir) / "sensitivity.jsonl"
-        ev = Evaluator(problem, EvaluationCache(path, problem_key(problem), resume), make_executor(executor))
+        ex = make_executor(executor)
+        ev = Evaluator(problem, EvaluationCache(path, problem_key(problem), resume), ex)
         try:
             res.sensitivity_rows = sensitivity(ev, res.x, best)
         finally:
-            ev.executor.close()
+            if ex is not executor:
+                ex.close()
     if pareto_kind:
         res.pareto_rows = pareto(problem, pareto_kind, out_dir=out_dir, resume=resume, executor=executor,
                                  progress=progress, seed=seed)

@@ -72,6 +72,7 @@ class Evaluator:
 
     def __init__(self, problem: Problem, cache: EvaluationCache, executor, progress=None):
         self.problem, self.cache, self.executor, self.progress = problem, cache, executor, progress
+        self.own = False
 
     def batch(self, Z: np.ndarray) -> list[dict]:
         """The evaluations of the rows of `Z` (S, N), computing only those not cached."""
@@ -250,7 +251,9 @@ def _evaluator(problem: Problem, out_dir, stem: str, resume: bool, executor, pro
     path = None if out_dir is None else Path(out_dir) / f"{stem}.jsonl"
     cache = EvaluationCache(path, problem_key(problem), resume)
     bar = ProgressBar(total, f"design {stem}", progress)
-    return Evaluator(problem, cache, make_executor(executor), bar)
+    ev = Evaluator(problem, cache, make_executor(executor), bar)
+    ev.own = ev.executor is not executor  # an executor given by the caller stays open
+    return ev
 
 
 def solve(problem: Problem, *, out_dir=None, stem: str = "checkpoint", resume: bool = False, executor=None,
@@ -279,7 +282,8 @@ def solve(problem: Problem, *, out_dir=None, stem: str = "checkpoint", resume: b
                 out.update(best=cand, x=z, message=out["message"] + "; sizing margins tightened")
     finally:
         ev.progress.close()
-        ev.executor.close()
+        if ev.own:
+            ev.executor.close()
     out.update(computed=ev.cache.computed, reused=ev.cache.reused, loaded=ev.cache.loaded,
                wall_time=time.perf_counter() - t, evaluations=list(ev.cache.store.values()))
     return out
