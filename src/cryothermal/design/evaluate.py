@@ -137,7 +137,8 @@ def _legs(problem: Problem, params: Parameters, v: dict) -> tuple[list, list, di
                 models[leg.T_e] = CryothermalModel(params.replace(environment={"T_e": leg.T_e}))
             try:
                 cache[key] = leg_point(models[leg.T_e], leg.P_useful, v["case.f"])
-            except CryothermalError as exc:
+            except (CryothermalError, ArithmeticError, ValueError) as exc:
+                # a design whose plant has no point here is infeasible, not an error of the run
                 cache[key] = ({"error": f"leg '{leg.name}' ({leg.P_useful:g} W): {exc}"}, None)
         legs.append({"name": leg.name, "duration": leg.duration, "P_useful": leg.P_useful, "T_e": leg.T_e,
                      **cache[key][0]})

@@ -291,10 +291,11 @@ def solve(problem: Problem, *, out_dir=None, stem: str = "checkpoint", resume: b
 
 #: levels of the epsilon-constraint sweeps: depth ratings [m] (0: inside a pressure hull) and
 #: factors on the mission's leg durations (its useful energy)
-PARETO_DEPTHS = (0.0, 1000.0, 2000.0, 3000.0, 4000.0, 6000.0)
+PARETO_DEPTHS = (0.0, 2000.0, 4000.0, 6000.0, 8000.0)
 PARETO_ENERGY = (0.5, 0.75, 1.0, 1.5, 2.0)
-#: generations of each level after the first (started from the neighbour's best)
-PARETO_MAXITER = 8
+#: generations of each level (started from the neighbour's best, its sizing margins tightened):
+#: five levels of 6 x 68 evaluations fit the 30-minute goal with the single run before them
+PARETO_MAXITER = 5
 
 
 def pareto(problem: Problem, kind: str, *, out_dir=None, resume: bool = False, executor=None,

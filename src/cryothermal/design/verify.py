@@ -80,9 +80,15 @@ def _steps(v, z: float) -> list[float]:
 def sensitivity(evaluator, z_best: np.ndarray, ev_best: dict) -> list[dict]:
     """Mass of the optimum against each free variable, by finite differences.
 
+    A step of a plant variable moves p_sc, T_sc and the reactants used, so the sizing-only
+    variables (:data:`.optimise.SLACK`) are set again at their least feasible values for the
+    stepped design (:func:`.optimise.tightened`): the change is that of a design re-sized for
+    the step.  A step of a sizing-only variable itself is taken as it is.
+
     Returns one row per perturbation: ``variable, unit, value, perturbed, dM`` [kg],
     ``dM_dx`` [kg per unit] (real and int variables), ``feasible`` and what it violates.
     """
+    from .optimise import SLACK, tightened
     sp = evaluator.problem.space
     plan = []
     for j, v in enumerate(sp.free):
@@ -91,6 +97,12 @@ def sensitivity(evaluator, z_best: np.ndarray, ev_best: dict) -> list[dict]:
             z[j] = x
             plan.append((j, v, z))
     evs = evaluator.batch(np.array([z for _, _, z in plan])) if plan else []
+    again = [k for k, (_, v, _) in enumerate(plan) if v.name not in SLACK and evs[k].get("legs")]
+    if again:
+        for (j, v, z), k in zip([plan[k] for k in again], again):
+            plan[k] = (j, v, tightened(evaluator.problem, evs[k], z))
+        for k, ev in zip(again, evaluator.batch(np.array([plan[k][2] for k in again]))):
+            evs[k] = ev
     M0 = ev_best["M_system"]
     rows = []
     for (j, v, z), ev in zip(plan, evs):
