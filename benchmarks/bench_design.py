@@ -2,6 +2,7 @@
 
     PYTHONPATH=src python benchmarks/bench_design.py evals            # quasi-static evaluations / s
     PYTHONPATH=src python benchmarks/bench_design.py single DEPTH     # shipped single-objective run
+    PYTHONPATH=src python benchmarks/bench_design.py single DEPTH Ti-6Al-4V   # the material held
     PYTHONPATH=src python benchmarks/bench_design.py pareto depth     # Pareto front (mass vs rating)
 
 Goals on the 2-core machine: the single-objective design of the ``design`` mission within
@@ -36,12 +37,13 @@ def evals(n: int = 40) -> None:
           f"process ({feas} feasible)")
 
 
-def single(depth: float) -> None:
+def single(depth: float, material: str | None = None) -> None:
     """The shipped single-objective run (with sensitivity and the time-domain verification)."""
     from cryothermal.design import optimise
     t = time.perf_counter()
+    fixed = {"vessels.material": material} if material else None
     with tempfile.TemporaryDirectory() as d:
-        res = optimise("design", depth, out_dir=d, progress=False)
+        res = optimise("design", depth, out_dir=d, progress=False, fixed=fixed)
     wall = time.perf_counter() - t
     print(res.summary())
     print(f"  wall: optimiser {res.run['wall_time']:.1f} s, whole call (baseline, sensitivity, "
@@ -65,7 +67,8 @@ if __name__ == "__main__":
     if what == "evals":
         evals()
     elif what == "single":
-        single(float(sys.argv[2]) if len(sys.argv) > 2 else 6000.0)
+        single(float(sys.argv[2]) if len(sys.argv) > 2 else 6000.0,
+               sys.argv[3] if len(sys.argv) > 3 else None)
     elif what == "pareto":
         pareto(sys.argv[2] if len(sys.argv) > 2 else "depth")
     else:
