@@ -28,8 +28,8 @@ class Limits:
         Least margin of T_sc and of the OSH and coil walls above the CO2 triple point [K]:
         2 K (assumed) for what the quasi-static points leave out: the ramps between legs and
         the on/off LOX valve's ripple, which the mission runs average.  The verification of the
-        report gives the time-domain T_sc_min per design (for the shipped mission's best
-        designs it came out 0.1-0.2 K above the quasi-static one).
+        report gives the time-domain T_sc_min per design (for a best design of the shipped
+        mission at 6000 m it came out 0.14 K above the quasi-static one).
     reserve : float
         LOX and fuel loaded above what the mission uses [-]: 5 % (the reserve the shipped
         design mission keeps is ~10 %; 5 % covers the quasi-static estimate's error, which
