@@ -193,3 +193,16 @@ def test_summary_json_is_plain(mission, tmp_path):
     assert res.best["M_system"] <= res.baseline["M_system"] * 1.2
     assert len(res.sensitivity) == 2 and len(files) > 8
     assert "lighter by" in res.summary() or "HEAVIER by" in res.summary()
+
+
+@pytest.mark.parametrize("kind, levels", [("energy", (0.5, 1.0)), ("depth", (0.0, 2000.0))])
+def test_pareto_sweep_is_monotone(mission, kind, levels):
+    from cryothermal.design.optimise import pareto
+    pb = _problem(mission, "case.f")
+    rows = pareto(pb, kind, executor="serial", progress="never", levels=levels, maxiter=1)
+    assert [r["feasible"] for r in rows] == [True, True]
+    assert rows[0]["M_system"] < rows[1]["M_system"]
+    if kind == "energy":
+        assert rows[1]["E_useful"] == pytest.approx(2.0 * rows[0]["E_useful"])
+    with pytest.raises(InputError, match="--pareto = 'cost' is not allowed"):
+        pareto(pb, "cost")
