@@ -178,7 +178,9 @@ def test_cli_options_follow_the_conventions():
     assert ap.parse_args(["design", "design", "--depth", "0", "--no-progress"]).progress == "never"
     assert ap.parse_args(["design", "design", "--depth", "0"]).progress == "auto"
     args = ap.parse_args(["design", "design", "--depth", "0", "--pareto", "depth", "--resume"])
-    assert args.pareto == "depth" and args.resume and args.objective == "mass"
+    assert args.pareto == "depth" and args.resume and args.objective == "mass" and not args.json
+    out = next(a for a in ap._subparsers._group_actions[0].choices["design"]._actions if a.dest == "out")
+    assert out.metavar == "DIR"
 
 
 def test_summary_json_is_plain(mission, tmp_path):

@@ -27,10 +27,14 @@ def add_parser(subparsers) -> None:
                    help="rating depth of the vessels [m]; 0: inside a pressure hull")
     p.add_argument("--objective", default="mass", help="mass (default) or volume")
     p.add_argument("--pareto", default=None, help="also a Pareto front of mass against 'depth' or 'energy'")
-    p.add_argument("--out", default=None, help="output directory (default: ./design-<mission>-<depth>)")
+    p.add_argument("--out", default=None, metavar="DIR",
+                   help="output directory (default: ./design-<mission>-<depth>)")
+    p.add_argument("--json", action="store_true",
+                   help="print the headline figures as JSON on stdout (SI) instead of the summary")
     p.add_argument("--resume", action="store_true",
                    help="reuse the evaluations an interrupted run of the same problem left in --out")
-    p.add_argument("--params", default=None, help="base parameter file (default: the mission's)")
+    p.add_argument("--params", default=None, metavar="FILE",
+                   help="parameter file (TOML; default: the mission's, the design case)")
     p.add_argument("--design", default=None,
                    help="TOML file with a [design] section (fixed variables, bounds)")
     p.add_argument("--workers", default=None,
@@ -94,6 +98,12 @@ def cmd_design(args) -> int:
     finally:
         executor.close()
         lock.release()
+    if args.json:
+        import json
+
+        from ..design.report import summary_data
+        print(json.dumps(summary_data(res), indent=2))
+        return 0
     print(res.summary())
     print(f"  wrote {len(files)} files to {out}; the best design's parameters: {out}/design_params.toml "
           f"(load it with --params)")
