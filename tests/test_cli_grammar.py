@@ -21,21 +21,21 @@ from cryothermal.table_formats import FORMATS
 
 #: commands that write tables into their --out folder
 WRITES_TABLES = {"sweep-f", "map", "report", "robustness", "simulate", "mission", "linearize",
-                 "linear-report", "calibrate"}
+                 "linear-report", "calibrate", "design"}
 #: commands with an --out that write no table, and what they write instead
 OUT_WITHOUT_TABLES = {"fmu": "one FMU file", "params export": "one parameter file"}
 #: commands that run long enough for a progress bar
 LONG = {"sweep-f", "map", "report", "robustness", "simulate", "mission", "linear-report", "calibrate",
-        "warm-up"}
+        "warm-up", "design"}
 #: commands that print a result (a summary, a table, a verdict) on stdout
 PRINTS_RESULT = {"point", "engine", "sweep-f", "map", "report", "robustness", "simulate", "mission",
-                 "linearize", "calibrate", "params show", "params diff"}
+                 "linearize", "calibrate", "params show", "params diff", "design"}
 #: commands that print no result, and what they print instead
 NO_RESULT = {"linear-report": "the report's path", "fmu": "the FMU's path, on stderr",
              "warm-up": "nothing on stdout", "params export": "the file's path"}
 #: commands that run the model on a parameter set
 RUNS_MODEL = {"point", "engine", "sweep-f", "map", "report", "robustness", "simulate", "mission",
-              "linearize", "linear-report", "fmu", "calibrate"}
+              "linearize", "linear-report", "fmu", "calibrate", "design"}
 #: commands that read no parameter set, and why
 NO_PARAMS = {"warm-up": "compiles the kernels, which hold no parameter",
              "params show": "takes the set as its argument", "params diff": "takes two sets as arguments",
@@ -92,7 +92,7 @@ def test_long_commands_take_progress_auto_always_never(name):
     prog = _option(p, "--progress")
     assert prog is not None and tuple(prog.choices) == ("auto", "always", "never") and prog.default == "auto"
     needed = {"report": ["--out", "r"], "robustness": ["--out", "r"], "calibrate": ["--out", "c"],
-              "simulate": ["torque_step"]}
+              "simulate": ["torque_step"], "design": ["design", "--depth", "0"]}
     argv = name.split() + needed.get(name, [])
     parser = build_parser()
     for extra, want in (([], "auto"), (["--progress"], "always"), (["--progress", "never"], "never"),

@@ -29,12 +29,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("--pareto", default=None, help="also a Pareto front of mass against 'depth' or 'energy'")
     p.add_argument("--out", default=None, metavar="DIR",
                    help="output directory (default: ./design-<mission>-<depth>)")
-    p.add_argument("--json", action="store_true",
-                   help="print the headline figures as JSON on stdout (SI) instead of the summary")
     p.add_argument("--resume", action="store_true",
                    help="reuse the evaluations an interrupted run of the same problem left in --out")
-    p.add_argument("--params", default=None, metavar="FILE",
-                   help="parameter file (TOML; default: the mission's, the design case)")
     p.add_argument("--design", default=None,
                    help="TOML file with a [design] section (fixed variables, bounds)")
     p.add_argument("--workers", default=None,
@@ -46,7 +42,10 @@ def add_parser(subparsers) -> None:
     p.add_argument("--maxiter", default=None, help="generations of differential evolution (default 10)")
     p.add_argument("--no-verify", dest="verify", action="store_false",
                    help="skip re-flying the best design in time")
-    from .studies import progress_args
+    from .options import format_arg, json_arg, params_arg, progress_args
+    params_arg(p, "parameter file (TOML; default: the mission's, the design case)")
+    json_arg(p, "the headline figures")
+    format_arg(p)
     progress_args(p)
     p.set_defaults(func=cmd_design)
 
@@ -94,7 +93,7 @@ def cmd_design(args) -> int:
         res = optimise(m, depth, objective=args.objective, pareto_kind=args.pareto, params=args.params,
                        fixed=spec["fixed"], bounds=spec["bounds"], out_dir=out, resume=args.resume,
                        executor=executor, progress=args.progress, verify_design=args.verify, **kw)
-        files = write_design(res, out)
+        files = write_design(res, out, args.format)
     finally:
         executor.close()
         lock.release()

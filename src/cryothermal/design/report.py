@@ -209,13 +209,14 @@ def summary_data(res) -> dict:
     return json.loads(json.dumps(out, default=str).replace("NaN", "null").replace("Infinity", "null"))
 
 
-def write_design(res, out_dir: str | Path) -> list[Path]:
-    """Write the report, tables and figures of a design run (see the module docstring)."""
-    from ..studies.tables import write_table
+def write_design(res, out_dir: str | Path, fmt: str = "csv") -> list[Path]:
+    """Write the report, tables (in `fmt`, :data:`cryothermal.table_formats.FORMATS`) and
+    figures of a design run (see the module docstring)."""
+    from ..table_formats import write_table
     out = Path(out_dir)
     (out / "figures").mkdir(parents=True, exist_ok=True)
     tabs = tables(res)
-    files = [write_table(df, out / f"{name}.csv") for name, df in tabs.items()]
+    files = [write_table(df, out / f"{name}.csv", fmt) for name, df in tabs.items()]
     figs = [f for f in (figure_masses(res), figure_sensitivity(res), figure_convergence(res),
                         figure_pareto(res) if res.pareto_rows else None) if f is not None]
     files += [atomic_write_bytes(out / "figures" / f"{f.key}.png", f.png) for f in figs]
