@@ -95,7 +95,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     from ..errors import CryothermalError
+    from ..phases import mark
+    mark("imports")
     args = build_parser().parse_args(argv)
+    mark("parse")
     from ..provenance import set_command
     set_command(argv)
     if getattr(args, "properties", None):
@@ -121,6 +124,7 @@ def main(argv: list[str] | None = None) -> int:
             print("cryothermal: interrupted", file=sys.stderr)
             return 130
     _tell_warnings(caught)
+    mark("command")
     return rc
 
 

@@ -264,6 +264,8 @@ def cmd_report(args) -> int:
         make_variant(params, variant)  # changes the user asked for must hold
     kw = dict(variant=variant, **_grid_sweep(args, REPORT_F_COUNT), **_grid_map(args))
     out, cp = _output(args, CHECKPOINT)
+    from ..phases import mark
+    mark("parameters")
     with _executor(args) as ex:
         # the figures of the tables already complete are drawn here while the workers compute the rest
         ahead = figures_ahead(ex, **fig)

@@ -50,6 +50,7 @@ import numpy as np
 
 from ..errors import CryothermalError, InputError
 from ..parameters import Parameters
+from ..phases import mark
 from .validate import StudyInputError, count
 
 #: what the number of workers is called in messages
@@ -184,6 +185,7 @@ def solve_task(task: PointTask) -> PointResult:
         model = model_for(task.params, task.params_key)
         res = solve_stationary(model, task.n, task.C_r, task.f)
         values = {k: float(v) for k, v in res.values.items() if isinstance(v, (int, float))}
+        mark("point")
         return PointResult(task.index, OK, values, seconds=time.perf_counter() - t0)
     except Exception as exc:  # noqa: BLE001 (any failure of one point is that point's result)
         msg = " ".join(str(exc).split()) or type(exc).__name__
@@ -314,6 +316,7 @@ class ProcessExecutor(Executor):
             # what is loaded lazily is mostly the same for every model: one point (a robustness
             # study has a parameter set per point, and must not compute them all here)
             warm_up(list(firsts.values())[:1])
+            mark("warm-up")
 
     def _ensure_pool(self, n_items: int) -> ProcessPoolExecutor:
         if self._pool is None:
@@ -321,6 +324,7 @@ class ProcessExecutor(Executor):
             size = max(1, min(self.workers, n_items))
             self._pool = ProcessPoolExecutor(size, mp_context=mp.get_context(self.start_method),
                                              initializer=_worker_init, initargs=(os.getpid(),))
+            mark("pool")
         return self._pool
 
     def _drop_pool(self) -> None:
