@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 
 from ..io import atomic_write_bytes, figure_png
 from ..nomenclature import SYMBOLS
+from ..phases import mark
 from .defaults import FIGURE_DPI, FIGURE_FORMATS
 from .tables import counts, display, ok
 
@@ -415,6 +416,30 @@ def write_figures(figures: list[RenderedFigure], folder: str | Path) -> list[Pat
 _SPECS = {s.key: s for s in SWEEP_FIGURES + MAP_FIGURES}
 
 
+def item_key(item: tuple) -> str:
+    """The file stem of the figure a :func:`render_item` description draws (``fig09_P_engine_design``).
+
+    Parameters
+    ----------
+    item : tuple
+        As :func:`render_item` takes it.
+
+    Returns
+    -------
+    str
+        The name of the figure's file without its suffix.
+    """
+    kind = item[0]
+    if kind == "draw":
+        return item[2] + (f"_{item[3]}" if item[3] else "")
+    if kind == "compare":
+        # as render_item names them (compare's default key for the paper's variant)
+        if item[4] == "comparison_ours":
+            return f"figR9_{item[3]}_design_vs_ours"
+        return "figR9_CLF_design_vs_variant"
+    return f"<unknown figure item '{kind}'>"
+
+
 def render_item(item: tuple, fmt: str = "png", dpi: int = DPI) -> RenderedFigure:
     """Draw one figure from a picklable description (for executors).
 
@@ -435,6 +460,7 @@ def render_item(item: tuple, fmt: str = "png", dpi: int = DPI) -> RenderedFigure
     else:
         raise ValueError(f"unknown figure item '{kind}'")
     f.section = section
+    mark("figure")
     return f
 
 
@@ -610,6 +636,7 @@ def plot_run(res, folder: str | Path, fmt: str = "png", dpi: int = DPI,
             for name, fig in run_figures(res, t_window=t_window).items()]
 
 __all__ = ["DPI", "FORMATS", "MAP_FIGURES", "PLOTS", "SWEEP_FIGURES", "FigureSpec", "RenderedFigure",
-           "axis_label", "compare", "compare_figure", "draw", "draw_figure", "figure_bytes", "label_words",
+           "axis_label", "compare", "compare_figure", "draw", "draw_figure", "figure_bytes", "item_key",
+           "label_words",
            "map_figures", "markers", "plot", "plot_run", "render_item", "run_figures", "sweep_figures",
            "write_figures"]

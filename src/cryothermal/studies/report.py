@@ -55,6 +55,7 @@ from .._version import __version__
 from ..errors import CryothermalError, InputError
 from ..io import atomic_write_text
 from ..parameters import Parameters, design_case
+from ..phases import mark
 from ..provenance import provenance, study_times, write_provenance
 from . import figures as figs
 from .calibration import calibration_table
@@ -225,8 +226,10 @@ def run_studies(params: Parameters | None = None, *, variant: Mapping | None = D
                                                            case="variant_calibrated", **map_kw)
             except CryothermalError:
                 pass  # R9 then stays not evaluable on the calibrated set
+    mark("plans")
     tables = run_plans(plans, executor, progress, "report", checkpoint=checkpoint, resume=resume,
                        retry_failed=retry_failed, on_table=on_table)
+    mark("points")
     grid = {"f": sorted({t.f for t in plans["sweep_f_design"]}),
             "speeds": sorted({t.n for t in plans["map_design"]}),
             "torque levels": len(plans["map_design"]) // max(1, len({t.n for t in plans["map_design"]})),
@@ -587,7 +590,7 @@ class FiguresAhead:
                 from .executor import _worker_init
                 self._pool = ProcessPoolExecutor(1, mp_context=mp.get_context("fork"),
                                                  initializer=_worker_init, initargs=(os.getpid(),))
-            fn = functools.partial(figs.render_item, fmt=self.fmt, dpi=self.dpi)
+            fn = functools.partial(_render_safely, fmt=self.fmt, dpi=self.dpi)
             for it in new:
                 self._futures[_item_id(it)] = self._pool.submit(fn, it)
         except Exception:  # noqa: BLE001 (drawing ahead only saves time: write_report draws the figure)
@@ -615,12 +618,56 @@ class FiguresAhead:
             for k, f in self._futures.items():
                 if not f.cancelled():
                     try:
-                        out[k] = f.result()
+                        got = f.result()
                     except Exception:  # noqa: BLE001 (drawn again by write_report, which raises)
-                        pass
+                        continue
+                    if isinstance(got, figs.RenderedFigure):  # a failure is drawn again, and raised
+                        out[k] = got
         except KeyboardInterrupt:
             interrupted = True
         return out, interrupted
+
+
+@dataclass
+class _Failed:
+    """A figure that could not be drawn: its file stem, the error and where it was raised."""
+
+    key: str
+    error: BaseException
+    trace: str = ""
+
+
+class FigureError(RuntimeError):
+    """Raised by :func:`render_figures` when a figure could not be drawn (its name in the message)."""
+
+
+def _render_safely(item: tuple, fmt: str = "png", dpi: int = figs.DPI) -> figs.RenderedFigure | _Failed:
+    """:func:`figures.render_item`, a failure returned (with the figure's name), not raised.
+
+    An executor that runs its items in its own thread (the serial one) would
+    stop at the first error and draw none of the figures after it.
+    """
+    try:
+        return figs.render_item(item, fmt=fmt, dpi=dpi)
+    except Exception as exc:  # noqa: BLE001 (handed back to write_report, which raises it)
+        import traceback
+        return _Failed(figs.item_key(item), exc, traceback.format_exc())
+
+
+def _raise_failed(failed: Sequence[_Failed]) -> None:
+    """Raise the error of the first figure of `failed`, its name (and the others') added as notes."""
+    if not failed:
+        return
+    first = failed[0]
+    names = ", ".join(f"'{f.key}'" for f in failed)
+    exc = first.error
+    if not isinstance(exc, BaseException):  # pragma: no cover (an error that did not come back)
+        exc = FigureError(str(exc))
+    exc.add_note(f"figure '{first.key}' could not be drawn"
+                 + (f" (nor could {len(failed) - 1} more: {names})" if len(failed) > 1 else ""))
+    if first.trace:
+        exc.add_note(f"where it was raised (the process that drew it):\n{first.trace.rstrip()}")
+    raise exc
 
 
 def render_figures(res: StudyResults, executor: Executor | str | int | None = "serial",
@@ -628,66 +675,81 @@ def render_figures(res: StudyResults, executor: Executor | str | int | None = "s
     """Every figure of the report, in report order; (figures, interrupted).
 
     Each is rendered to PNG (embedded in the report) and to `fmt` at `dpi`.
-    An interrupt keeps the figures drawn so far.
+    An interrupt keeps the figures drawn so far.  A figure that cannot be
+    drawn does not stop the others; the first such error is then raised, the
+    figure's name in its notes (``__notes__``).
     """
-    got, interrupted = _render(figure_items(res), executor, fmt, dpi)
+    got, interrupted, failed = _render(figure_items(res), executor, fmt, dpi)
+    _raise_failed([failed[i] for i in sorted(failed)])
     return [got[i] for i in sorted(got)], interrupted
 
 
-def _render(items: list[tuple], executor, fmt: str, dpi: int) -> tuple[dict[int, figs.RenderedFigure], bool]:
-    """The figures of `items` (:func:`figure_items`) on `executor`: ({position: figure}, interrupted)."""
+def _render(items: list[tuple], executor, fmt: str, dpi: int
+            ) -> tuple[dict[int, figs.RenderedFigure], bool, dict[int, _Failed]]:
+    """The figures of `items` (:func:`figure_items`) on `executor`.
+
+    Returns ({position: figure}, interrupted, {position: failure}): every
+    figure is attempted, whichever fails.
+    """
     got: dict[int, figs.RenderedFigure] = {}
+    failed: dict[int, _Failed] = {}
     own = not isinstance(executor, Executor)
     ex = make_executor(executor)
     interrupted = False
     try:
-        for c in ex.imap_unordered(functools.partial(figs.render_item, fmt=fmt, dpi=dpi), items):
-            if c.error is not None:
-                raise c.error
-            got[c.index] = c.result
+        for c in ex.imap_unordered(functools.partial(_render_safely, fmt=fmt, dpi=dpi), items):
+            if c.error is not None:  # lost by the executor (a worker died, a result not picklable)
+                failed[c.index] = _Failed(figs.item_key(items[c.index]), c.error)
+            elif isinstance(c.result, _Failed):
+                failed[c.index] = c.result
+            else:
+                got[c.index] = c.result
     except KeyboardInterrupt:
         interrupted = True
     finally:
         if own:
             ex.close()
-    return got, interrupted
+    return got, interrupted, failed
 
 
-def _render_with(items: list[tuple], executor, fmt: str, dpi: int,
-                 ahead: FiguresAhead | None) -> tuple[list[figs.RenderedFigure], bool]:
-    """As :func:`render_figures` for `items`; those of `ahead` (drawn or being drawn) taken from it."""
+def _render_with(items: list[tuple], executor, fmt: str, dpi: int, ahead: FiguresAhead | None
+                 ) -> tuple[list[figs.RenderedFigure], bool, list[_Failed]]:
+    """As :func:`_render` for `items`, in report order; those of `ahead` (drawn or being drawn)
+    taken from it.  Returns (figures, interrupted, failures)."""
     if ahead is not None and (ahead.fmt, ahead.dpi) != (fmt, dpi):
         ahead.close()
         ahead = None
     if ahead is None:
-        got, interrupted = _render(items, executor, fmt, dpi)
-        return [got[i] for i in sorted(got)], interrupted
+        got, interrupted, failed = _render(items, executor, fmt, dpi)
+        return [got[i] for i in sorted(got)], interrupted, [failed[i] for i in sorted(failed)]
     ahead.close()
     taken = ahead.taken()
     rest = [i for i, it in enumerate(items) if _item_id(it) not in taken]
     try:
-        part, interrupted = _render([items[i] for i in rest], executor, fmt, dpi)
+        part, interrupted, part_failed = _render([items[i] for i in rest], executor, fmt, dpi)
     finally:
         before, stopped = ahead.drawn()
     interrupted = interrupted or stopped
     got = {rest[j]: f for j, f in part.items()}
+    failed = {rest[j]: f for j, f in part_failed.items()}
     for i, it in enumerate(items):
         f = before.get(_item_id(it))
         if f is not None:
             got[i] = f
-    missing = [i for i in range(len(items)) if i not in got]
+    missing = [i for i in range(len(items)) if i not in got and i not in failed]
     if missing and not interrupted:
-        # a figure whose drawing ahead failed (or its process died): drawn again, which raises its error
-        again, interrupted = _render([items[i] for i in missing], executor, fmt, dpi)
+        # a figure whose drawing ahead failed (or its process died): drawn again, which reports its error
+        again, interrupted, again_failed = _render([items[i] for i in missing], executor, fmt, dpi)
         got.update({missing[j]: f for j, f in again.items()})
-    return [got[i] for i in sorted(got)], interrupted
+        failed.update({missing[j]: f for j, f in again_failed.items()})
+    return [got[i] for i in sorted(got)], interrupted, [failed[i] for i in sorted(failed)]
 
 
 class _Aside(threading.Thread):
     """`fn()` in a thread of its own; :meth:`result` waits for it and returns or raises what it did.
 
-    The report writes its small files while the figures are drawn by the
-    executor's workers: this process mostly waits for them meanwhile.
+    The report writes its tables and small files while the figures are drawn
+    by the executor's workers: this process mostly waits for them meanwhile.
     """
 
     def __init__(self, fn):
@@ -706,6 +768,18 @@ class _Aside(threading.Thread):
         if self._exc is not None:
             raise self._exc
         return self._out
+
+
+def _tables_and_side_files(out: Path, res: StudyResults, table_format: str) -> tuple[list[Claim], str]:
+    """Write the study tables and units.csv, then :func:`_side_files`; returns what that returns."""
+    from ..table_formats import write_table as write_in
+    columns: list[str] = []
+    for key, df in res.tables.items():
+        write_in(df, out / f"{key}.csv", table_format)
+        columns += list(df.columns)
+    write_units(columns, out / "units.csv")
+    mark("tables")
+    return _side_files(out, res)
 
 
 def _side_files(out: Path, res: StudyResults) -> tuple[list[Claim], str]:
@@ -752,11 +826,14 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
                  table_format: str = "csv") -> Path:
     """Write the report, the tables, the claims and the figures into `out_dir`; returns report.html.
 
-    The tables are written first, then the figures are drawn (on `executor`,
-    serially by default) while a thread of this process evaluates the claims
-    and writes ``claims.csv``, ``calibration.csv`` and ``co2_vle.csv``; an
+    The figures are drawn (on `executor`, serially by default) while a
+    thread of this process writes the tables, then evaluates the claims and
+    writes ``claims.csv``, ``calibration.csv`` and ``co2_vle.csv``; an
     interrupt while drawing still writes the report with the figures drawn so
-    far.  Every file is written atomically (:mod:`cryothermal.io`): an
+    far.  A figure that cannot be drawn does not stop the others: the tables,
+    the claims and every figure drawn are written, then the first such error
+    is raised with the figure's name in its notes (``__notes__``), and
+    ``report.html`` is not written.  Every file is written atomically (:mod:`cryothermal.io`): an
     interruption leaves the old file or the new one.
     The figure files are in `fmt` (png, svg or pdf) at `dpi`.  With `ahead`
     (the :class:`FiguresAhead` given to :func:`run_studies`) the figures it
@@ -764,34 +841,40 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
     `table_format` (``csv``, ``parquet`` or ``netcdf``: :mod:`cryothermal.table_formats`).
     """
     from ..table_formats import check_format
-    from ..table_formats import write_table as write_in
     table_format = check_format(table_format, "table_format")
     t_start = time.perf_counter()
     out = output_dir(out_dir)
     output_dir(out / "figures", "out_dir")
-    columns: list[str] = []
-    for key, df in res.tables.items():
-        write_in(df, out / f"{key}.csv", table_format)
-        columns += list(df.columns)
-    write_units(columns, out / "units.csv")
     items = figure_items(res)  # (copies of the tables: the thread below reads the tables themselves)
-    aside = _Aside(functools.partial(_side_files, out, res))
+    # the workers draw from now on; the tables are on disk before any error of a figure is raised
+    aside = _Aside(functools.partial(_tables_and_side_files, out, res, table_format))
     try:
-        rendered, fig_interrupted = _render_with(items, executor, fmt, dpi, ahead)
+        rendered, fig_interrupted, failed = _render_with(items, executor, fmt, dpi, ahead)
     except BaseException:
         aside.join()
         raise
+    mark("figures")
     claims, vle_section = aside.result()
-    figs.write_figures(rendered, out / "figures")
-    from ..diagram import svg_text
-    atomic_write_text(out / "figures" / "plant_diagram.svg", svg_text())
-    title = title or f"cryothermal: stationary analysis of '{res.params.case.name}'"
-    prov = provenance(res.params, res.seconds + time.perf_counter() - t_start,
-                      **study_times(res.tables.values()))
-    write_provenance(out, res.params, prov["wall_time_s"], **study_times(res.tables.values()))
+    mark("claims")
+    if failed:
+        figs.write_figures(rendered, out / "figures")
+        _raise_failed(failed)  # the tables, the claims and the figures drawn are kept
+    # the figure files (each synced to disk) are written by a thread while the page is put together
+    files = _Aside(functools.partial(figs.write_figures, rendered, out / "figures"))
+    try:
+        from ..diagram import svg_text
+        atomic_write_text(out / "figures" / "plant_diagram.svg", svg_text())
+        title = title or f"cryothermal: stationary analysis of '{res.params.case.name}'"
+        prov = provenance(res.params, res.seconds + time.perf_counter() - t_start,
+                          **study_times(res.tables.values()))
+        write_provenance(out, res.params, prov["wall_time_s"], **study_times(res.tables.values()))
+        page = _html(res, claims, rendered, title, fig_interrupted, prov, vle_section, table_format)
+    finally:
+        files.join()
+    files.result()
     path = out / "report.html"
-    atomic_write_text(path, _html(res, claims, rendered, title, fig_interrupted, prov, vle_section,
-                                  table_format))
+    atomic_write_text(path, page)  # last: a report.html on disk has every file it names beside it
+    mark("html")
     return path
 
 
@@ -833,7 +916,8 @@ def figures_ahead(executor: Executor, fmt: str = "png", dpi: int = figs.DPI) -> 
     return None
 
 
-__all__ = ["CHECKPOINT", "DEFAULT_VARIANT", "REPORT_F_COUNT", "FiguresAhead", "StudyResults", "figure_items",
+__all__ = ["CHECKPOINT", "DEFAULT_VARIANT", "REPORT_F_COUNT", "FigureError", "FiguresAhead", "StudyResults",
+           "figure_items",
            "figures_ahead", "make_variant",
            "render_figures", "report", "run_studies",
            "variant_diagnosis", "write_report"]
