@@ -251,16 +251,54 @@ def write_units_table(path: str | Path, rows) -> Path:
     return atomic_write_text(path, new.to_csv(index=False, lineterminator="\n"))
 
 
+#: zlib level of the PNG files: 3 encodes a figure in two thirds of the time of zlib's default
+#: (6), and a figure without transparency is written as RGB, so the files are no larger
+PNG_COMPRESS_LEVEL = 3
+
+
 def figure_png(fig, dpi: int = 100) -> bytes:
-    """A matplotlib figure rendered to PNG bytes (to be written atomically)."""
+    """A matplotlib figure rendered to PNG bytes (to be written atomically).
+
+    The figure is drawn once by Agg at `dpi`, as ``savefig`` does, and encoded
+    by Pillow: the same pixels as ``fig.savefig(format="png", dpi=dpi)``, with
+    matplotlib's ``Software`` and resolution chunks, but an opaque figure is
+    stored as RGB (no alpha channel) and compressed at :data:`PNG_COMPRESS_LEVEL`.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (on an Agg canvas or none).
+    dpi : int
+        Resolution [dots per inch].
+
+    Returns
+    -------
+    bytes
+        The PNG file.
+    """
     import io as _io
 
+    import matplotlib
+    import numpy as np
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image, PngImagePlugin
 
     if fig.canvas is None or not isinstance(fig.canvas, FigureCanvasAgg):
         FigureCanvasAgg(fig)
+    canvas = fig.canvas
+    old = fig.dpi
+    fig.dpi = dpi  # as savefig does, for the time of the drawing
+    try:
+        canvas.draw()
+        rgba = np.asarray(canvas.buffer_rgba())
+        opaque = bool((rgba[..., 3] == 255).all())
+        img = Image.fromarray(np.ascontiguousarray(rgba[..., :3]) if opaque else rgba.copy())
+    finally:
+        fig.dpi = old
+    info = PngImagePlugin.PngInfo()
+    info.add_text("Software", f"Matplotlib version{matplotlib.__version__}, https://matplotlib.org/")
     buf = _io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
+    img.save(buf, format="png", pnginfo=info, dpi=(dpi, dpi), compress_level=PNG_COMPRESS_LEVEL)
     return buf.getvalue()
 
 
