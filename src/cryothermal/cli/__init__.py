@@ -128,6 +128,34 @@ def main(argv: list[str] | None = None) -> int:
     return rc
 
 
+def run() -> None:
+    """Entry point of the ``cryothermal`` script and of ``python -m cryothermal``: :func:`main`, then exit.
+
+    Once the command has returned (every file written and closed, the workers
+    told to stop, the folder's lock released) the process ends at once with its
+    status (``os._exit`` after flushing stdout and stderr), without the
+    interpreter's teardown: freeing the compiled kernels, the property tables
+    and the libraries' modules one object at a time takes about a second,
+    after everything the command does is done.  The workers of a pool exit by
+    themselves when their parent is gone.  :func:`main` itself returns as
+    before (for callers in Python).
+    """
+    import os
+    try:
+        rc = main()
+    except SystemExit as exc:  # argparse (--help, --version, a bad option): its own status
+        code = exc.code
+        rc = code if isinstance(code, int) else (0 if code is None else 1)
+        if code is not None and not isinstance(code, int):
+            print(code, file=sys.stderr)
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except (OSError, ValueError):  # a closed pipe (``cryothermal ... | head``): nothing more to say
+        rc = rc or 1
+    os._exit(rc)
+
+
 def _tell_warnings(caught: list) -> None:
     """The warnings of a finished command, each distinct one once, in one line."""
     seen = set()
