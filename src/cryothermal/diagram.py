@@ -325,10 +325,11 @@ def svg_text() -> str:
     return buf.getvalue()
 
 
-def inline_svg(title: str = "Plant diagram") -> str:
+def inline_svg(title: str = "Plant diagram", text: str | None = None) -> str:
     """The diagram as an ``<svg>`` element to embed in an HTML page: without the XML prolog,
-    scaled to the width of its container, named by `title` for screen readers."""
-    text = svg_text()
+    scaled to the width of its container, named by `title` for screen readers.  `text` is
+    :func:`svg_text` if already drawn (drawn here otherwise)."""
+    text = svg_text() if text is None else text
     start = text.index("<svg")
     head, body = text[start:].split(">", 1)
     head = re.sub(r'\s(width|height)="[^"]*"', "", head)

@@ -116,10 +116,15 @@ class StudyResults:
         return out
 
     def claims_calibrated(self) -> list[Claim]:
-        """The claims judged on the tables of the paper-calibrated set ([] if it was not run)."""
+        """The claims judged on the tables of the paper-calibrated set ([] if it was not run;
+        computed once per set of tables)."""
         t = self.tables
         if self.calibrated is None or "map_calibrated" not in t:
             return []
+        key = (id(self.calibrated),) + tuple((k, id(df), len(df)) for k, df in t.items())
+        cached = self.__dict__.get("_claims_calibrated")
+        if cached is not None and cached[0] == key:
+            return list(cached[1])
         t = {k: _plain(df) for k, df in t.items()}
         from .joint_calibration import FITTED_CLAIMS
         out = evaluate_claims(t.get("sweep_f_calibrated"), t.get("map_calibrated"),
@@ -129,6 +134,7 @@ class StudyResults:
                 c.kind, c.basis = "calibrated", "used by the joint fit (cryothermal calibrate)"
             elif c.kind == "calibrated":
                 c.kind, c.basis = "emergent", "not used by the joint fit"
+        self.__dict__["_claims_calibrated"] = (key, tuple(out))
         return out
 
 
@@ -433,7 +439,7 @@ def _provenance_html(prov: dict) -> str:
 
 def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.RenderedFigure],
           title: str, figures_interrupted: bool = False, prov: dict | None = None,
-          vle_section: str = "", table_format: str = "csv") -> str:
+          vle_section: str = "", table_format: str = "csv", diagram_svg: str | None = None) -> str:
     from ..table_formats import SUFFIXES
     p = res.params
     src = Path(p.source).name if p.source else "design case"
@@ -474,7 +480,7 @@ def _html(res: StudyResults, claims: Sequence[Claim], figures: Sequence[figs.Ren
     f_txt = ", ".join(f"{v:.3g}" for v in g.get("f", []))
     n_txt = ", ".join(f"{v:g}" for v in g.get("speeds", []))
     lo = g.get("torque_min_fraction")
-    parts.append(diagram_html())
+    parts.append(diagram_html(diagram_svg))
     parts.append(f"<h2>Studies</h2><p>f sweep at the minimum- and maximum-power design points, f = "
                  f"{_e(f_txt)}; operating map at n = {_e(n_txt)} rpm with {g.get('torque levels')} torque "
                  f"levels per speed" + (f" from {lo:g} C_max(n) (the engine map's lowest torque) to "
@@ -863,12 +869,13 @@ def write_report(out_dir: str | Path, res: StudyResults, title: str | None = Non
     files = _Aside(functools.partial(figs.write_figures, rendered, out / "figures"))
     try:
         from ..diagram import svg_text
-        atomic_write_text(out / "figures" / "plant_diagram.svg", svg_text())
+        svg = svg_text()  # drawn once: the file and the page's inline copy
+        atomic_write_text(out / "figures" / "plant_diagram.svg", svg)
         title = title or f"cryothermal: stationary analysis of '{res.params.case.name}'"
         prov = provenance(res.params, res.seconds + time.perf_counter() - t_start,
                           **study_times(res.tables.values()))
         write_provenance(out, res.params, prov["wall_time_s"], **study_times(res.tables.values()))
-        page = _html(res, claims, rendered, title, fig_interrupted, prov, vle_section, table_format)
+        page = _html(res, claims, rendered, title, fig_interrupted, prov, vle_section, table_format, svg)
     finally:
         files.join()
     files.result()

@@ -66,14 +66,15 @@ def _remark_items(remark: str) -> list[str]:
     return [f"<li>{_e(t[0].upper() + t[1:])}{'' if t.endswith('.') else '.'}</li>" for t in parts]
 
 
-def diagram_html() -> str:
-    """The plant diagram (the paper's Fig. 1, drawn from the model's block list) as inline SVG."""
+def diagram_html(svg: str | None = None) -> str:
+    """The plant diagram (the paper's Fig. 1, drawn from the model's block list) as inline SVG;
+    `svg` is :func:`cryothermal.diagram.svg_text` if already drawn."""
     from ..diagram import inline_svg
     return ('<h2 id="section-plant">The plant</h2><p>The blocks, streams and states of the model and '
             "its five control loops (the paper's Fig. 1, drawn from the model's own block, state and "
             "loop lists by <code>cryothermal.diagram</code>; also in "
             "<code>figures/plant_diagram.svg</code>).</p>"
-            f'<div class="diagram">{inline_svg("Plant diagram of the Cryo-thermal plant")}</div>')
+            f'<div class="diagram">{inline_svg("Plant diagram of the Cryo-thermal plant", svg)}</div>')
 
 
 #: what the study tables' files hold, by --format
