@@ -96,7 +96,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Run the command line; returns the exit status."""
     from ..errors import CryothermalError
+    from ..phases import mark
+    mark("imports")
     args = build_parser().parse_args(argv)
+    mark("parse")
     from ..provenance import set_command
     set_command(argv)
     if getattr(args, "properties", None):
@@ -122,7 +125,36 @@ def main(argv: list[str] | None = None) -> int:
             print("cryothermal: interrupted", file=sys.stderr)
             return 130
     _tell_warnings(caught)
+    mark("command")
     return rc
+
+
+def run() -> None:
+    """Entry point of the ``cryothermal`` script and of ``python -m cryothermal``: :func:`main`, then exit.
+
+    Once the command has returned (every file written and closed, the workers
+    told to stop, the folder's lock released) the process ends at once with its
+    status (``os._exit`` after flushing stdout and stderr), without the
+    interpreter's teardown: freeing the compiled kernels, the property tables
+    and the libraries' modules one object at a time takes about a second,
+    after everything the command does is done.  The workers of a pool exit by
+    themselves when their parent is gone.  :func:`main` itself returns as
+    before (for callers in Python).
+    """
+    import os
+    try:
+        rc = main()
+    except SystemExit as exc:  # argparse (--help, --version, a bad option): its own status
+        code = exc.code
+        rc = code if isinstance(code, int) else (0 if code is None else 1)
+        if code is not None and not isinstance(code, int):
+            print(code, file=sys.stderr)
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except (OSError, ValueError):  # a closed pipe (``cryothermal ... | head``): nothing more to say
+        rc = rc or 1
+    os._exit(rc)
 
 
 def _tell_warnings(caught: list) -> None:
