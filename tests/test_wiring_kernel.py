@@ -22,6 +22,7 @@ from cryothermal.inputs import ACTUATORS
 from cryothermal.model import WARM_KEYS
 from cryothermal.solvers import dynamic as dy
 from cryothermal.states import index
+from cryothermal.wiring_layout import ACTUATOR_SLOTS
 
 #: relative spread of the random states about a stationary point, per state
 SPREAD = {"n": 0.02, "p_b": 0.01, "T_b": 0.01, "g_sox": 0.02, "p_c": 0.01, "n_c": 0.03,
@@ -78,7 +79,7 @@ def _variants(u, rng):
     yield dataclasses.replace(u, lox_valve="average")
     yield dataclasses.replace(u, f_set=1.2, vlox=0.0)
     yield dataclasses.replace(u, dn_set_dt=rng.uniform(-50, 50), dT_e_dt=rng.uniform(-1e-3, 1e-3))
-    name = WK.ACTUATOR_SLOTS[rng.integers(len(WK.ACTUATOR_SLOTS))]
+    name = ACTUATOR_SLOTS[rng.integers(len(ACTUATOR_SLOTS))]
     value = rng.uniform(0.2, 0.9) * (40.0 if name == "V_c" else 1.0)
     yield dataclasses.replace(u, lox_valve="average", actuators={name: value})
 
@@ -143,7 +144,7 @@ def test_fall_backs(model, max_point, monkeypatch):
     u = max_point.inputs
     c = WK.CompiledRHS.for_model(model)
     # an actuator override: compiled too, every actuator at once, checked as evaluate checks it
-    assert WK.ACTUATOR_SLOTS == tuple(ACTUATORS)
+    assert ACTUATOR_SLOTS == tuple(ACTUATORS)
     ua = dataclasses.replace(u, actuators={"g_r": 0.6, "x_OCV": 0.5, "V_c": 20.0, "x_VI": 0.9,
                                            "vlox": 1.0})
     np.testing.assert_array_equal(c(max_point.x, ua)[0][:12], model.evaluate(max_point.x, ua)["dxdt"])
