@@ -104,7 +104,7 @@ def test_infeasible_names_the_binding_constraint(mission):
 
 def test_constraint_signs_and_names():
     legs = [{"T_sc": T_TRIPLE_CO2 + 1.0, "T_wall_min_osh": 230.0, "T_wall_coil": 225.0, "p_sc": 20e5,
-             "n_c": 2000.0, "V_c": 30.0, "I_c": 60.0}]
+             "n_c": 2000.0, "V_c": 30.0, "I_c": 60.0, "m_H2O_liquid": -2e-5}]
     ev = {"legs": legs, "p_sc_design": 21e5, "M_lox0": 100.0, "M_lox_used": 90.0, "M_fuel0": 30.0,
           "M_fuel_used": 25.0, "V_co2": 0.5, "V_co2_needed": 0.45, "n_c_max": 4000.0, "V_max": 48.0,
           "loops": {"gm_db": 10.0, "pm_deg": 20.0}}
@@ -116,6 +116,7 @@ def test_constraint_signs_and_names():
     assert m["I_c_max"] == pytest.approx(-10.0)
     assert m["phase_margin"] == pytest.approx(-10.0)
     assert m["gain_margin"] == pytest.approx(4.0)
+    assert m["separator_drains"] == pytest.approx(-2e-5)  # the saturated gas would carry it all
     text = describe(m)
     assert "T_sc_frost violated by 1 K" in text and "p_sc_rating violated by 1 bar" in text
     assert "I_c_max violated by 10 A" in text and "lox_reserve" not in text
@@ -126,6 +127,8 @@ def test_design_case_margins_and_params_file(mission, tmp_path):
     ev = evaluate(pb, baseline_values(pb))
     assert set(ev["margins"]) <= {c.name for c in CONSTRAINTS}
     assert ev["margins"]["T_sc_frost"] > 0.0 and ev["margins"]["n_c_max"] > 0.0
+    # the design case drains liquid water at each leg (at 20 degC and about 1 bar)
+    assert ev["margins"]["separator_drains"] > 0.0
     # the design case is the parameter set: its parameter file is the design case's values
     path = write_params(pb, ev, tmp_path / "design.toml")
     back = load_parameters(path)

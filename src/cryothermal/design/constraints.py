@@ -108,6 +108,10 @@ CONSTRAINTS: tuple[Constraint, ...] = (
                lambda ev, lim: ev["M_fuel0"] - (1.0 + lim.reserve) * ev["M_fuel_used"], 3.0),
     Constraint("co2_volume", "m3", "CO2 vessel volume above the vapour space plus the final liquid at "
                "the warmest leg's T_sc", lambda ev, lim: ev["V_co2"] - ev["V_co2_needed"], 0.01),
+    Constraint("separator_drains", "kg/s", "the water separator drains liquid at every leg: the "
+               "combustion water exceeds the vapour its saturated outlet gas carries at T_ws "
+               "(else all of it stays vapour, for the de-hydrating filter)",
+               lambda ev, lim: _min_leg(ev, "m_H2O_liquid"), 1e-4),
     Constraint("n_c_max", "rpm", "compressor speed below its limit",
                lambda ev, lim: ev["n_c_max"] - _max_leg(ev, "n_c"), 100.0),
     Constraint("V_c_max", "V", "motor voltage below the supply bus",

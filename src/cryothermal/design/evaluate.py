@@ -40,7 +40,7 @@ from .variables import COIL_WALL, OSH_WALL, DesignSpace
 
 #: the quantities of a stationary point a leg keeps
 LEG_KEYS = ("n", "C_r", "T_sc", "T_wall_min_osh", "T_wall_coil", "p_sc", "n_c", "V_c", "P_comp",
-            "P_engine", "m_fuel", "m_ox", "m_lcd", "m_H2O", "CLF", "T_3")
+            "P_engine", "m_fuel", "m_ox", "m_lcd", "m_H2O", "m_H2O_dh", "CLF", "T_3")
 
 
 @dataclass(frozen=True)
@@ -121,6 +121,8 @@ def leg_point(model, P: float, f: float) -> dict:
     out = {k: float(r[k]) for k in LEG_KEYS}
     mo = model.p.motor
     out["I_c"] = float(r["C_mc"]) / mo.k_t + mo.I_0
+    # the liquid the separator drains: the water formed less the vapour of its saturated gas
+    out["m_H2O_liquid"] = out["m_H2O"] - out["m_H2O_dh"]
     return out, r
 
 
