@@ -83,7 +83,7 @@ def optimise(mission, depth: float, *, objective: str = "mass", pareto_kind: str
     with_sensitivity : bool
         Finite-difference sensitivity of the optimum's mass to each free variable.
     loops : bool
-        Check the loops' stability margins (at the heaviest leg).
+        Check the loops' stability margins (at every leg's operating point).
     popsize, maxiter, seed : int
         Differential evolution's population per free variable, generations and seed.
 

@@ -118,9 +118,9 @@ CONSTRAINTS: tuple[Constraint, ...] = (
                lambda ev, lim: ev["V_max"] - _max_leg(ev, "V_c"), 1.0),
     Constraint("I_c_max", "A", "motor current below its rating I_max",
                lambda ev, lim: lim.I_max - _max_leg(ev, "I_c"), 1.0),
-    Constraint("gain_margin", "dB", "least gain margin of the five loops above gm_db (heaviest leg)",
+    Constraint("gain_margin", "dB", "least gain margin of the five loops above gm_db (every leg's point)",
                lambda ev, lim: _loop(ev, "gm_db") - lim.gm_db, 1.0),
-    Constraint("phase_margin", "deg", "least phase margin of the five loops above pm_deg (heaviest leg)",
+    Constraint("phase_margin", "deg", "least phase margin of the five loops above pm_deg (every leg's point)",
                lambda ev, lim: _loop(ev, "pm_deg") - lim.pm_deg, 5.0),
 )
 

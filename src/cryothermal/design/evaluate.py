@@ -59,7 +59,7 @@ class Problem:
         ``"mass"`` or ``"volume"``.
     limits : Limits
     loops : bool
-        Check the loops' stability margins (at the heaviest leg).
+        Check the loops' stability margins (at every leg's operating point).
     areas : tuple of float
         Inside areas of the LOX dewar and CO2 vessel [m2] that the insulation's conductance
         is computed on (the reference sizing of the mission, :func:`reference_areas`).
@@ -204,16 +204,25 @@ def _size(problem: Problem, params: Parameters, v: dict, legs: list, inv: dict, 
 
 
 def _loops(problem: Problem, legs: list, points: dict, models: dict) -> dict:
-    """Least gain and phase margins of the five loops at the heaviest leg."""
+    """Least gain and phase margins of the five loops over the mission's operating points (each
+    distinct running leg's point, linearised once), with the leg and the loop of the least."""
     from ..analysis.loops import GM_TARGET_DB, loops
-    heavy = max(legs, key=lambda leg: leg["P_useful"])
-    key = (round(heavy["P_useful"], 6), heavy["T_e"])
-    ls = loops(models[heavy["T_e"]], points[key])
     cap = 60.0  # a margin above 60 dB or 180 deg is as good as infinite here
-    gm = min(min(lp.gm_db, -lp.gm_low_db if lp.gm_low > 0 else cap) for lp in ls.loops)
-    pm = min(lp.pm for lp in ls.loops)
-    worst = min(ls.loops, key=lambda lp: (min(lp.gm_db, cap) - GM_TARGET_DB, lp.pm))
-    return {"gm_db": min(gm, cap), "pm_deg": min(pm, 180.0), "leg": heavy["name"], "worst_loop": worst.name}
+    found, seen = [], set()
+    for leg in legs:
+        key = (round(leg["P_useful"], 6), leg["T_e"])
+        if key in seen or points.get(key) is None:
+            continue
+        seen.add(key)
+        ls = loops(models[leg["T_e"]], points[key])
+        gm = min(min(lp.gm_db, -lp.gm_low_db if lp.gm_low > 0 else cap) for lp in ls.loops)
+        pm = min(lp.pm for lp in ls.loops)
+        worst = min(ls.loops, key=lambda lp: (min(lp.gm_db, cap) - GM_TARGET_DB, lp.pm))
+        found.append({"gm_db": min(gm, cap), "pm_deg": min(pm, 180.0), "leg": leg["name"],
+                      "worst_loop": worst.name})
+    least = min(found, key=lambda r: (r["gm_db"] - GM_TARGET_DB, r["pm_deg"]))
+    return {**least, "gm_db": min(r["gm_db"] for r in found),
+            "pm_deg": min(r["pm_deg"] for r in found), "points": len(found)}
 
 
 def evaluate(problem: Problem, v: dict) -> dict:
