@@ -82,18 +82,56 @@ OPTION_NAMES = {"method": "--method", "rtol": "--rtol", "time_steps": "--dt", "d
 
 def cmd_simulate(args) -> int:
     from ..errors import InputError
-    from ..experiments import example_names, load_scenario
     from ..simulation import simulate
     from ..solvers.dynamic import SimulationStopped
 
     if args.list:
-        from ..experiments import example_path
-        for name in example_names():
-            sc = load_scenario(example_path(name))
-            print(f"{name:<14} {sc.duration:>8g} s  {sc.description or sc.name}")
-        return 0
+        return _list_examples()
     if not args.scenario:
         raise InputError("simulate needs a scenario file or example name (or --list)")
+    sc = _scenario(args)
+    out = f"simulation-{_slug(sc.name)}" if args.out is None else args.out
+    plots = False if args.no_plots else _plot_options(args, sc.plots)
+    from .options import check_format
+    check_format(args)
+    lock = take_folder(out)
+    try:
+        res = simulate(sc, progress=args.progress, out_dir=out, resume=args.resume,
+                       plots=plots)
+    except KeyboardInterrupt:
+        print(f"cryothermal: interrupted; the time series up to the last saved chunk is in "
+              f"{out}/timeseries.parts; run the same command with --resume to go on from there",
+              file=sys.stderr)
+        return 130
+    finally:
+        lock.release()
+    files = _timeseries_format(res, out, args.format)
+    last = res.data.index[-1]
+    if args.json:
+        from .options import print_json
+        print_json({**res.summary(), "out": str(out), "files": [str(f) for f in files]})
+        if res.status != "completed":
+            raise SimulationStopped(f"{res.message}; the data up to t = {last:g} s are in {out}",
+                                    float(last))
+        return 0
+    _print_summary(res, sc, out, files)
+    if res.status != "completed":
+        raise SimulationStopped(f"{res.message}; the data up to t = {last:g} s are in {out}", float(last))
+    return 0
+
+
+def _list_examples() -> int:
+    """``simulate --list``: every example scenario, its duration and what it shows."""
+    from ..experiments import example_names, example_path, load_scenario
+    for name in example_names():
+        sc = load_scenario(example_path(name))
+        print(f"{name:<14} {sc.duration:>8g} s  {sc.description or sc.name}")
+    return 0
+
+
+def _scenario(args):
+    """The scenario of `args`, with the changes of the command line's options (late ones warned of)."""
+    from ..experiments import load_scenario
     sc = load_scenario(args.scenario)
     changes = {}
     if args.params is not None:
@@ -121,31 +159,13 @@ def cmd_simulate(args) -> int:
         sc = sc.replace(labels=OPTION_NAMES, **changes)
     for w in sc.late_changes():
         print(f"cryothermal: warning: {w}", file=sys.stderr)
-    out = f"simulation-{_slug(sc.name)}" if args.out is None else args.out
-    plots = False if args.no_plots else _plot_options(args, sc.plots)
-    from .options import check_format
-    check_format(args)
-    lock = take_folder(out)
-    try:
-        res = simulate(sc, progress=args.progress, out_dir=out, resume=args.resume,
-                       plots=plots)
-    except KeyboardInterrupt:
-        print(f"cryothermal: interrupted; the time series up to the last saved chunk is in "
-              f"{out}/timeseries.parts; run the same command with --resume to go on from there",
-              file=sys.stderr)
-        return 130
-    finally:
-        lock.release()
-    files = _timeseries_format(res, out, args.format)
+    return sc
+
+
+def _print_summary(res, sc, out, files: list) -> None:
+    """The summary of a run the command prints (without ``--json``)."""
     last = res.data.index[-1]
     st = res.trajectory.stats
-    if args.json:
-        from .options import print_json
-        print_json({**res.summary(), "out": str(out), "files": [str(f) for f in files]})
-        if res.status != "completed":
-            raise SimulationStopped(f"{res.message}; the data up to t = {last:g} s are in {out}",
-                                    float(last))
-        return 0
     print(f"cryothermal simulate: '{sc.name}' - {res.status} at t = {last:g} s "
           f"({st.get('method')}, {st.get('n_steps')} steps, {st.get('n_eval')} model evaluations, "
           f"{res.wall_time:.1f} s)")
@@ -165,9 +185,6 @@ def cmd_simulate(args) -> int:
         print(f"  warning: Milne's error estimate reached {st['milne_error_max']:.1e} (relative): the "
               f"method is weakly unstable on the plant's damped modes; use rk4 or bdf for this run")
     print(f"  wrote {len(files)} files to {out}")
-    if res.status != "completed":
-        raise SimulationStopped(f"{res.message}; the data up to t = {last:g} s are in {out}", float(last))
-    return 0
 
 
 def _timeseries_format(res, out: str, fmt: str) -> list:
