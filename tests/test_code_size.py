@@ -21,21 +21,16 @@ MAX_FILE_LINES = 500
 
 #: functions still over MAX_FUNCTION_LINES: "path::qualified name" -> lines now
 ALLOWED_FUNCTIONS = {
-    # the compiled kernels, being split by another engineer
-    "wiring_kernel.py::rhs": 167,
+    # compiled kernels: still to split
+    "wiring_kernel.py::rhs": 122,
     "o2_line_kernel.py::solve": 104,
     "plant/compressor_kernel.py::step": 87,
-    # the command line, being edited by another engineer
-    "cli/simulate.py::cmd_simulate": 83,
 }
 #: modules still over MAX_FILE_LINES: path -> lines now
 ALLOWED_FILES = {
-    # the compiled kernels, being split by another engineer
+    # compiled kernels: still to split
     "properties/kernels.py": 502,
-    "wiring_kernel.py": 504,
-    # the study report and its figures, being edited by another engineer
-    "studies/report.py": 826,
-    "studies/figures.py": 541,
+    "wiring_kernel.py": 549,
 }
 
 
