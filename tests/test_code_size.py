@@ -30,7 +30,7 @@ ALLOWED_FUNCTIONS = {
 ALLOWED_FILES = {
     # compiled kernels: still to split
     "properties/kernels.py": 502,
-    "wiring_kernel.py": 549,
+    "wiring_kernel.py": 504,
 }
 
 
