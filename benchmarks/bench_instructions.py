@@ -4,9 +4,11 @@ Run: ``python benchmarks/bench_instructions.py [--calls N] [--points K] [--only 
 
 Wall-clock times on a shared machine move with its load; the count of instructions a
 piece of work executes does not.  Each case runs a small script under
-``valgrind --tool=callgrind`` twice, once doing the set-up only and once doing the set-up
-and then N calls, and divides the difference of the two totals by N: the set-up (imports,
-the model, the kernels loaded from their cache) cancels.
+``valgrind --tool=callgrind`` twice, doing the set-up and then N calls, and then the set-up and
+2N calls, and divides the difference of the two totals by N: the set-up (imports, the model,
+the kernels loaded from their cache) cancels, and so does whatever happens once in the first
+calls (a kernel or a module first needed there), which a difference against the set-up alone
+would count as part of the calls.
 
 * ``rhs``: the integrators' compiled right-hand side (:class:`cryothermal.wiring_kernel.CompiledRHS`)
   at the design case's maximum-power point, one state step away, warm-started (the
@@ -106,7 +108,7 @@ def main(argv: list[str] | None = None) -> int:
             subprocess.run([sys.executable, str(script), "0"], env=env, check=True,
                            capture_output=True)
             n = counts[name]
-            per = (_count(script, n, env) - _count(script, 0, env)) / n
+            per = (_count(script, 2 * n, env) - _count(script, n, env)) / n
             print(f"{name:<8}{per:>26,.0f}{n:>8}", flush=True)
     return 0
 
